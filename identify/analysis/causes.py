@@ -1,0 +1,125 @@
+"""Why a parameter is not identifiable: detectors that look at the mechanism's geometry, the
+poses and the Jacobian — never at the robot's name. Each sets `cause` and a plain note with
+the remedy.
+
+- linear-entry: the relation scales every length (the notes' cause 1).
+- parallel-axis: translations along consecutive parallel joint axes (d_i against d_{i+1}).
+- four-bar: translations along link x axes that stay parallel in every pose of a closed loop.
+- immobility: the parameter sits next to a joint that does not move in these poses.
+- excitation: a large set of well-spread poses makes it identifiable.
+- no-effect: no effect on the measurement at any order.
+- second-order: the ● case, dependent at first order only.
+- redundant: an exact dependency none of the above explains (e.g. a free base frame that
+  duplicates the first link's parameters).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..kinematics import walk
+from ..report.symbols import symbol
+
+IMMOBILE = 1e-9  # rad or m: a joint whose readings span less than this does not move
+PARALLEL = 1e-9  # |sin| between two world axes below which they are parallel (exact geometry)
+
+
+def immobile_joints(setup) -> list[int]:
+    robot = setup.robot
+    Q = setup.Q
+    return [i for i in range(robot.n) if not robot.joints[i].passive and np.ptp(Q[:, i]) < IMMOBILE]
+
+
+def fused_parameters(robot, joint: int) -> set[str]:
+    """Parameters of the steps between the neighbours of an immobile joint: fixed to each other."""
+    var_steps = [k for k, s in enumerate(robot.steps) if s.joint >= 0]
+    by_joint = {robot.steps[k].joint: k for k in var_steps}
+    lo = by_joint.get(joint - 1, -1)
+    hi = by_joint.get(joint + 1, len(robot.steps))
+    names = robot.all_parameter_names
+    return {names[robot.steps[k].param] for k in range(lo + 1, hi)}
+
+
+def _step_of(robot, name):
+    at = robot.all_parameter_names.index(name)
+    for k, s in enumerate(robot.steps):
+        if s.param == at:
+            return k, s
+    return None, None
+
+
+def _parallel_translations(setup, names: list[str], axis: int | None) -> bool:
+    """All named parameters are translations (along `axis` if given) with world axes parallel
+    in every pose."""
+    robot = setup.robot
+    w = walk(robot, setup.Q[: min(len(setup.Q), 64)], record=True)
+    dirs = []
+    for nm in names:
+        k, s = _step_of(robot, nm)
+        if s is None or s.kind != "P" or (axis is not None and s.axis != axis):
+            return False
+        dirs.append(np.broadcast_to(w.step_axis[k], w.origin.shape))
+    return all(np.all(np.linalg.norm(np.cross(dirs[0], d), axis=1) < PARALLEL) for d in dirs[1:])
+
+
+def assign_causes(setup, result, reference: dict | None) -> None:
+    """Fill `cause` and `note` of every parameter of a classification `result`.
+    `reference`: name -> status from an analysis with many well-spread poses (or None)."""
+    still = immobile_joints(setup)
+    fused = {nm: i for i in still for nm in fused_parameters(setup.robot, i)}
+    for p in result.parameters:
+        rel = p.relation
+        if p.status == "identifiable":
+            continue
+        if p.status == "computed":
+            p.note = "computed from the loop: a passive joint's variable"
+            continue
+        if p.name in fused and (reference is None or reference.get(p.name) == "identifiable"):
+            p.cause = "immobility"
+            p.note = (f"joint {fused[p.name] + 1} does not move in these poses: move it, or merge its "
+                      "neighbouring links into one virtual link")
+        elif reference is not None and reference.get(p.name) == "identifiable":
+            p.cause = "excitation"
+            p.note = ("these poses do not excite it; it is ○ with a large set of well-spread poses: "
+                      "measure more or better-spread poses")
+        elif p.status == "unidentifiable":
+            p.cause = "no-effect"
+            p.note = "no effect on the measurement, at any order"
+        elif p.status == "weak":
+            p.cause = "second-order"
+            rel_txt = f" ({rel.symbols})" if rel else ""
+            p.note = (f"dependent at first order{rel_txt} but not exactly: the residual along the relation "
+                      f"grows like ε^{p.order}; converges, but not completely calibrated")
+        elif rel is not None and rel.kind == "scale":
+            p.cause = "linear-entry"
+            p.note = ("the lengths enter linearly, so the whole geometry can be scaled: fix one length "
+                      f"({p.symbol} here) or use two rods of known lengths (multi-rod)")
+        elif rel is not None and _parallel_translations(setup, [p.name, *rel.partners], axis=2) \
+                and all(abs(abs(c) - 1) < 1e-6 for c in rel.partners.values()):
+            p.cause = "parallel-axis"
+            p.note = (f"parallel consecutive axes: only {rel.symbols} is identifiable; Hayati's β "
+                      "(--convention hayati) removes this")
+        elif rel is not None and setup.robot.closed and _parallel_translations(setup, [p.name, *rel.partners], 0):
+            p.cause = "four-bar"
+            p.note = f"parallelogram loop: links stay parallel, only {rel.symbols} is identifiable"
+        else:
+            p.cause = "redundant"
+            p.note = (f"duplicates {rel.symbols}: the same motion is described twice" if rel else
+                      "duplicates other parameters")
+        if p.status == "combination" and rel is not None and p.cause not in ("linear-entry",):
+            p.note = f"{rel.symbols} — " + p.note if not p.note.startswith(rel.symbols) else p.note
+        if p.name in setup.fixed:
+            p.note += f" (known: {setup.fixed[p.name]:g})"
+
+
+def reference_statuses(setup, count: int) -> dict | None:
+    """Statuses (first order only) with `count` fresh, well-spread poses from the method."""
+    from .classify import first_order_statuses
+
+    try:
+        ref = setup.method.make_poses(setup, count, np.random.default_rng(12345))
+    except Exception:  # a method or target that cannot make poses: no reference, no excitation cause
+        return None
+    return first_order_statuses(ref)
+
+
+__all__ = ["assign_causes", "reference_statuses", "immobile_joints", "fused_parameters", "symbol"]

@@ -1,0 +1,129 @@
+"""Nonlinear checks: does a first-order dependency hold exactly, and is a first-order
+identifiable parameter still identifiable once finite moves are allowed?
+
+Higher-order test (◎ against ●). Step along the relation v (scaled coordinates) by ε, evaluate
+the residual change Δe(ε), remove what first-order changes of the relation's own parameters
+(the parameter and its partners) and of the method's unknowns (points, plane) can absorb — the
+projection onto their scaled columns — and look at what is left. Other parameters are not
+allowed to absorb it: that is what makes ● differ from ◎. In the notes' case, stepping α5 with
+D5 shortens the probe by D6·(1 − cos ε); that is a change of scale, which a first-order move of
+all the other lengths could absorb, and that is exactly why the profile of the large lengths is
+flat (below), not a reason to call α5 exact. The leftover is compared with an absolute floor of FLOOR·√M in scaled units
+(FLOOR = 1e-10: 1e-10·L per row, i.e. 0.1 nm on a 1 m robot; rounding of residuals of size ~L
+is ~1e-16·L per row, while a genuine second-order term at ε = 1e-2 is ~1e-4·L). Above the floor
+the dependency is only first-order (●); the growth of the leftover between ε = 1e-3 and 1e-2
+gives its order (2 for ε², 3 for ε³). At the floor for every ε, the dependency is exact (◎), or,
+for a parameter with no first-order effect, it has no effect at all (×).
+
+Profile check (flat or not). Fix one parameter at nominal + δ (δ = 1 mm, 1 mrad, or 1e-3 for a
+gain), hold the ◎ and × parameters at nominal, and refit the other ○ and ● parameters and the
+method's own unknowns by bounded nonlinear least squares from nominal, on simulated perfect
+data. The trust region is ±0.1 rad for angles (and gains) and ±5% of the robot's reach for
+lengths. Without it a fixed-point refit can collapse the robot onto the point, a trivial global
+solution. The profile is flat when the refit brings the residual down to FLAT_RTOL = 1e-6 of its
+value before the refit: the data then cannot tell the shifted parameter from nominal.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+EPS = (1e-3, 1e-2)
+FLOOR = 1e-10
+FLAT_RTOL = 1e-6
+ANGLE_BOUND = 0.1
+LENGTH_BOUND = 0.05  # of the robot's reach
+DELTA = 1e-3
+
+
+@dataclass
+class HigherOrder:
+    exact: bool
+    order: int | None  # 2 for ε², 3 for ε³, ...; None when exact
+    leftover: tuple[float, ...]  # per ε, scaled units
+
+
+def _values_along(setup, names_idx, direction_si: np.ndarray, eps: float) -> np.ndarray:
+    v = setup.robot.values
+    v[names_idx] += eps * direction_si
+    return v
+
+
+def higher_order(setup, scaled, v_scaled: np.ndarray) -> HigherOrder:
+    """Leftover of the residual along the relation `v_scaled` after first-order absorption by
+    the relation's own parameters and the method's unknowns."""
+    from .rank import orthonormal_basis
+
+    p = len(setup.names)
+    involved = np.flatnonzero(v_scaled)
+    U = orthonormal_basis(scaled.J_full[:, np.r_[involved, np.arange(p, scaled.J_full.shape[1])]])
+    idx = setup.robot.parameter_index
+    e0 = setup.residual()
+    M = e0.size
+    left = []
+    for eps in EPS:
+        de = (setup.residual(_values_along(setup, idx, v_scaled * scaled.col_scale, eps)) - e0) * scaled.row_scale
+        left.append(float(np.linalg.norm(de - U @ (U.T @ de))))
+    floor = FLOOR * np.sqrt(M)
+    if max(left) <= floor:
+        return HigherOrder(True, None, tuple(left))
+    order = np.log(max(left[1], 1e-300) / max(left[0], 1e-300)) / np.log(EPS[1] / EPS[0])
+    return HigherOrder(False, int(round(order)), tuple(left))
+
+
+@dataclass
+class Profile:
+    flat: bool
+    ratio: float  # residual after refit / before
+    moved: tuple[tuple[str, float], ...]  # the parameters that moved most, (name, fraction of bound)
+
+
+def profile(setup, name: str, free: list[str]) -> Profile:
+    """Fix `name` at nominal + δ and refit the `free` robot parameters and all nuisance ones."""
+    from scipy.optimize import least_squares
+
+    robot = setup.robot
+    L = robot.reach
+    all_names = robot.all_parameter_names
+    pos = {nm: k for k, nm in enumerate(all_names)}
+    act = {nm: k for k, nm in enumerate(setup.names)}
+    base = robot.values
+    base[pos[name]] += DELTA
+    f_idx = np.array([pos[nm] for nm in free], dtype=int)
+    f_col = np.array([act[nm] for nm in free], dtype=int)
+    is_len = [robot.is_length(nm) for nm in free] + list(setup.nuisance_is_length)
+    scale = np.array([L if il else 1.0 for il in is_len])
+    bound = np.array([LENGTH_BOUND if il else ANGLE_BOUND for il in is_len])  # scaled units
+    nu0 = setup.nuisance_values.copy()
+    x0_si = np.r_[base[f_idx], nu0]
+    m = len(free)
+    Jr0, Jn0, rows_len = setup.jacobians()
+    row = np.where(rows_len, 1.0 / L, 1.0)
+
+    def unpack(x):
+        si = x0_si + x * scale
+        v = base.copy()
+        v[f_idx] = si[:m]
+        return v, si[m:]
+
+    def fun(x):
+        v, nu = unpack(x)
+        return setup.residual(v, nu) * row
+
+    def jac(x):
+        v, nu = unpack(x)
+        Jr, Jn, _ = setup.jacobians(v, nu)
+        return np.hstack([Jr[:, f_col], Jn]) * row[:, None] * scale[None, :]
+
+    r0 = float(np.linalg.norm(fun(np.zeros(m + len(nu0)))))
+    if r0 == 0.0:
+        return Profile(True, 0.0, ())
+    sol = least_squares(fun, np.zeros(m + len(nu0)), jac=jac, bounds=(-bound, bound), method="trf",
+                        x_scale=1.0, xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=200)
+    r1 = float(np.linalg.norm(sol.fun))
+    frac = np.abs(sol.x[:m]) / bound[:m]
+    order = np.argsort(-frac)[:4]
+    moved = tuple((free[k], float(frac[k])) for k in order if frac[k] > 1e-3)
+    del Jr0, Jn0
+    return Profile(r1 <= FLAT_RTOL * r0, r1 / r0, moved)

@@ -1,0 +1,62 @@
+"""Null-space relations: what a dependent parameter is tied to, in words a user can check.
+
+If column k is Σ b_j·column j (SI), the measurements see φ_j + b_j·φ_k for each partner j, so
+those are the identifiable combinations: `d2 + d3`, `d5 + 0.1·alpha5`. A relation that ties
+every length in proportion and no angle is the scale of the whole mechanism: "all lengths
+(scale)". Coefficients are shown exactly when they are a short rational (a Fraction with
+denominator ≤ 1000 matching to 1e-9 relative), else to 4 significant digits.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+
+import numpy as np
+
+DROP = 1e-6  # partners whose scaled coefficient is below DROP·max are rounding, not relation
+
+
+@dataclass
+class Relation:
+    partners: dict  # name -> SI coefficient b_j (column k = Σ b_j column j)
+    kind: str  # "scale" or "linear"
+    text: str  # with code names: "d2 + d3"
+    symbols: str  # with the notes' names: "D2 + D3"
+
+    def __str__(self) -> str:
+        return self.text
+
+
+def coefficient(x: float) -> str:
+    f = Fraction(x).limit_denominator(1000)
+    if abs(float(f) - x) <= 1e-9 * max(abs(x), 1e-12):
+        if f.denominator == 1:
+            return str(f.numerator)
+        dec = float(f)
+        return f"{dec:g}" if abs(float(f"{dec:g}") - dec) < 1e-12 else f"{f.numerator}/{f.denominator}"
+    return f"{x:.4g}"
+
+
+def _term(sign_coef: float, name: str) -> str:
+    c = abs(sign_coef)
+    op = "+" if sign_coef >= 0 else "−"
+    return f" {op} {name}" if abs(c - 1) < 1e-9 else f" {op} {coefficient(c)}·{name}"
+
+
+def significant(b: np.ndarray) -> np.ndarray:
+    """Indices of the coefficients that are relation, not rounding."""
+    return np.flatnonzero(np.abs(b) > DROP * max(np.abs(b).max(initial=0.0), 1e-300))
+
+
+def make_relation(setup, scaled, names: list[str], k: int, base: list[int], b: np.ndarray) -> Relation:
+    from ..report.symbols import symbol
+
+    robot = setup.robot
+    keep = significant(b)
+    partners = {names[base[i]]: float(b[i] * scaled.col_scale[base[i]] / scaled.col_scale[k]) for i in keep}
+    lengths = [nm for nm in partners if robot.is_length(nm)]
+    if robot.is_length(names[k]) and len(lengths) == len(partners) and len(lengths) >= 3:
+        return Relation(partners, "scale", "all lengths (scale)", "all lengths (scale)")
+    text = ", ".join(f"{nm}{_term(c, names[k])}" for nm, c in partners.items())
+    syms = ", ".join(f"{symbol(nm)}{_term(c, symbol(names[k]))}" for nm, c in partners.items())
+    return Relation(partners, "linear", text, syms)

@@ -1,0 +1,1 @@
+"""Poses: batched IK for constrained methods, poses files, and (select.py) optimal selection."""

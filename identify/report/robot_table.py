@@ -1,0 +1,56 @@
+"""The link table of a robot in the notes' layout (Markdown)."""
+from __future__ import annotations
+
+import math
+
+from ..robot import Robot
+
+
+def _fmt(x: float, deg: bool = False) -> str:
+    v = math.degrees(x) if deg else x
+    v = 0.0 if abs(v) < 5e-13 else v
+    return f"{v:.6g}"
+
+
+def robot_table(robot: Robot) -> str:
+    """Markdown: one row per joint, angles in degrees, lengths in metres, as the notes print."""
+    dh = robot.convention == "dh"
+    if dh:
+        head = ["i", "type", "θ_i (°)", "d_i (m)", "a_i (m)", "α_i (°)", "limits"]
+    else:
+        head = ["i", "type", "α_{i−1} (°)", "a_{i−1} (m)", "d_i (m)", "θ_i (°)", "limits"]
+        if robot.convention == "hayati":
+            head.insert(4, "β_{i−1} (°)")
+    lines = [f"# {robot.name} ({robot.convention.upper()}, {robot.n} joints)", ""]
+    if robot.source:
+        lines += [f"Source: {robot.source}", ""]
+    lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for i, j in enumerate(robot.joints, start=1):
+        var = "q" if j.type == "P" else None
+        d = f"q{i} + {_fmt(j.d)}" if var else _fmt(j.d)
+        th = f"q{i} + {_fmt(j.theta, True)}" if j.type == "R" else _fmt(j.theta, True)
+        if j.passive:
+            th = f"# + {_fmt(j.theta, True)}"
+        if j.limits is None:
+            lim = "—"
+        else:
+            lo, hi = (math.degrees(v) for v in j.limits) if j.type == "R" else j.limits
+            lim = f"[{lo:.6g}, {hi:.6g}]"
+        if dh:
+            row = [str(i), j.type, th, d, _fmt(j.a), _fmt(j.alpha, True), lim]
+        else:
+            d_cell = "—" if j.beta is not None else d
+            row = [str(i), j.type, _fmt(j.alpha, True), _fmt(j.a), d_cell, th, lim]
+            if robot.convention == "hayati":
+                row.insert(4, "—" if j.beta is None else _fmt(j.beta, True))
+        lines.append("| " + " | ".join(row) + " |")
+    lines.append("")
+    if any(robot.base_xyz) or any(robot.base_rpy):
+        lines.append(f"Base: xyz {list(map(_fmt, robot.base_xyz))} m, rpy "
+                     f"{[_fmt(v, True) for v in robot.base_rpy]} deg")
+    tool = f"Tool: xyz {list(map(_fmt, robot.tool_xyz))} m"
+    if robot.tool_rpy is not None:
+        tool += f", rpy {[_fmt(v, True) for v in robot.tool_rpy]} deg"
+    lines.append(tool)
+    lines += ["", f"Parameters ({len(robot.parameter_names)}): " + ", ".join(robot.parameter_names)]
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,354 @@
+"""Symbolic kinematics and identification Jacobian (sympy), built the same way as the numeric ones.
+
+The chain's elementary transforms (`robot.steps`) are walked with sympy expressions instead of
+arrays: the frame is carried as its three axis columns and its origin, and every step records
+its world axis and the origin of the frame it acts in. The Jacobian column of a parameter is
+then, exactly as in `identify.jacobian`,
+
+* rotation step about world axis w through o:  ∂p/∂θ = w × (p − o),  ∂r/∂θ = w;
+* translation step along w:                    ∂p/∂d = w,            ∂r/∂d = 0;
+* joint gain k (amount = offset + k·q):        the offset's column times q.
+
+Nothing is differentiated, so the expressions stay as small as the chain itself (differentiating
+the PUMA 560 tip position with all 24+ parameters symbolic and then simplifying takes minutes).
+
+Symbols: joint variables ``q1 … qn``; parameters named as in `robot.all_parameter_names`
+(``a2``, ``alpha2``, ``theta3``, ``k1``, ``base_x``, …), all declared real. Sympy prints
+``alpha2`` as ``\\alpha_{2}`` and ``a2`` as ``a_{2}`` by itself; `latex_name` adds upright names
+for the base/tool parameters.
+
+With ``nominal=True`` the robot's nominal values are substituted *exactly* (`exact_value`:
+lengths via ``nsimplify(rational=True)``, so 0.4318 is 2159/5000; angles that are multiples of
+π/12 become exact multiples of π, so cos(−π/2) is 0 and whole terms drop out), leaving only q
+symbolic. Steps whose amount is exactly zero are skipped (as the numeric walk does), which is
+what keeps nominal expressions short.
+
+Simplification is cheap by design: per entry ``trigsimp`` only when parameters are substituted
+(nominal mode: ~0.1 s per PUMA column); with parameters symbolic the entries are left as the walk
+builds them (products of sines and cosines, unexpanded). `lambdify_jacobian` compiles the
+all-symbolic Jacobian with common-subexpression elimination.
+
+Timing (this machine, Python 3, sympy 1.14): ``symbolic_report(load_robot('puma560'))`` in a
+fresh interpreter takes about 2.6 s wall time, sympy import (~0.4 s) included
+(``python3 -c "import identify, identify.symbolic as s; s.symbolic_report(identify.load_robot('puma560'))"``).
+
+sympy is imported inside the functions only: importing this module is cheap (the CLI imports it
+lazily, and must start fast).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .robot import Robot
+
+_PAIRS = {0: (1, 2), 1: (2, 0), 2: (0, 1)}  # rotation about k turns column u towards column v
+_MEASURE_ROWS = {"position": 3, "pose": 6}
+
+
+# -- symbols and exact values ---------------------------------------------------------------
+def joint_symbols(robot: Robot) -> tuple:
+    """The joint variables q1 … qn (real sympy symbols)."""
+    import sympy
+
+    return tuple(sympy.Symbol(f"q{i}", real=True) for i in range(1, robot.n + 1))
+
+
+def parameter_symbols(robot: Robot) -> tuple:
+    """One real sympy symbol per entry of `robot.all_parameter_names`, named after it."""
+    import sympy
+
+    return tuple(sympy.Symbol(nm, real=True) for nm in robot.all_parameter_names)
+
+
+def latex_name(name: str) -> str:
+    """LaTeX for a parameter or joint name: alpha2 -> \\alpha_{2}, a2 -> a_{2}, theta1 ->
+    \\theta_{1}, k1 -> k_{1}, q3 -> q_{3}, base_x -> \\mathrm{base}_{x}, tool_roll ->
+    \\mathrm{tool}_{\\mathrm{roll}}."""
+    for word in ("alpha", "theta", "beta"):
+        if name.startswith(word) and name[len(word):].isdigit():
+            return f"\\{word}_{{{name[len(word):]}}}"
+    if len(name) > 1 and name[0] in "adkq" and name[1:].isdigit():
+        return f"{name[0]}_{{{name[1:]}}}"
+    if "_" in name:
+        head, tail = name.split("_", 1)
+        tail = tail if len(tail) == 1 else f"\\mathrm{{{tail}}}"
+        return f"\\mathrm{{{head}}}_{{{tail}}}"
+    return name
+
+
+def _latex_names(robot: Robot) -> dict:
+    return {s: latex_name(s.name) for s in (*parameter_symbols(robot), *joint_symbols(robot))}
+
+
+def exact_value(value: float, angle: bool):
+    """An exact sympy number for a nominal value: k·π/12 for angles that are such a multiple
+    (to 1e-12), otherwise the rational of the float's shortest decimal form (0.4318 -> 2159/5000)."""
+    import sympy
+
+    value = float(value)
+    if angle:
+        m = value / (math.pi / 12)
+        if abs(m - round(m)) < 1e-12 * max(1.0, abs(m)):
+            return sympy.Rational(int(round(m)), 12) * sympy.pi
+    return sympy.nsimplify(value, rational=True)
+
+
+def _is_angle(robot: Robot, name: str) -> bool:
+    return not robot.is_length(name) and not (name[0] == "k" and name[1:].isdigit())
+
+
+def _parameter_vector(robot: Robot, nominal: bool, keep=()) -> list:
+    """Per `all_parameter_names`: its symbol, or (nominal and not kept) its exact nominal value."""
+    syms = parameter_symbols(robot)
+    if not nominal:
+        return list(syms)
+    keep = set(keep)
+    unknown = keep - set(robot.all_parameter_names)
+    if unknown:
+        raise ValueError(f"unknown parameter(s) {sorted(unknown)}")
+    return [sym if nm in keep else exact_value(v, _is_angle(robot, nm))
+            for nm, v, sym in zip(robot.all_parameter_names, robot.values, syms)]
+
+
+# -- the symbolic walk ---------------------------------------------------------------------
+@dataclass
+class SymbolicWalk:
+    """Tip frame (axis columns, origin) and, per step, the world axis and origin before it."""
+
+    axes: list  # three sympy 3x1 matrices
+    origin: object  # sympy 3x1
+    step_axis: list
+    step_origin: list
+    q: tuple  # joint symbols
+    params: list  # per all_parameter_names: symbol or exact value
+
+
+def symbolic_walk(robot: Robot, nominal: bool = False, keep=()) -> SymbolicWalk:
+    """Walk `robot.steps` symbolically (see the module docstring for `nominal` and `keep`)."""
+    import sympy
+
+    q = joint_symbols(robot)
+    vals = _parameter_vector(robot, nominal, keep)
+    cols = [sympy.Matrix([1, 0, 0]), sympy.Matrix([0, 1, 0]), sympy.Matrix([0, 0, 1])]
+    origin = sympy.zeros(3, 1)
+    s_axis, s_origin = [], []
+    for s in robot.steps:
+        amount = vals[s.param]
+        if s.joint >= 0:
+            amount = amount + (q[s.joint] if s.gain < 0 else vals[s.gain] * q[s.joint])
+        s_axis.append(cols[s.axis])
+        s_origin.append(origin)
+        if amount == 0:
+            continue  # identity step (recorded above: its column still exists)
+        if s.kind == "P":
+            origin = origin + amount * cols[s.axis]
+        else:
+            u, v = _PAIRS[s.axis]
+            c, sn = sympy.cos(amount), sympy.sin(amount)
+            cu, cv = cols[u], cols[v]
+            cols = list(cols)
+            cols[u] = c * cu + sn * cv
+            cols[v] = c * cv - sn * cu
+    return SymbolicWalk(cols, origin, s_axis, s_origin, q, vals)
+
+
+def symbolic_fk(robot: Robot, nominal: bool = False, keep=()):
+    """Base-to-tool transform as (R 3x3, p 3x1) sympy matrices, in q1..qn and (unless `nominal`)
+    the parameters named after `robot.all_parameter_names`."""
+    import sympy
+
+    w = symbolic_walk(robot, nominal, keep)
+    return sympy.Matrix.hstack(*w.axes), w.origin
+
+
+# -- the symbolic Jacobian -------------------------------------------------------------------
+def _columns(robot: Robot, w: SymbolicWalk, names, measure: str):
+    """Per name: (position column 3x1, rotation column 3x1), from the recorded walk."""
+    import sympy
+
+    index = {nm: k for k, nm in enumerate(robot.all_parameter_names)}
+    owner = {s.param: k for k, s in enumerate(robot.steps)}
+    gain_of = {s.gain: k for k, s in enumerate(robot.steps) if s.gain >= 0}
+    p = w.origin
+    out = []
+    for nm in names:
+        if nm not in index:
+            raise ValueError(f"{robot.name}: unknown parameter {nm!r}")
+        k = index[nm]
+        if k in owner:
+            st, scale = owner[k], None
+        else:  # a gain: the column of the step it multiplies, times q
+            st = gain_of[k]
+            scale = w.q[robot.steps[st].joint]
+        s = robot.steps[st]
+        axis = w.step_axis[st]
+        if s.kind == "P":
+            col_p, col_r = axis, sympy.zeros(3, 1)
+        else:
+            col_p, col_r = axis.cross(p - w.step_origin[st]), axis
+        if scale is not None:
+            col_p, col_r = col_p * scale, col_r * scale
+        out.append((col_p, col_r) if measure == "pose" else (col_p, None))
+    return out
+
+
+def symbolic_jacobian(robot: Robot, names=None, measure: str = "position", nominal: bool = False,
+                      keep=(), simplify: bool | None = None):
+    """The identification Jacobian of one pose as a sympy Matrix: 3 rows (x, y, z) for
+    "position", 6 (then the world rotation vector) for "pose"; one column per name (default
+    `robot.parameter_names`), derivatives with respect to SI values.
+
+    `nominal=True` substitutes the nominal parameter values exactly (except `keep`), leaving q.
+    `simplify` (default: only when nominal and nothing kept) runs `trigsimp` on every entry.
+    """
+    import sympy
+
+    if measure not in _MEASURE_ROWS:
+        raise ValueError(f"unknown measure {measure!r}; choose from {', '.join(_MEASURE_ROWS)}")
+    names = robot.parameter_names if names is None else tuple(names)
+    w = symbolic_walk(robot, nominal, keep)
+    cols = _columns(robot, w, names, measure)
+    blocks = [cp if cr is None else cp.col_join(cr) for cp, cr in cols]
+    J = sympy.Matrix.hstack(*blocks) if blocks else sympy.zeros(_MEASURE_ROWS[measure], 0)
+    if simplify is None:
+        simplify = nominal and not keep
+    if simplify:
+        memo: dict = {}
+        J = J.applyfunc(lambda e: memo[e] if e in memo else memo.setdefault(e, _cheap_simplify(e)))
+    return J
+
+
+def _cheap_simplify(expr):
+    """``trigsimp(expand(expr))``: expanding first gives trigsimp a flat sum of products of
+    sines and cosines, which it collects into sin(q2 + q3) etc. Measured on the nominal PUMA 560
+    (24 columns): ~2 s in all, against ~3 s for trigsimp alone (whose results are also longer,
+    with product-to-sum terms like sin(q1 − q3)), 2 s for fu(), and minutes for simplify()."""
+    import sympy
+
+    if expr.is_number or not expr.has(sympy.sin, sympy.cos):
+        return expr
+    return sympy.trigsimp(sympy.expand(expr))
+
+
+def lambdify_jacobian(robot: Robot, names=None, measure: str = "position"):
+    """A numpy function ``f(Q, values=None) -> (N·k, p)`` evaluating the all-symbolic Jacobian.
+
+    Q is (N, n) or (n,); `values` the full parameter vector in `robot.all_parameter_names`
+    order (default: the nominal values). Rows are pose-major (x, y, z [, rx, ry, rz] per pose)
+    and columns follow `names` (default `robot.parameter_names`), as in `identify.jacobian`.
+    """
+    J = symbolic_jacobian(robot, names, measure, nominal=False)
+    k, ncol = J.shape
+    fn = _lambdify(robot, list(J))  # row-major entries
+
+    def f(Q, values=None):
+        arr = fn(Q, values)  # (k·p, N)
+        N = arr.shape[1]
+        return arr.reshape(k, ncol, N).transpose(2, 0, 1).reshape(N * k, ncol)
+
+    f.expression = J
+    return f
+
+
+def lambdify_fk(robot: Robot):
+    """A numpy function ``f(Q, values=None) -> (N, 4, 4)`` evaluating `symbolic_fk` with every
+    parameter symbolic (`values` in `robot.all_parameter_names` order; default nominal)."""
+    import sympy
+
+    R, p = symbolic_fk(robot)
+    fn = _lambdify(robot, list(sympy.Matrix.hstack(R, p)))  # row-major 3x4
+
+    def f(Q, values=None):
+        arr = fn(Q, values)
+        N = arr.shape[1]
+        T = np.zeros((N, 4, 4))
+        T[:, :3, :] = arr.reshape(3, 4, N).transpose(2, 0, 1)
+        T[:, 3, 3] = 1.0
+        return T
+
+    f.expression = (R, p)
+    return f
+
+
+def _lambdify(robot: Robot, entries: list):
+    """Compile sympy expressions in (q, all parameters) to ``g(Q, values) -> (len(entries), N)``."""
+    import sympy
+
+    q, params = joint_symbols(robot), parameter_symbols(robot)
+    # The entries are trees with massive sharing (each step reuses the previous frame), so
+    # anything that walks them as trees is exponential (~10 s for the PUMA 560 Jacobian): use
+    # the DAG-aware cse without its tree-walking optimisations and canonical ordering, and skip
+    # lambdify's implemented-function scan. That compiles the PUMA Jacobian in ~0.3 s.
+    fn = sympy.lambdify((q, params), entries, modules="numpy", use_imps=False,
+                        cse=lambda e: sympy.cse(e, optimizations=None, order="none"))
+    n_params = len(params)
+
+    def g(Q, values=None):
+        Q = np.asarray(Q, dtype=float)
+        if Q.ndim == 1:
+            Q = Q[None, :]
+        if Q.ndim != 2 or Q.shape[1] != robot.n:
+            raise ValueError(f"{robot.name}: expected joint values of shape (N, {robot.n}), got {Q.shape}")
+        vals = robot.values if values is None else np.asarray(values, dtype=float)
+        if vals.shape != (n_params,):
+            raise ValueError(f"{robot.name}: expected {n_params} parameter values, got shape {vals.shape}")
+        N = Q.shape[0]
+        out = fn(tuple(Q.T), tuple(vals.tolist()))
+        if not out:
+            return np.empty((0, N))
+        return np.stack([np.broadcast_to(np.asarray(e, dtype=float), (N,)) for e in out])
+
+    return g
+
+
+# -- the report ------------------------------------------------------------------------------
+def symbolic_report(robot: Robot, fmt: str = "md", names=None) -> str:
+    """The symbolic position-Jacobian columns ∂p/∂(parameter), one block per active parameter.
+
+    Nominal parameter values are substituted exactly and the joint variables q1..qn kept
+    symbolic (each column is the derivative at the nominal geometry, as a function of the pose);
+    keeping all parameters symbolic makes the PUMA 560 columns pages long.
+    `fmt`: "md" (Markdown with LaTeX displays) or "text" (sympy's str()).
+    """
+    import sympy
+
+    from .report.symbols import symbol
+
+    if fmt not in ("md", "text"):
+        raise ValueError(f"unknown format {fmt!r}; choose md or text")
+    names = robot.parameter_names if names is None else tuple(names)
+    J = symbolic_jacobian(robot, names, "position", nominal=True)
+    qs = ", ".join(f"q{i}" for i in range(1, robot.n + 1))
+    lines: list[str] = []
+    if fmt == "md":
+        ln = _latex_names(robot)
+        lines += [f"# Symbolic position Jacobian: {robot.name}", "",
+                  f"Substitution: the nominal parameter values of `{robot.name}` are substituted "
+                  f"(exactly: lengths as rationals, angles as multiples of π); the joint variables "
+                  f"{qs} stay symbolic (radians, or metres for prismatic joints). Each column is "
+                  "∂p/∂(parameter) at the nominal geometry, p the tool point in the base frame "
+                  f"({robot.convention}, SI units).", ""]
+        for c, nm in enumerate(names):
+            col = J[:, c]
+            body = r" \\ ".join(sympy.latex(e, symbol_names=ln) for e in col)
+            lines += [f"## {symbol(nm)}", "",
+                      f"$$ \\frac{{\\partial p}}{{\\partial {latex_name(nm)}}} = "
+                      f"\\begin{{bmatrix}} {body} \\end{{bmatrix}} $$", ""]
+    else:
+        lines += [f"Symbolic position Jacobian: {robot.name}",
+                  f"Substitution: nominal parameter values substituted (exact); joint variables "
+                  f"{qs} symbolic. Columns dp/d(parameter) at the nominal geometry, rows x, y, z "
+                  f"({robot.convention}, SI units).", ""]
+        for c, nm in enumerate(names):
+            col = J[:, c]
+            lines.append(f"{symbol(nm)} ({nm}):")
+            lines += [f"  {axis}: {sympy.sstr(e)}" for axis, e in zip("xyz", col)]
+            lines.append("")
+    return "\n".join(lines).rstrip() + "\n"
+
+
+__all__ = ["SymbolicWalk", "exact_value", "joint_symbols", "lambdify_fk", "lambdify_jacobian", "latex_name",
+           "parameter_symbols", "symbolic_fk", "symbolic_jacobian", "symbolic_report", "symbolic_walk"]
