@@ -174,77 +174,66 @@ def mdh_to_dh(robot: Robot) -> Robot:
 
 
 # -- MDH <-> Hayati ----------------------------------------------------------------------
-def _zxy(R: np.ndarray) -> tuple[float, float, float]:
-    """(φ, α, β) with R = Rz(φ)·Rx(α)·Ry(β) and cos β >= 0 (needs cos α away from 0)."""
-    phi0 = math.atan2(-R[0, 1], R[1, 1])
-    best = None
-    for phi in (phi0, _wrap(phi0 + math.pi)):
-        M = _rot3(2, phi).T @ R  # = Rx(α)·Ry(β)
-        cand = (M[0, 0], phi, math.atan2(M[2, 1], M[1, 1]), math.atan2(M[0, 2], M[0, 0]))
-        if best is None or cand[0] > best[0]:
-            best = cand
-    return best[1], best[2], best[3]
-
-
 def _mdh_row_to_hayati(d_prev: float, alpha: float, a: float, theta: float, d: float):
     """Rewrite Tz(d_prev)·Rx(α)Tx(a)Rz(θ)Tz(d) as Rz(φ)Tz(d_prev')·Rx(α')Ry(β')Tx(a')Rz(θ').
 
-    Returns (φ, d_prev', α', β', a', θ')."""
-    sa, ca = math.sin(alpha), math.cos(alpha)
-    if abs(sa) <= _EXACT_SIN:  # parallel axes: Rx(α)·Tx·Rz·Tz(d) = Tz(cos α·d)·Rx(α)·Tx·Rz
-        return 0.0, d_prev + ca * d, alpha, 0.0, a, theta
-    if abs(ca) < _PERP_COS:
+    Returns (φ, d_prev', α', β', a', θ'). Closed form (relative accuracy even for nearly parallel
+    axes): with s, c = sin α, cos α, the frame origin p = (a, -s·d, d_prev + c·d) and axis
+    u = (0, -s, c); the plane through p perpendicular to u meets axis i-1 at d_prev + d/c, and
+    the Hayati x-axis runs from there to p: r = (a, -s·d, -s²·d/c), |r| = hypot(a, s·d/c).
+    """
+    s, c = math.sin(alpha), math.cos(alpha)
+    if abs(s) <= _EXACT_SIN:  # parallel axes: Rx(α)·Tx·Rz·Tz(d) = Tz(cos α·d)·Rx(α)·Tx·Rz
+        return 0.0, d_prev + c * d, alpha, 0.0, a, theta
+    if abs(c) < _PERP_COS:
         raise ValueError(f"axis is perpendicular to the previous one (alpha = {math.degrees(alpha):g} deg): "
                          "no Hayati row")
-    M = _chain(_T(2, d_prev), _R(0, alpha), _T(0, a), _R(2, theta), _T(2, d))
-    p, u, Rm = M[:3, 3], M[:3, 2], M[:3, :3]
-    z0 = float(u @ p) / u[2]  # where the plane through p perpendicular to axis i meets axis i-1
-    r = p - z0 * _EZ
-    r = r - (r @ u) * u
-    nr = float(np.linalg.norm(r))
-    if nr > 0.0:
-        v = r / nr
-    else:  # frame origin on axis i-1: any x perpendicular to u; take the one nearest x_{i-1}
-        v = _EX - u[0] * u
-        v = v / np.linalg.norm(v)
-    best = None
-    for s in (1.0, -1.0):  # the x direction's sign: keep the θ_{i-1} shift φ small
-        vs = s * v
-        phi, al, be = _zxy(np.column_stack([vs, np.cross(u, vs), u]))
-        if best is None or abs(phi) < abs(best[0]) - 1e-12:
-            best = (phi, al, be, s * nr)
-    phi, al, be, a_new = best
-    K = (_rot3(2, phi) @ _rot3(0, al) @ _rot3(1, be)).T @ Rm
-    return phi + 0.0, z0 + 0.0, _near(al, alpha), be + 0.0, a_new + 0.0, _near(_z_angle(K), theta)
+    sd_c = s * d / c
+    nr = math.hypot(a, sd_c)
+    z0 = d_prev + d / c
+    if nr == 0.0:  # the frame origin is on axis i-1: the MDH x-axis will do (β = 0)
+        return 0.0, z0 + 0.0, alpha, 0.0, 0.0, theta
+    sg = -1.0 if a < 0.0 else 1.0  # x-axis sign: keeps the θ_{i-1} shift φ within ±90°
+    ac = abs(c)
+    K = math.hypot(sd_c, c * a)  # |y_xy|·|r|, y = u × x
+    phi = math.atan2(-sg * s * d / ac, sg * ac * a)
+    al = math.atan2(sg * s * a, math.copysign(K, c))
+    be = math.atan2(sg * s * s * d / ac, ac * nr)
+    psi = math.atan2(sg * sd_c, sg * a)  # θ_i' - θ_i
+    return phi + 0.0, z0 + 0.0, _near(al, alpha), be + 0.0, sg * nr + 0.0, theta + psi + 0.0
 
 
 def _hayati_row_to_mdh(d_prev: float, alpha: float, beta: float, a: float, theta: float):
     """Rewrite Tz(d_prev)·Rx(α)Ry(β)Tx(a)Rz(θ) as Rz(φ)Tz(d_prev')·Rx(α')Tx(a')Rz(θ')Tz(d').
 
-    Returns (φ, d_prev', α', a', θ', d')."""
+    Returns (φ, d_prev', α', a', θ', d'). Closed form through the common normal of axis i-1 (z)
+    and axis i (u = (sin β, -sin α cos β, cos α cos β)), whose direction is z × u and whose
+    length squared is nc² = sin²β + sin²α·cos²β.
+    """
     if beta == 0.0:
         return 0.0, d_prev, alpha, a, theta, 0.0
-    M = _chain(_T(2, d_prev), _R(0, alpha), _R(1, beta), _T(0, a), _R(2, theta))
-    p, u, Rm = M[:3, 3], M[:3, 2], M[:3, :3]
-    c = np.array([-u[1], u[0], 0.0])  # e_z × u: along the common normal
-    nc = math.hypot(u[0], u[1])
-    if nc < _PARALLEL_NORMAL:  # parallel axes: the normal through the frame origin (d_i = 0)
-        t1, t2 = p[2], 0.0
-        D = np.array([p[0], p[1], 0.0])
-        nD = float(np.linalg.norm(D))
-        n = D / nD if nD > 0.0 else _EX.copy()
-    else:  # feet of the common normal: t1·e_z on axis i-1, p + t2·u on axis i
-        n = c / nc
-        t2 = -(u[0] * p[0] + u[1] * p[1]) / (nc * nc)
-        t1 = p[2] + u[2] * t2
-    if n[0] < 0.0 or (n[0] == 0.0 and n[1] < 0.0):
-        n = -n
-    foot2 = p + t2 * u
-    a_new = float((foot2 - t1 * _EZ) @ n)
-    phi = math.atan2(n[1], n[0])
-    al = _near(math.atan2(float(c @ n), u[2]), alpha)
-    K = (_rot3(2, phi) @ _rot3(0, al)).T @ Rm
-    return phi + 0.0, float(t1) + 0.0, al, a_new + 0.0, _near(_z_angle(K), theta), float(-t2) + 0.0
+    sa, ca, sb, cb = math.sin(alpha), math.cos(alpha), math.sin(beta), math.cos(beta)
+    nc = math.hypot(sb, sa * cb)
+    if nc < 1e-150:  # parallel (β = ±π with α = 0 or π): the normal through the origin, d' = 0
+        M = _chain(_T(2, d_prev), _R(0, alpha), _R(1, beta), _T(0, a), _R(2, theta))
+        p, Rm = M[:3, 3], M[:3, :3]
+        nD = math.hypot(p[0], p[1])
+        n = np.array([p[0], p[1], 0.0]) / nD if nD > 0.0 else _EX.copy()
+        if n[0] < 0.0 or (n[0] == 0.0 and n[1] < 0.0):
+            n = -n
+        phi = math.atan2(n[1], n[0])
+        al = _near(math.atan2(0.0, M[2, 2]), alpha)
+        K = (_rot3(2, phi) @ _rot3(0, al)).T @ Rm
+        return phi + 0.0, float(p[2]) + 0.0, al, float(p[:2] @ n[:2]) + 0.0, _near(_z_angle(K), theta), 0.0
+    x, y = sa * cb, sb  # z × u
+    sg = -1.0 if (x < 0.0 or (x == 0.0 and y < 0.0)) else 1.0  # normal with n_x >= 0: small φ
+    phi = math.atan2(sg * y, sg * x)
+    al = _near(math.atan2(sg * nc, ca * cb), alpha)
+    a_new = sg * a * sa / nc
+    d_new = a * sb * cb * ca * ca / (nc * nc)
+    d_prev_new = d_prev - a * ca * sb / (nc * nc)
+    psi = math.atan2(-sg * sb * ca, sg * sa)  # θ_i' - θ_i
+    return phi + 0.0, d_prev_new + 0.0, al, a_new + 0.0, _near(theta + psi, theta), d_new + 0.0
 
 
 def parallel_rows(robot: Robot, tol: float = PARALLEL_TOL) -> list[int]:

@@ -20,8 +20,10 @@ gain), hold the ◎ and × parameters at nominal, and refit the other ○ and �
 method's own unknowns by bounded nonlinear least squares from nominal, on simulated perfect
 data. The trust region is ±0.1 rad for angles (and gains) and ±5% of the robot's reach for
 lengths. Without it a fixed-point refit can collapse the robot onto the point, a trivial global
-solution. The profile is flat when the refit brings the residual down to FLAT_RTOL = 1e-6 of its
-value before the refit: the data then cannot tell the shifted parameter from nominal.
+solution. The profile is flat when the refit brings the residual down to FLAT_RTOL = 1e-5 of its
+value before the refit: the data then cannot tell the shifted parameter from nominal. On the
+notes' PUMA cases flat profiles end at ≤ 1e-7 and identifiable ones at ≥ 3e-2 (solver
+tolerances 1e-10, at most 50 evaluations), so the threshold sits well inside the gap.
 """
 from __future__ import annotations
 
@@ -31,7 +33,7 @@ import numpy as np
 
 EPS = (1e-3, 1e-2)
 FLOOR = 1e-10
-FLAT_RTOL = 1e-6
+FLAT_RTOL = 1e-5
 ANGLE_BOUND = 0.1
 LENGTH_BOUND = 0.05  # of the robot's reach
 DELTA = 1e-3
@@ -98,7 +100,7 @@ def profile(setup, name: str, free: list[str]) -> Profile:
     nu0 = setup.nuisance_values.copy()
     x0_si = np.r_[base[f_idx], nu0]
     m = len(free)
-    Jr0, Jn0, rows_len = setup.jacobians()
+    _, _, rows_len = setup.jacobians()
     row = np.where(rows_len, 1.0 / L, 1.0)
 
     def unpack(x):
@@ -120,10 +122,9 @@ def profile(setup, name: str, free: list[str]) -> Profile:
     if r0 == 0.0:
         return Profile(True, 0.0, ())
     sol = least_squares(fun, np.zeros(m + len(nu0)), jac=jac, bounds=(-bound, bound), method="trf",
-                        x_scale=1.0, xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=200)
+                        x_scale=1.0, xtol=1e-10, ftol=1e-10, gtol=1e-10, max_nfev=50)
     r1 = float(np.linalg.norm(sol.fun))
     frac = np.abs(sol.x[:m]) / bound[:m]
     order = np.argsort(-frac)[:4]
     moved = tuple((free[k], float(frac[k])) for k in order if frac[k] > 1e-3)
-    del Jr0, Jn0
     return Profile(r1 <= FLAT_RTOL * r0, r1 / r0, moved)

@@ -116,6 +116,15 @@ def parse_vector(text, option: str, n: int = 3) -> tuple[float, ...]:
     return tuple(vals)
 
 
+def tool_pose(robot: Robot, Q: np.ndarray, values: np.ndarray, rod: np.ndarray):
+    """Tool points (N, 3) with the per-pose rod extension, and the tool axes; no Jacobian."""
+    from ..kinematics import walk
+
+    w = walk(robot, Q, values)
+    p = w.origin + rod[:, None] * w.axes[2] if np.any(rod) else w.origin
+    return p, w.axes
+
+
 def tool_points(robot: Robot, Q: np.ndarray, values: np.ndarray, rod: np.ndarray, rotation: bool = False):
     """Tool points with a per-pose rod extension along the tool z axis, and their Jacobian.
 

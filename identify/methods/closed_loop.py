@@ -18,7 +18,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..robot import Joint
-from .base import Method, Setup, empty_setup, parse_vector, tool_points
+from .base import Method, Setup, empty_setup, parse_vector, tool_points, tool_pose
 from .fixed_point import NOTES_ROD, with_rod
 
 PLACEMENT = (90.0, 0.5, 0.0, 0.2)  # α0 (deg), a0 (m), θ1 (deg), d1 (m): the notes' row 1
@@ -68,11 +68,11 @@ class ClosedLoop(Method):
         from ..kinematics import rotation_log
 
         Q = self._readings(setup)
-        p, _, _, w = tool_points(setup.robot, Q, values, setup.rod)
+        p, axes = tool_pose(setup.robot, Q, values, setup.rod)
         if setup.options["general"]:
-            R = np.stack(w.axes, axis=2)
+            R = np.stack(axes, axis=2)
             return np.concatenate([p, rotation_log(R)], axis=1).reshape(-1)
-        z = w.axes[2]
+        z = axes[2]
         return np.concatenate([p, z[:, :2]], axis=1).reshape(-1)
 
     def jacobian(self, setup: Setup, values, nuisance):

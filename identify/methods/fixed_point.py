@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
-from .base import Method, Setup, empty_setup, parse_vector, tool_points
+from .base import Method, Setup, empty_setup, parse_vector, tool_points, tool_pose
 
 NOTES_POINT = (0.6, -0.4, 0.3)  # the notes' point, metres
 NOTES_ROD = 0.1  # the notes' probe rod, d6 = 0.1 m along the last z axis
@@ -77,7 +77,7 @@ class PointContact(Method):
         return super().with_poses(setup, Q, g, r)
 
     def residual(self, setup: Setup, values, nuisance):
-        p, *_ = tool_points(setup.robot, setup.Q, values, setup.rod)
+        p, _ = tool_pose(setup.robot, setup.Q, values, setup.rod)
         pts = nuisance.reshape(-1, 3)[setup.group]
         return (p - pts).reshape(-1)
 

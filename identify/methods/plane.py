@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
-from .base import Method, Setup, empty_setup, parse_vector, tool_points
+from .base import Method, Setup, empty_setup, parse_vector, tool_points, tool_pose
 from .fixed_point import NOTES_ROD, with_rod
 
 DEFAULT_PLANE = (0.0, 0.0, 1.0, 0.3)  # z = 0.3 m, through the notes' point
@@ -75,7 +75,7 @@ class Plane(Method):
         return self.with_poses(setup, solve_ik(setup.robot, count, rng, target, what="--plane"))
 
     def residual(self, setup: Setup, values, nuisance):
-        p, *_ = tool_points(setup.robot, setup.Q, values, setup.rod)
+        p, _ = tool_pose(setup.robot, setup.Q, values, setup.rod)
         n, h, _ = self._plane(setup, nuisance)
         return p @ n - h
 

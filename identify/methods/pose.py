@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import Method, Setup, empty_setup, tool_points
+from .base import Method, Setup, empty_setup, tool_points, tool_pose
 
 
 def random_poses(robot, count: int, rng) -> np.ndarray:
@@ -41,9 +41,11 @@ class Pose(Method):
         return p, np.stack(w.axes, axis=2), Jp, Jr
 
     def residual(self, setup: Setup, values, nuisance):
-        p, R, _, _ = self._frames(setup, values)
+        p, axes = tool_pose(setup.robot, setup.Q, values, setup.rod)
+        R = np.stack(axes, axis=2)
         if setup.target is None:
-            p0, R0, _, _ = self._frames(setup, setup.robot.values)
+            p0, axes0 = tool_pose(setup.robot, setup.Q, setup.robot.values, setup.rod)
+            R0 = np.stack(axes0, axis=2)
         else:
             p0, R0 = setup.target[:, :3, 3], setup.target[:, :3, :3]
         from ..kinematics import rotation_log

@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
-from .base import Method, Setup, empty_setup, tool_points
+from .base import Method, Setup, empty_setup, tool_points, tool_pose
 from .pose import random_poses
 
 AXES = "xyz"
@@ -25,6 +25,7 @@ class Position(Method):
         parser.add_argument("--measure", help="measured coordinates, a subset of x,y,z (default x,y,z)")
         parser.add_argument("--base", choices=["known", "free"], help="base frame known (default) or free "
                             "(6 unknowns, for a tracker in its own frame)")
+        parser.add_argument("--rod", type=float, help="probe rod / target offset along the last z axis, m")
 
     def prepare(self, robot, options: dict) -> Setup:
         text = options.get("measure") or "x,y,z"
@@ -33,6 +34,10 @@ class Position(Method):
             raise InputError(f"expected a subset of x,y,z, got {text!r}", "--measure")
         if options.get("base") == "free":
             robot = robot.with_families("base")
+        if options.get("rod"):
+            from .fixed_point import with_rod
+
+            robot = with_rod(robot, float(options["rod"]))
         rows = tuple(AXES.index(c) for c in coords)
         setup = empty_setup(self, robot, options={"rows": rows})
         if options.get("base") == "free":
@@ -43,7 +48,7 @@ class Position(Method):
         return self.with_poses(setup, random_poses(setup.robot, count, rng))
 
     def residual(self, setup: Setup, values, nuisance):
-        p, *_ = tool_points(setup.robot, setup.Q, values, setup.rod)
+        p, _ = tool_pose(setup.robot, setup.Q, values, setup.rod)
         ref = p_nominal(setup) if setup.target is None else setup.target
         return (p - ref)[:, list(setup.options["rows"])].reshape(-1)
 
@@ -55,5 +60,5 @@ class Position(Method):
 
 def p_nominal(setup: Setup) -> np.ndarray:
     """Simulated data: the nominal model's tool points (what a perfect robot would measure)."""
-    p, *_ = tool_points(setup.robot, setup.Q, setup.robot.values, setup.rod)
+    p, _ = tool_pose(setup.robot, setup.Q, setup.robot.values, setup.rod)
     return p

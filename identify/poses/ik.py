@@ -92,10 +92,10 @@ def solve_ik(robot: Robot, count: int, rng: np.random.Generator, target, rod: fl
 
 def max_reach(robot: Robot, rng: np.random.Generator, rod: float = 0.0) -> float:
     """Farthest tool point from the base origin over 4,000 random configurations."""
-    from ..methods.base import tool_points
+    from ..methods.base import tool_pose
 
     Q = random_configurations(robot, 4000, rng)
-    p, *_ = tool_points(robot, Q, robot.values, np.full(len(Q), rod))
+    p, _ = tool_pose(robot, Q, robot.values, np.full(len(Q), rod))
     return float(np.linalg.norm(p, axis=1).max())
 
 
