@@ -45,9 +45,8 @@ PARALLEL_TOL = 1e-9
 
 _EXACT_SIN = 1e-15  # |sin α| below this is "exactly" parallel (sin(π) is 1.2e-16 in floating point)
 _PERP_COS = 1e-6  # MDH -> Hayati needs axis i not perpendicular to axis i-1: |cos| above this
-_PARALLEL_NORMAL = 1e-14  # Hayati -> MDH: |e_z × u| below this, the axes are taken as parallel
 
-_EX, _EY, _EZ = np.eye(3)
+_EX = np.array([1.0, 0.0, 0.0])
 
 
 # -- small transform helpers -------------------------------------------------------------

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import os
 import math
 from pathlib import Path
 
@@ -17,7 +18,7 @@ from identify.robot import Joint, Robot
 
 TOL = 1e-12
 FIXTURES = Path(__file__).parent / "fixtures"
-SETTINGS = settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+SETTINGS = settings(max_examples=int(os.environ.get("HYPOTHESIS_EXAMPLES", 150)), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 PI = math.pi
 SPECIAL = [0.0, PI, -PI, PI / 2, -PI / 2]
@@ -101,6 +102,11 @@ def assert_same_robot(original: Robot, converted: Robot, seed: int = 0, target: 
     np.testing.assert_allclose(converted.fk(Q), original.fk(Q), rtol=0, atol=TOL)
 
 
+def geometry_names(robot: Robot) -> set[str]:
+    return {nm for nm in robot.all_parameter_names
+            if not nm.startswith(("base_", "tool_")) and not (nm[0] == "k" and nm[1:].isdigit())}
+
+
 def expected_names(robot: Robot) -> set[str]:
     """Geometry parameter names derived independently from the convention."""
     names = set()
@@ -123,7 +129,7 @@ def test_dh_to_mdh_keeps_fk(robot, seed):
         assert mdh.joints[k].alpha == robot.joints[k - 1].alpha
     assert [j.d for j in mdh.joints] == [j.d for j in robot.joints]
     assert [j.theta for j in mdh.joints] == [j.theta for j in robot.joints]
-    assert {nm for nm in mdh.all_parameter_names if nm[0] in "adt"} == expected_names(mdh)
+    assert geometry_names(mdh) == expected_names(mdh)
 
 
 @SETTINGS
@@ -136,7 +142,7 @@ def test_mdh_to_dh_keeps_fk(robot, seed):
         assert dh.joints[k].a == robot.joints[k + 1].a
         assert dh.joints[k].alpha == robot.joints[k + 1].alpha
     assert dh.tool_xyz == robot.tool_xyz and dh.tool_rpy == robot.tool_rpy
-    assert {nm for nm in dh.all_parameter_names if nm[0] in "adt"} == expected_names(dh)
+    assert geometry_names(dh) == expected_names(dh)
 
 
 @SETTINGS
@@ -155,13 +161,15 @@ def test_round_trips_keep_fk(src, via, data):
 def test_mdh_to_hayati_parallel_rows(robot, seed):
     hay = mdh_to_hayati(robot)
     assert_same_robot(robot, hay, seed, "hayati")
+    # nearly parallel rows (1e-15 < |sin α| < tol) take the exact general path instead
+    exact = all(abs(math.sin(j.alpha)) <= 1e-15 or abs(math.sin(j.alpha)) >= PARALLEL_TOL for j in robot.joints)
     for i, (old, new) in enumerate(zip(robot.joints, hay.joints), start=1):
         is_parallel = i >= 2 and old.type == "R" and abs(math.sin(old.alpha)) < PARALLEL_TOL
         assert (new.beta is not None) == is_parallel, i
-        if is_parallel:
+        if is_parallel and exact:  # exactly parallel: the brief's d move, nothing else changes
             assert new.beta == 0.0 and new.d == 0.0
             assert new.alpha == old.alpha and new.a == old.a and new.theta == old.theta
-    assert {nm for nm in hay.all_parameter_names if nm[0] in "adtb"} == expected_names(hay)
+    assert geometry_names(hay) == expected_names(hay)
     assert_same_robot(robot, hayati_to_mdh(hay), seed, "mdh")
 
 
@@ -185,9 +193,12 @@ def test_hayati_to_mdh_keeps_fk(robot, seed):
     mdh = hayati_to_mdh(robot)
     assert_same_robot(robot, mdh, seed, "mdh")
     assert all(j.beta is None for j in mdh.joints)
-    for old, new in zip(robot.joints, mdh.joints):
-        if old.beta == 0.0:  # exact and direct
-            assert (new.alpha, new.a, new.d) == (old.alpha, old.a, 0.0)
+    for k, (old, new) in enumerate(zip(robot.joints, mdh.joints)):
+        if old.beta == 0.0:  # exact and direct (d_i is only set by a β ≠ 0 row i+1)
+            assert (new.alpha, new.a) == (old.alpha, old.a)
+            nxt = robot.joints[k + 1] if k + 1 < robot.n else None
+            if nxt is None or not nxt.beta:
+                assert new.d == 0.0 and new.theta == old.theta
     assert_same_robot(robot, mdh_to_dh(mdh), seed, "dh")
     assert_same_robot(robot, convert(robot, "dh"), seed, "dh")
 

@@ -105,8 +105,6 @@ def assign_causes(setup, result, reference: dict | None) -> None:
             p.cause = "redundant"
             p.note = (f"duplicates {rel.symbols}: the same motion is described twice" if rel else
                       "duplicates other parameters")
-        if p.status == "combination" and rel is not None and p.cause not in ("linear-entry",):
-            p.note = f"{rel.symbols} — " + p.note if not p.note.startswith(rel.symbols) else p.note
         if p.name in setup.fixed:
             p.note += f" (known: {setup.fixed[p.name]:g})"
 

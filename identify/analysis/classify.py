@@ -66,10 +66,12 @@ def classify(setup, order: list[str] | None = None, profiles: bool = True) -> Cl
             v = np.zeros(len(names))
             v[k] = 1.0
             if colnorm > rank.RTOL * smax:
-                b = rank.relation(R, k, base_so_far)
+                twin = duplicate_of(R, k, col_order[:k_ord])
+                partners = [twin] if twin is not None else base_so_far
+                b = rank.relation(R, k, partners)
                 keep = significant(b)
-                v[np.array(base_so_far, dtype=int)[keep]] = -b[keep]
-                st.relation = make_relation(setup, S, names, k, base_so_far, b)
+                v[np.array(partners, dtype=int)[keep]] = -b[keep]
+                st.relation = make_relation(setup, S, names, k, partners, b)
             ho = nonlinear.higher_order(setup, S, v)
             st.order = ho.order
             if ho.exact:
@@ -85,6 +87,17 @@ def classify(setup, order: list[str] | None = None, profiles: bool = True) -> Cl
     if profiles:
         run_profiles(setup, result)
     return result
+
+
+def duplicate_of(R: np.ndarray, k: int, earlier: list[int]) -> int | None:
+    """An earlier column parallel to column k (|cos| > 1 − 1e-12), if any: a one-to-one
+    relation (D6 against D7 on parallel axes) reads better than one spread over the base set."""
+    ck = R[:, k] / np.linalg.norm(R[:, k])
+    for j in earlier:
+        nj = np.linalg.norm(R[:, j])
+        if nj > 0 and abs(ck @ R[:, j]) / nj > 1 - 1e-12:
+            return j
+    return None
 
 
 def first_order_statuses(setup) -> dict[str, str]:

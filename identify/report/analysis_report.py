@@ -41,7 +41,10 @@ def to_markdown(a: Analysis) -> str:
     lines += ["| Parameter | Status | Rank | Note |", "|---|---|---|---|"]
     for p in a.parameters:
         lines.append(f"| {p.symbol} | {p.mark} {p.status} | {p.rank} | {_note(p)} |")
-    sv = ", ".join(f"{v:.4g}" for v in a.singular_values)
+    # Below the rank tolerance a singular value is rounding noise; print it as ≈0 so that the
+    # report does not depend on the BLAS build.
+    smax = a.singular_values[0] if len(a.singular_values) else 0.0
+    sv = ", ".join(f"{v:.4g}" if v > RTOL * smax else "≈0" for v in a.singular_values)
     cond = f"{a.condition_number:.4g}" if a.condition_number != float("inf") else "∞"
     lines += ["", f"- Rank: **{a.rank}** of {len(a.parameters)} (first order; σ counts if σ > {RTOL:g}·σ_max)",
               f"- Condition number (σ_max / σ_rank): {cond}", f"- Singular values (scaled): {sv}",
