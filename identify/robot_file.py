@@ -44,13 +44,19 @@ def _load_file(path: Path, label: str) -> Robot:
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"{label}: line {mark.line + 1}" if mark is not None else label
-        raise InputError(f"invalid YAML ({getattr(exc, 'problem', None) or exc})", where) from None
+        problem = " ".join(str(getattr(exc, "problem", None) or exc).split())
+        raise InputError(f"invalid YAML ({problem})", where) from None
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError(f"cannot read ({exc})", label) from None
     return robot_from_dict(doc, label)
 
 
 def _number(value, where: str) -> float:
+    if isinstance(value, str):  # YAML 1.1 reads 1e-3 (no dot) as a string
+        try:
+            value = float(value)
+        except ValueError:
+            pass
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise InputError(f"not a number ({value!r})", where)
     if not math.isfinite(value):
@@ -69,14 +75,15 @@ def _check_keys(d, allowed: set, where: str) -> None:
         raise InputError(f"expected a mapping, got {type(d).__name__}", where)
     extra = sorted(set(map(str, d)) - allowed)
     if extra:
-        raise InputError(f"unknown field {extra[0]!r} (allowed: {', '.join(sorted(allowed))})", f"{where}.{extra[0]}" if where else extra[0])
+        at = f"{where}: {extra[0]}" if where.endswith((".yaml", ".yml")) or ":" not in where else f"{where}.{extra[0]}"
+        raise InputError(f"unknown field {extra[0]!r} (allowed: {', '.join(sorted(allowed))})", at)
 
 
 def robot_from_dict(doc, label: str = "<robot>") -> Robot:
     """Validate a parsed robot document and build the `Robot` (converting to SI)."""
     if not isinstance(doc, dict):
         raise InputError("expected a mapping with name, convention and joints", label)
-    _check_keys(doc, TOP_KEYS, "")
+    _check_keys(doc, TOP_KEYS, label)
     at = lambda field: f"{label}: {field}"  # noqa: E731
     name = doc.get("name", Path(label).stem)
     if not isinstance(name, str) or not name:
@@ -144,7 +151,10 @@ def robot_from_dict(doc, label: str = "<robot>") -> Robot:
     if not isinstance(source, str):
         raise InputError("must be a string", at("source"))
     configs = {}
-    for cname, q in (doc.get("configurations") or {}).items():
+    raw = doc.get("configurations") or {}
+    if not isinstance(raw, dict):
+        raise InputError("expected a mapping of name: [joint values]", at("configurations"))
+    for cname, q in raw.items():
         qv = _vector(q, at(f"configurations.{cname}"), len(joints))
         configs[str(cname)] = tuple(v * (A if j.type == "R" else L) for v, j in zip(qv, joints))
     loop = doc.get("loop", None)

@@ -119,9 +119,6 @@ def test_puma560_dh_yaml_matches_rtb():
             np.testing.assert_allclose(turns, np.round(turns), rtol=0, atol=ATOL, err_msg=p["name"])
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "identify/models/puma560-dh.yaml: qn has q3 = 180 deg, outside joint 3's own limits "
-    "[-225, 45] deg; RTB's qn has q3 = -180 deg (same pose, within limits)"))
 def test_puma560_dh_configurations_equal_rtb_and_lie_within_limits():
     data = fixture("puma560-dh")
     robot = load_robot("puma560-dh")

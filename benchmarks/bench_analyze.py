@@ -1,0 +1,83 @@
+#!/usr/bin/env python3
+"""Benchmark: `identify analyze` end to end, and analysis time against the number of poses.
+
+    python benchmarks/bench_analyze.py [--runs 7] [--counts 10,100,1000,10000] [--repeat 3]
+
+(a) `python cli.py analyze puma560 --method fixed-point` as a subprocess from the repository
+    root (stdout to /dev/null): wall time from interpreter start to the printed table, `--runs`
+    runs, median and min. Target: median <= 1.0 s.
+(b) in-process `analyze(puma560, "position", setup)` with profiles=False and with profiles, for
+    poses made by `build_setup(count)`; prints the time per pose, which should stay roughly
+    constant once the fixed costs (the 200-pose reference analysis, imports) are amortised.
+
+Reports only; no assertions.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+TARGET_CLI_S = 1.0
+
+
+def bench_cli(runs: int) -> None:
+    cmd = [sys.executable, str(ROOT / "cli.py"), "analyze", "puma560", "--method", "fixed-point"]
+    env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1")
+    times = []
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        subprocess.run(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, check=True, env=env)
+        times.append(time.perf_counter() - t0)
+    med = statistics.median(times)
+    print(f"(a) identify analyze puma560 --method fixed-point  ({runs} runs, subprocess, stdout -> /dev/null)")
+    print(f"    median {med:.3f} s   min {min(times):.3f} s   max {max(times):.3f} s   "
+          f"target <= {TARGET_CLI_S:.1f} s median: {'met' if med <= TARGET_CLI_S else 'NOT met'}")
+
+
+def bench_poses(counts: list[int], repeat: int) -> None:
+    import numpy as np
+
+    from identify.analysis.api import analyze, build_setup
+
+    print(f"\n(b) analyze(puma560, 'position') against the number of poses (best of {repeat})")
+    print(f"    {'poses':>6} {'no profiles':>12} {'per pose':>10} {'profiles':>10} {'per pose':>10}  rank")
+    analyze("puma560", "position", poses=10, profiles=True)  # warm up imports and caches
+    for n in counts:
+        setup = build_setup("puma560", "position", n, seed=0)
+        row = []
+        for profiles in (False, True):
+            best = np.inf
+            for _ in range(repeat):
+                t0 = time.perf_counter()
+                a = analyze(None, setup=setup, profiles=profiles)
+                best = min(best, time.perf_counter() - t0)
+            row.append(best)
+        print(f"    {n:>6} {row[0] * 1e3:10.1f} ms {row[0] / n * 1e6:7.1f} µs {row[1] * 1e3:8.1f} ms "
+              f"{row[1] / n * 1e6:7.1f} µs  {a.rank}")
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--runs", type=int, default=7)
+    ap.add_argument("--counts", default="10,100,1000,10000")
+    ap.add_argument("--repeat", type=int, default=3)
+    args = ap.parse_args(argv)
+    import numpy as np
+
+    print(f"python {platform.python_version()}, numpy {np.__version__}, {platform.machine()}, "
+          f"{os.cpu_count()} CPUs")
+    bench_cli(args.runs)
+    bench_poses([int(c) for c in args.counts.split(",")], args.repeat)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,115 @@
+"""Observability indices of a set of poses (docs/observability.md has the sources).
+
+All five are functions of σ, the singular values of the scaled identification Jacobian
+restricted to the identifiable (base) parameters after the method's nuisance unknowns are
+projected out (the same scaling as `analysis.rank.scale_and_reduce`), with p = len(σ) and
+m = the number of poses:
+
+    O1 = (σ1···σp)^(1/p) / √m     Borm & Menq 1991          D-optimality (volume)
+    O2 = σmin / σmax              Driels & Pathre 1990      inverse condition number
+    O3 = σmin                     Nahvi, Hollerbach & Hayward 1994   E-optimality
+    O4 = σmin² / σmax             Nahvi & Hollerbach 1996   noise amplification index
+    O5 = 1 / Σ 1/σi               Sun & Hollerbach 2008     A-optimality-like
+
+All are "larger is better" and zero for a rank-deficient set. Selection works with the
+information matrix S = JᵀJ (σ² = its eigenvalues), so the helpers below accept eigenvalues too.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+NAMES = ("O1", "O2", "O3", "O4", "O5")
+SOURCES = {
+    "O1": "Borm & Menq 1991 (D-optimality)",
+    "O2": "Driels & Pathre 1990 (inverse condition number)",
+    "O3": "Nahvi, Hollerbach & Hayward 1994 (E-optimality)",
+    "O4": "Nahvi & Hollerbach 1996 (noise amplification)",
+    "O5": "Sun & Hollerbach 2008 (A-optimality-like)",
+}
+
+
+def observability(sigma, m: int) -> dict[str, float]:
+    """The five indices from singular values `sigma` (any order) of a set of `m` poses."""
+    s = np.sort(np.abs(np.asarray(sigma, dtype=float)))[::-1]
+    if s.size == 0 or m < 1:
+        return {k: 0.0 for k in NAMES}
+    smax, smin = float(s[0]), float(s[-1])
+    if smin <= 0.0 or not np.isfinite(smin):
+        return {"O1": 0.0, "O2": 0.0, "O3": max(smin, 0.0), "O4": 0.0, "O5": 0.0}
+    return {
+        "O1": float(np.exp(np.mean(np.log(s))) / np.sqrt(m)),
+        "O2": smin / smax,
+        "O3": smin,
+        "O4": smin * smin / smax,
+        "O5": float(1.0 / np.sum(1.0 / s)),
+    }
+
+
+def observability_batch(sigma: np.ndarray, m: int) -> dict[str, np.ndarray]:
+    """`observability` for a stack of singular-value vectors (K, p), any order along p."""
+    s = np.sort(np.abs(np.asarray(sigma, dtype=float)), axis=-1)[..., ::-1]
+    smax, smin = s[..., 0], s[..., -1]
+    ok = smin > 0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out = {
+            "O1": np.where(ok, np.exp(np.mean(np.log(np.where(ok[..., None], s, 1.0)), axis=-1)) / np.sqrt(m), 0.0),
+            "O2": np.where(ok, smin / smax, 0.0),
+            "O3": np.maximum(smin, 0.0),
+            "O4": np.where(ok, smin * smin / smax, 0.0),
+            "O5": np.where(ok, 1.0 / np.sum(1.0 / np.where(ok[..., None], s, 1.0), axis=-1), 0.0),
+        }
+    return out
+
+
+def criterion_from_eigenvalues(lam: np.ndarray, criterion: str) -> np.ndarray:
+    """A monotone transform of index `criterion` from eigenvalues of S = JᵀJ (..., p).
+
+    For a fixed number of poses the ordering is that of the index itself: O1 is replaced by
+    log det S (= 2p·log O1 + p·log m), the others are exact. Non-positive eigenvalues give the
+    worst value (-inf for O1, 0 otherwise).
+    """
+    lam = np.asarray(lam, dtype=float)
+    lmin = lam.min(axis=-1)
+    lmax = lam.max(axis=-1)
+    ok = lmin > 0
+    safe = np.where(ok[..., None], lam, 1.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if criterion == "O1":
+            return np.where(ok, np.sum(np.log(safe), axis=-1), -np.inf)
+        if criterion == "O2":
+            return np.where(ok, np.sqrt(lmin / lmax), 0.0)
+        if criterion == "O3":
+            return np.where(ok, np.sqrt(np.maximum(lmin, 0.0)), 0.0)
+        if criterion == "O4":
+            return np.where(ok, lmin / np.sqrt(lmax), 0.0)
+        if criterion == "O5":
+            return np.where(ok, 1.0 / np.sum(1.0 / np.sqrt(safe), axis=-1), 0.0)
+    raise ValueError(f"unknown criterion {criterion!r}")
+
+
+def logdet_pd(G: np.ndarray) -> np.ndarray:
+    """log det of a stack of symmetric positive definite matrices (..., k, k), by Cholesky.
+    Entries that are not numerically positive definite give -inf."""
+    G = np.asarray(G, dtype=float)
+    try:
+        L = np.linalg.cholesky(G)
+        return 2.0 * np.sum(np.log(np.diagonal(L, axis1=-2, axis2=-1)), axis=-1)
+    except np.linalg.LinAlgError:
+        sign, ld = np.linalg.slogdet(G)
+        return np.where(sign > 0, ld, -np.inf)
+
+
+def rank1_logdet_update(M: np.ndarray, x: np.ndarray) -> float:
+    """log det(M + x xᵀ) − log det M = log(1 + xᵀ M⁻¹ x) (matrix determinant lemma)."""
+    return float(np.log1p(x @ np.linalg.solve(M, x)))
+
+
+def rankk_logdet_update(M: np.ndarray, A: np.ndarray) -> float:
+    """log det(M + AᵀA) − log det M = log det(I + A M⁻¹ Aᵀ) for A (k, d) (determinant lemma)."""
+    A = np.atleast_2d(A)
+    G = np.eye(A.shape[0]) + A @ np.linalg.solve(M, A.T)
+    return float(logdet_pd(G))
+
+
+__all__ = ["NAMES", "SOURCES", "observability", "observability_batch", "criterion_from_eigenvalues",
+           "logdet_pd", "rank1_logdet_update", "rankk_logdet_update"]

@@ -1,0 +1,360 @@
+"""The identifiability analysis against independently derived results (the notes' PUMA tables,
+hand derivations on the planar arm) and its invariants (pose order, units, base transform)."""
+from __future__ import annotations
+
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from identify.analysis.api import analyze, build_setup
+from identify.cli import main
+from identify.methods.fixed_point import with_rod
+from identify.robot_file import MODELS_DIR, load_robot
+
+FAST = settings(max_examples=3, deadline=None, derandomize=True,
+                suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+
+PUMA_NAMES = [f"{f}{i}" for f, r in (("a", range(6)), ("d", range(1, 7)), ("alpha", range(6)),
+                                     ("theta", range(1, 7))) for i in r]
+PUMA_X = {"a0", "d1", "alpha0", "theta1", "theta6"}
+
+
+def statuses(a) -> dict[str, str]:
+    return {p.name: p.status for p in a.parameters}
+
+
+def param(a, name):
+    return next(p for p in a.parameters if p.name == name)
+
+
+def same_singular_values(s1, s2, rtol=1e-9) -> bool:
+    """Equal to `rtol` relative: each value against itself, the rounding-level tail (the
+    rank-deficient part, ~1e-15·σ_max) against σ_max."""
+    s1, s2 = np.asarray(s1), np.asarray(s2)
+    if s1.shape != s2.shape:
+        return False
+    tol = rtol * np.maximum(np.maximum(np.abs(s1), np.abs(s2)), 1e-6 * max(s1[0], s2[0]))
+    return bool(np.all(np.abs(s1 - s2) <= tol))
+
+
+# -- the notes' PUMA 560 cases --------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def fixed_point():
+    return analyze("puma560", "fixed-point", seed=0)
+
+
+@pytest.fixture(scope="module")
+def multi_point():
+    return analyze("puma560", "multi-point", seed=0)
+
+
+@pytest.fixture(scope="module")
+def multi_rod():
+    return analyze("puma560", "multi-rod", seed=0)
+
+
+@pytest.fixture(scope="module")
+def closed_loop():
+    return analyze("puma560", "closed-loop", seed=0, profiles=False)
+
+
+def expected_fixed_point() -> dict[str, str]:
+    exp = {nm: "identifiable" for nm in PUMA_NAMES}
+    exp.update({nm: "unidentifiable" for nm in PUMA_X})
+    exp.update(d3="combination", d6="combination", alpha5="weak", theta5="weak")
+    return exp
+
+
+def test_fixed_point_statuses(fixed_point):
+    a = fixed_point
+    assert [p.name for p in a.parameters] == PUMA_NAMES
+    assert statuses(a) == expected_fixed_point()
+    assert sum(s == "identifiable" for s in statuses(a).values()) == 15
+    assert a.rank == 15
+    marks = {p.name: p.mark for p in a.parameters}
+    assert {nm for nm, m in marks.items() if m == "×"} == PUMA_X
+    assert {nm for nm, m in marks.items() if m == "◎"} == {"d3", "d6"}
+    assert {nm for nm, m in marks.items() if m == "●"} == {"alpha5", "theta5"}
+
+
+def test_fixed_point_relations(fixed_point):
+    a = fixed_point
+    d3 = param(a, "d3").relation
+    assert set(d3.partners) == {"d2"} and d3.partners["d2"] == pytest.approx(1.0, rel=1e-9)
+    assert param(a, "d6").relation.kind == "scale"
+    # Hand-derived: in frame 5 the tip is Rx(α5)·(a5, 0, d6) = (a5, −d6 sin α5, d6 cos α5), so
+    # with α5 = −90°, a5 = 0: ∂p/∂α5 = (0, 0, d6) = d6·∂p/∂d5 and ∂p/∂θ5 = ẑ × p = (−d6, 0, 0)
+    # = −d6·∂p/∂a5, with d6 = 0.1 m (the probe rod).
+    al5 = param(a, "alpha5").relation
+    assert set(al5.partners) == {"d5"} and al5.partners["d5"] == pytest.approx(0.1, rel=1e-9)
+    th5 = param(a, "theta5").relation
+    assert set(th5.partners) == {"a5"} and th5.partners["a5"] == pytest.approx(-0.1, rel=1e-9)
+    for nm in PUMA_X:  # no first-order effect at all: nothing to relate to
+        assert param(a, nm).relation is None
+
+
+def test_fixed_point_scale_relation_is_the_scale(fixed_point):
+    """d6's relation ties each length in proportion to its nominal value: b_j = −φ_j/φ_d6.
+    The column of d3 equals that of d2 (parallel axes), so the base column d2 carries d2 + d3."""
+    a = fixed_point
+    nominal = a.setup.robot.nominal()
+    nominal["d2"] += nominal.pop("d3")
+    rel = param(a, "d6").relation
+    assert set(rel.partners) == {"a2", "a3", "d2", "d4"}  # the nonzero lengths of the base set
+    for nm, b in rel.partners.items():
+        assert b == pytest.approx(-nominal[nm] / nominal["d6"], rel=1e-9), nm
+
+
+def test_fixed_point_profiles(fixed_point):
+    flat = {p.name for p in fixed_point.parameters if p.profile_flat}
+    assert {"a2", "d4", "a5", "d5", "alpha5", "theta5"} <= flat
+    assert not flat & {"a1", "a4", "alpha1", "alpha2", "alpha3", "alpha4", "theta2", "theta3", "theta4"}
+    assert not flat & (PUMA_X | {"d3", "d6"})  # only ○ and ● get a profile
+
+
+def test_incremental_rank_column(fixed_point):
+    ranks = [p.rank for p in fixed_point.parameters]
+    assert ranks == sorted(ranks) and ranks[-1] == fixed_point.rank
+    for prev, p in zip([0] + ranks, fixed_point.parameters):  # only ○ raise the rank
+        assert (p.rank == prev + 1) == (p.status == "identifiable")
+
+
+def test_multi_point_same_as_fixed_point(multi_point, fixed_point):
+    assert statuses(multi_point) == statuses(fixed_point)
+    assert multi_point.rank == 15
+
+
+def test_multi_rod(multi_rod):
+    a = multi_rod
+    assert a.rank == 18
+    st_ = statuses(a)
+    assert {nm for nm, s in st_.items() if s == "combination"} == {"d3"}
+    assert {nm for nm, s in st_.items() if s == "unidentifiable"} == PUMA_X
+    assert st_["d6"] == st_["alpha5"] == st_["theta5"] == "identifiable"
+    assert not any(p.profile_flat for p in a.parameters)
+    assert sum(s == "identifiable" for s in st_.values()) == 18
+
+
+def test_closed_loop(closed_loop):
+    a = closed_loop
+    st_ = statuses(a)
+    assert len(st_) == 28
+    assert st_.pop("theta7") == "computed"
+    assert param(a, "theta7").mark == "#"
+    assert {nm for nm, s in st_.items() if s == "combination"} == {"d3", "d6", "d7"}
+    assert all(s == "identifiable" for nm, s in st_.items() if nm not in ("d3", "d6", "d7"))
+    assert a.rank == 24
+
+
+def test_closed_loop_handle_on_hinge_axis():
+    """a6 = 0: the handle sits on the hinge axis, so a rotation θ6 of the last arm joint is the
+    same motion as the (computed) hinge angle."""
+    a = analyze("puma560", "closed-loop", seed=0, options={"handle": 0.0}, profiles=False)
+    assert a.status("theta6") != "identifiable"
+    assert a.status("theta7") == "computed"
+
+
+# -- the planar 3R arm, derived by hand --------------------------------------------------------
+
+def test_planar_in_plane_position():
+    """x = a0 + a1 cos θ1 + a2 cos θ12 + l3 cos θ123, y likewise (all α = 0, all z parallel).
+    Columns (x, y): a0 → (1, 0), a1 → u(θ1), a2 → u(θ12), θ1 → ẑ×(p − o1), θ2 → a2 u⊥(θ12) +
+    l3 u⊥(θ123), θ3 → l3 u⊥(θ123): six independent functions of q, so rank 6. d_i moves along
+    z only: no in-plane effect at any order (×). α_i tilts the plane about an in-plane axis:
+    first-order motion is along z, the in-plane change is ~ε² (●, with no first-order relation).
+    """
+    a = analyze("planar3r", "position", options={"measure": "x,y"}, seed=0)
+    st_ = statuses(a)
+    assert a.rank == 6
+    for nm in ("a0", "a1", "a2", "theta1", "theta2", "theta3"):
+        assert st_[nm] == "identifiable", nm
+    for nm in ("d1", "d2", "d3"):
+        assert st_[nm] == "unidentifiable", nm
+    for nm in ("alpha0", "alpha1", "alpha2"):
+        assert st_[nm] == "weak", nm
+        assert param(a, nm).relation is None and param(a, nm).order == 2
+
+
+PLANAR_FP = {"options": {"point": "1.2,0.8,0", "rod": 0}}
+
+
+def test_planar_fixed_point_tool_length_known():
+    """Tip always at one unknown point P. A common translation (a0, d1, d2, d3) and a rotation
+    of the whole arm about the base axes (θ1, α0) move every tip to the same new point: the
+    point absorbs them (×). a1, a2 change the tip with q (○); α1, α2 tilt the links out of the
+    plane by a pose-dependent amount, seen in z (○); θ2, θ3 ○. With the tool length l3 known
+    (not a parameter) the scale is pinned: no scale relation."""
+    a = analyze("planar3r", "fixed-point", seed=0, **PLANAR_FP)
+    st_ = statuses(a)
+    ident = {"a1", "a2", "alpha1", "alpha2", "theta2", "theta3"}
+    assert {nm for nm, s in st_.items() if s == "identifiable"} == ident
+    assert {nm for nm, s in st_.items() if s == "unidentifiable"} == set(st_) - ident
+    assert a.rank == 6
+    assert not any(p.relation is not None and p.relation.kind == "scale" for p in a.parameters)
+
+
+@pytest.fixture(scope="module")
+def planar_fp_tool():
+    robot = load_robot("planar3r").with_families("tool")  # l3 = tool_x becomes a parameter
+    return analyze(robot, "fixed-point", seed=0, profiles=False, **PLANAR_FP)
+
+
+def test_planar_fixed_point_scale_coefficients(planar_fp_tool):
+    """Scaling every length by (1 + ε) scales every tip, and P with it: a1·c_a1 + a2·c_a2 +
+    l3·c_l3 = 0 modulo the point, i.e. c_l3 = −(a1/l3)·c_a1 − (a2/l3)·c_a2 = −2·c_a1 − 1.6·c_a2."""
+    p = param(planar_fp_tool, "tool_x")
+    assert p.status == "combination"
+    assert set(p.relation.partners) == {"a1", "a2"}
+    assert p.relation.partners["a1"] == pytest.approx(-1.0 / 0.5, rel=1e-9)
+    assert p.relation.partners["a2"] == pytest.approx(-0.8 / 0.5, rel=1e-9)
+
+
+@pytest.mark.xfail(strict=True, reason="relations.make_relation calls a relation 'scale' only with >= 3 "
+                   "length partners: the exact scale of a 3-length arm (2 partners) is reported as kind "
+                   "'linear' with cause 'redundant' instead of 'linear-entry'")
+def test_planar_fixed_point_scale_relation_kind(planar_fp_tool):
+    p = param(planar_fp_tool, "tool_x")
+    assert p.relation.kind == "scale"
+    assert p.cause == "linear-entry"
+
+
+@pytest.mark.xfail(strict=True, reason="relations.make_relation labels any all-length relation with >= 3 "
+                   "partners 'scale' ('all lengths (scale)') without checking the coefficients are "
+                   "-phi_j/phi_k; with 4 poses d4's relation has partner a1 (nominal 0)")
+def test_scale_relations_are_proportional_to_nominal():
+    a = analyze("puma560", "multi-point", poses=4, seed=0, profiles=False)
+    nominal = a.setup.robot.nominal()
+    for p in a.parameters:  # a duplicate column (d3 = d2) carries its twin's length too
+        if p.relation is not None and len(p.relation.partners) == 1:
+            (twin, c), = p.relation.partners.items()
+            if abs(c - 1) < 1e-9:
+                nominal[twin] += nominal[p.name]
+    scales = [p for p in a.parameters if p.relation is not None and p.relation.kind == "scale"]
+    assert scales
+    for p in scales:
+        for nm, b in p.relation.partners.items():
+            assert b == pytest.approx(-nominal[nm] / nominal[p.name], rel=1e-6, abs=1e-9), (p.name, nm)
+
+
+# -- invariants --------------------------------------------------------------------------------
+
+_SETUPS: dict = {}
+
+
+def _setup(method):
+    if method not in _SETUPS:
+        _SETUPS[method] = build_setup("puma560", method, seed=0)
+    return _SETUPS[method]
+
+
+@FAST
+@given(method=st.sampled_from(["fixed-point", "multi-point", "multi-rod"]), data=st.data())
+def test_pose_order_does_not_matter(method, data):
+    s = _setup(method)
+    perm = np.array(data.draw(st.permutations(range(s.n_poses))))
+    rods = s.rod + s.options["rods"][0]  # with_poses takes absolute rod lengths
+    a = analyze(None, setup=s, profiles=False)
+    b = analyze("puma560", method, poses=s.Q[perm], group=s.group[perm], rod=rods[perm], profiles=False)
+    assert statuses(a) == statuses(b)
+    assert [p.cause for p in a.parameters] == [p.cause for p in b.parameters]
+    assert a.rank == b.rank
+    assert same_singular_values(a.singular_values, b.singular_values)
+
+
+def _puma_doc() -> dict:
+    return yaml.safe_load((MODELS_DIR / "puma560.yaml").read_text())
+
+
+@pytest.fixture(scope="module")
+def unit_files(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("units")
+    m_doc, mm_doc = _puma_doc(), _puma_doc()
+    m_doc["units"] = {"length": "m", "angle": "deg"}
+    mm_doc["units"] = {"length": "mm", "angle": "deg"}
+    for j in mm_doc["joints"]:
+        j["a"] *= 1000
+        j["d"] *= 1000
+    (folder / "puma_m.yaml").write_text(yaml.safe_dump(m_doc))
+    (folder / "puma_mm.yaml").write_text(yaml.safe_dump(mm_doc))
+    return str(folder / "puma_m.yaml"), str(folder / "puma_mm.yaml")
+
+
+def test_mm_file_is_the_same_robot(unit_files):
+    r_m, r_mm = (load_robot(f) for f in unit_files)
+    assert np.allclose(r_m.values, r_mm.values, rtol=1e-12, atol=1e-15)
+    assert r_m.reach == pytest.approx(r_mm.reach, rel=1e-12)
+
+
+@FAST
+@given(method=st.sampled_from(["position", "fixed-point"]), seed=st.integers(0, 2**16))
+def test_units_do_not_matter(unit_files, method, seed):
+    f_m, f_mm = unit_files
+    opts = {"point": "0.6,-0.4,0.3"} if method == "fixed-point" else {}  # metres for both files
+    Q = build_setup(f_m, method, seed=seed, options=opts).Q
+    a = analyze(f_m, method, poses=Q, options=opts, profiles=False)
+    b = analyze(f_mm, method, poses=Q, options=opts, profiles=False)
+    assert statuses(a) == statuses(b)
+    assert a.rank == b.rank
+    assert same_singular_values(a.singular_values, b.singular_values)
+
+
+@FAST
+@given(method=st.sampled_from(["position", "fixed-point"]),
+       xyz=st.tuples(*[st.floats(-2, 2)] * 3), rpy=st.tuples(*[st.floats(-np.pi, np.pi)] * 3))
+def test_base_transform_does_not_matter(method, xyz, rpy):
+    robot = load_robot("puma560")
+    moved = dataclasses.replace(robot, base_xyz=xyz, base_rpy=rpy)
+    Q = _setup(method).Q
+    opts = {}
+    if method == "fixed-point":  # the touched point moves rigidly with the base
+        tips = with_rod(moved, 0.1).fk(Q)[:, :3, 3]
+        assert np.ptp(tips, axis=0).max() < 1e-9
+        opts = {"point": ",".join(repr(float(v)) for v in tips[0])}
+    a = analyze(robot, method, poses=Q, profiles=False)
+    b = analyze(moved, method, poses=Q, options=opts, profiles=False)
+    assert statuses(a) == statuses(b)
+    assert a.rank == b.rank
+    assert same_singular_values(a.singular_values, b.singular_values)
+
+
+# -- table, dict, JSON ----------------------------------------------------------------------
+
+def test_table(fixed_point):
+    import pandas as pd
+
+    t = fixed_point.table
+    assert isinstance(t, pd.DataFrame)
+    assert list(t.columns) == ["name", "symbol", "status", "mark", "rank", "relation", "cause",
+                               "profile_flat", "note"]
+    assert list(t["name"]) == PUMA_NAMES
+    assert t.set_index("name").loc["d3", "relation"] == "d2 + d3"
+    assert (t["status"] == "identifiable").sum() == fixed_point.rank
+
+
+@pytest.mark.parametrize("fixture", ["fixed_point", "multi_rod", "closed_loop"])
+def test_to_dict_schema(fixture, request):
+    a = request.getfixturevalue(fixture)
+    d = a.to_dict()
+    assert set(d) == {"robot", "method", "poses", "rank", "condition_number", "singular_values", "parameters"}
+    for p in d["parameters"]:
+        assert set(p) == {"name", "symbol", "status", "mark", "rank", "relation", "cause", "profile_flat"}
+        assert isinstance(p["profile_flat"], bool)
+    assert d["rank"] == sum(p["status"] == "identifiable" for p in d["parameters"])
+    assert (d["robot"], d["method"], d["poses"]) == (a.robot, a.method, a.poses)
+    json.dumps(d, allow_nan=False)  # plain JSON types only
+
+
+def test_same_seed_same_json_bytes(tmp_path):
+    outs = [tmp_path / "a.json", tmp_path / "b.json"]
+    for out in outs:
+        assert main(["analyze", "puma560", "--method", "fixed-point", "--seed", "0", "--format", "json",
+                     "--output", str(out)]) == 0
+    assert outs[0].read_bytes() == outs[1].read_bytes()
+    doc = json.loads(outs[0].read_text())
+    assert doc["rank"] == 15 and doc["poses"] == 32
