@@ -2,6 +2,7 @@
 """Benchmark: `identify analyze` end to end, and analysis time against the number of poses.
 
     python benchmarks/bench_analyze.py [--runs 7] [--counts 10,100,1000,10000] [--repeat 3]
+                                       [--blas-threads N]
 
 (a) `python cli.py analyze puma560 --method fixed-point` as a subprocess from the repository
     root (stdout to /dev/null): wall time from interpreter start to the printed table, `--runs`
@@ -9,6 +10,11 @@
 (b) in-process `analyze(puma560, "position", setup)` with profiles=False and with profiles, for
     poses made by `build_setup(count)`; prints the time per pose, which should stay roughly
     constant once the fixed costs (the 200-pose reference analysis, imports) are amortised.
+    Without profiles: best of `--repeat`; with profiles: one run (it is the slow part).
+
+`--blas-threads N` sets OPENBLAS_NUM_THREADS/OMP_NUM_THREADS/MKL_NUM_THREADS for (a) and (b)
+before numpy is imported. On a loaded 2-core machine multi-threaded BLAS can make the
+profile refits' small SVDs (scipy's trf, (3N+p) x p) tens of times slower; compare with 1.
 
 Reports only; no assertions.
 """
@@ -31,7 +37,7 @@ TARGET_CLI_S = 1.0
 
 def bench_cli(runs: int) -> None:
     cmd = [sys.executable, str(ROOT / "cli.py"), "analyze", "puma560", "--method", "fixed-point"]
-    env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1")
+    env = dict(os.environ)
     times = []
     for _ in range(runs):
         t0 = time.perf_counter()
@@ -48,7 +54,8 @@ def bench_poses(counts: list[int], repeat: int) -> None:
 
     from identify.analysis.api import analyze, build_setup
 
-    print(f"\n(b) analyze(puma560, 'position') against the number of poses (best of {repeat})")
+    print(f"\n(b) analyze(puma560, 'position') against the number of poses "
+          f"(no profiles: best of {repeat}; profiles: one run)")
     print(f"    {'poses':>6} {'no profiles':>12} {'per pose':>10} {'profiles':>10} {'per pose':>10}  rank")
     analyze("puma560", "position", poses=10, profiles=True)  # warm up imports and caches
     for n in counts:
@@ -56,7 +63,7 @@ def bench_poses(counts: list[int], repeat: int) -> None:
         row = []
         for profiles in (False, True):
             best = np.inf
-            for _ in range(repeat):
+            for _ in range(1 if profiles else repeat):
                 t0 = time.perf_counter()
                 a = analyze(None, setup=setup, profiles=profiles)
                 best = min(best, time.perf_counter() - t0)
@@ -70,11 +77,17 @@ def main(argv=None) -> None:
     ap.add_argument("--runs", type=int, default=7)
     ap.add_argument("--counts", default="10,100,1000,10000")
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--blas-threads", type=int, help="BLAS/OpenMP threads (default: the environment's)")
     args = ap.parse_args(argv)
+    if args.blas_threads:
+        for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+            os.environ[var] = str(args.blas_threads)
     import numpy as np
 
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"python {platform.python_version()}, numpy {np.__version__}, {platform.machine()}, "
-          f"{os.cpu_count()} CPUs")
+          f"{os.cpu_count()} CPUs, load average {load:.1f}, BLAS threads "
+          f"{os.environ.get('OPENBLAS_NUM_THREADS', 'default')}")
     bench_cli(args.runs)
     bench_poses([int(c) for c in args.counts.split(",")], args.repeat)
 

@@ -16,7 +16,7 @@ from identify.cli import main
 from identify.methods.fixed_point import with_rod
 from identify.robot_file import MODELS_DIR, load_robot
 
-FAST = settings(max_examples=3, deadline=None, derandomize=True,
+FAST = settings(max_examples=3, deadline=None, derandomize=True, database=None,
                 suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 
 PUMA_NAMES = [f"{f}{i}" for f, r in (("a", range(6)), ("d", range(1, 7)), ("alpha", range(6)),
@@ -125,6 +125,28 @@ def test_incremental_rank_column(fixed_point):
         assert (p.rank == prev + 1) == (p.status == "identifiable")
 
 
+def test_order_swaps_which_twin_is_dependent():
+    """d2 and d3 have identical columns: whichever comes first in the order is the ○ one."""
+    order = list(PUMA_NAMES)
+    i, j = order.index("d2"), order.index("d3")
+    order[i], order[j] = "d3", "d2"
+    a = analyze("puma560", "fixed-point", seed=0, order=order, profiles=False)
+    assert [p.name for p in a.parameters] == order
+    assert a.status("d3") == "identifiable" and a.status("d2") == "combination"
+    assert set(param(a, "d2").relation.partners) == {"d3"}
+    assert a.rank == 15
+    with pytest.raises(Exception, match="once"):
+        analyze("puma560", "fixed-point", seed=0, order=order[:-1], profiles=False)
+
+
+def test_order_does_not_change_the_cause():
+    order = list(PUMA_NAMES)
+    i, j = order.index("d2"), order.index("d3")
+    order[i], order[j] = "d3", "d2"
+    a = analyze("puma560", "fixed-point", seed=0, order=order, profiles=False)
+    assert param(a, "d2").cause == "parallel-axis"
+
+
 def test_multi_point_same_as_fixed_point(multi_point, fixed_point):
     assert statuses(multi_point) == statuses(fixed_point)
     assert multi_point.rank == 15
@@ -215,20 +237,17 @@ def test_planar_fixed_point_scale_coefficients(planar_fp_tool):
     assert p.relation.partners["a2"] == pytest.approx(-0.8 / 0.5, rel=1e-9)
 
 
-@pytest.mark.xfail(strict=True, reason="relations.make_relation calls a relation 'scale' only with >= 3 "
-                   "length partners: the exact scale of a 3-length arm (2 partners) is reported as kind "
-                   "'linear' with cause 'redundant' instead of 'linear-entry'")
 def test_planar_fixed_point_scale_relation_kind(planar_fp_tool):
     p = param(planar_fp_tool, "tool_x")
     assert p.relation.kind == "scale"
     assert p.cause == "linear-entry"
 
 
-@pytest.mark.xfail(strict=True, reason="relations.make_relation labels any all-length relation with >= 3 "
-                   "partners 'scale' ('all lengths (scale)') without checking the coefficients are "
-                   "-phi_j/phi_k; with 4 poses d4's relation has partner a1 (nominal 0)")
 def test_scale_relations_are_proportional_to_nominal():
-    a = analyze("puma560", "multi-point", poses=4, seed=0, profiles=False)
+    # Well-spread poses: the only other dependency is d3 = d2, so the scale relation of d6 must
+    # read b_j = -l_j / l_d6 over the base lengths, with d2 carrying d2 + d3 (hand-derived:
+    # sum_j l_j dr/dl_j = r, absorbed by the unknown point).
+    a = analyze("puma560", "multi-point", seed=0, profiles=False)
     nominal = a.setup.robot.nominal()
     for p in a.parameters:  # a duplicate column (d3 = d2) carries its twin's length too
         if p.relation is not None and len(p.relation.partners) == 1:
@@ -236,10 +255,19 @@ def test_scale_relations_are_proportional_to_nominal():
             if abs(c - 1) < 1e-9:
                 nominal[twin] += nominal[p.name]
     scales = [p for p in a.parameters if p.relation is not None and p.relation.kind == "scale"]
-    assert scales
+    assert [p.name for p in scales] == ["d6"]
     for p in scales:
         for nm, b in p.relation.partners.items():
             assert b == pytest.approx(-nominal[nm] / nominal[p.name], rel=1e-6, abs=1e-9), (p.name, nm)
+
+
+def test_excitation_dependencies_are_not_called_scale():
+    # 2 poses per point: d4 and d5 depend on a1 and others for lack of poses, not by scaling.
+    a = analyze("puma560", "multi-point", poses=4, seed=0, profiles=False)
+    for nm in ("d4", "d5"):
+        p = next(p for p in a.parameters if p.name == nm)
+        if p.relation is not None:
+            assert p.relation.kind != "scale", nm
 
 
 # -- invariants --------------------------------------------------------------------------------

@@ -76,8 +76,6 @@ def test_errors_exit_2_one_line_no_output(case, tmp_path, capsys):
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".report")] == []  # no temp file left
 
 
-@pytest.mark.xfail(strict=True, reason="analyze_cmd.run_analyze parses --order through parse_fix with "
-                   "'NAME=0' items, so an unknown name is reported as \"--fix zz=0: unknown parameter 'zz'\"")
 def test_order_unknown_name_names_the_order_option(tmp_path, capsys):
     out_file = tmp_path / "report.md"
     code, out, err = run(["analyze", "puma560", "--order", PUMA_PARAMS.replace("theta6", "zz"),

@@ -109,7 +109,7 @@ def assign_causes(setup, result, reference: dict | None) -> None:
             p.note += f" (known: {setup.fixed[p.name]:g})"
 
 
-def reference_statuses(setup, count: int) -> dict | None:
+def reference_statuses(setup, count: int, order: list[str] | None = None) -> dict | None:
     """Statuses (first order only) with `count` fresh, well-spread poses from the method."""
     from .classify import first_order_statuses
 
@@ -117,7 +117,7 @@ def reference_statuses(setup, count: int) -> dict | None:
         ref = setup.method.make_poses(setup, count, np.random.default_rng(12345))
     except Exception:  # a method or target that cannot make poses: no reference, no excitation cause
         return None
-    return first_order_statuses(ref)
+    return first_order_statuses(ref, order)
 
 
 __all__ = ["assign_causes", "reference_statuses", "immobile_joints", "fused_parameters", "symbol"]

@@ -54,6 +54,8 @@ def classify(setup, order: list[str] | None = None, profiles: bool = True) -> Cl
     ranks, base = rank.incremental_rank(R, col_order, smax)
     statuses: dict[str, ParameterStatus] = {}
     base_so_far: list[int] = []
+    scale = scale_direction(setup, S, R, smax)
+    relations: list[np.ndarray] = []  # earlier dependencies, as null vectors (scaled)
     for k_ord, k in enumerate(col_order):
         nm = names[k]
         st = ParameterStatus(nm, symbol(nm), "identifiable", "○", ranks[k_ord], None, None, False)
@@ -71,7 +73,9 @@ def classify(setup, order: list[str] | None = None, profiles: bool = True) -> Cl
                 b = rank.relation(R, k, partners)
                 keep = significant(b)
                 v[np.array(partners, dtype=int)[keep]] = -b[keep]
-                st.relation = make_relation(setup, S, names, k, partners, b)
+                is_scale = scale is not None and explained_by(v, relations, scale)
+                st.relation = make_relation(S, names, k, partners, b, is_scale)
+                relations.append(v)
             ho = nonlinear.higher_order(setup, S, v)
             st.order = ho.order
             if ho.exact:
@@ -89,6 +93,33 @@ def classify(setup, order: list[str] | None = None, profiles: bool = True) -> Cl
     return result
 
 
+def scale_direction(setup, S, R, smax: float) -> np.ndarray | None:
+    """The scaling of every length in proportion to its nominal value (scaled coordinates),
+    if it leaves the measurements unchanged (‖J·s‖ ≤ RTOL·σ_max·‖s‖), else None."""
+    robot = setup.robot
+    nominal = robot.values[robot.parameter_index]
+    s = np.array([nominal[k] / S.col_scale[k] if robot.is_length(nm) else 0.0
+                  for k, nm in enumerate(setup.names)])
+    norm = np.linalg.norm(s)
+    if norm == 0 or np.linalg.norm(R @ s) > rank.RTOL * smax * norm:
+        return None
+    return s
+
+
+def _in_span(v: np.ndarray, vectors: list[np.ndarray]) -> bool:
+    if not vectors:
+        return False
+    A = np.stack(vectors, axis=1)
+    c, *_ = np.linalg.lstsq(A, v, rcond=None)
+    return bool(np.linalg.norm(v - A @ c) <= 1e-8 * np.linalg.norm(v))
+
+
+def explained_by(v: np.ndarray, earlier: list[np.ndarray], scale: np.ndarray) -> bool:
+    """A dependency is the scale if the scale direction is needed to write it in terms of the
+    dependencies found before it (D6 against the base set, where D2 stands for D2 + D3)."""
+    return _in_span(v, earlier + [scale]) and not _in_span(v, earlier)
+
+
 def duplicate_of(R: np.ndarray, k: int, earlier: list[int]) -> int | None:
     """An earlier column parallel to column k (|cos| > 1 − 1e-12), if any: a one-to-one
     relation (D6 against D7 on parallel axes) reads better than one spread over the base set."""
@@ -100,12 +131,15 @@ def duplicate_of(R: np.ndarray, k: int, earlier: list[int]) -> int | None:
     return None
 
 
-def first_order_statuses(setup) -> dict[str, str]:
-    """name -> 'identifiable' or 'dependent', from the incremental rank alone (cheap)."""
+def first_order_statuses(setup, order: list[str] | None = None) -> dict[str, str]:
+    """name -> 'identifiable' or 'dependent', from the incremental rank alone (cheap), adding
+    the parameters in `order` (default table order) as the full analysis does."""
     S = rank.scale_and_reduce(setup)
     R = rank.triangular_factor(S.J)
     s = rank.singular_values(R)
-    _, base = rank.incremental_rank(R, list(range(len(setup.names))), float(s[0]) if s.size else 0.0)
+    pos = {nm: k for k, nm in enumerate(setup.names)}
+    cols = [pos[nm] for nm in (order or setup.names)]
+    _, base = rank.incremental_rank(R, cols, float(s[0]) if s.size else 0.0)
     return {nm: ("identifiable" if k in base else "dependent") for k, nm in enumerate(setup.names)}
 
 

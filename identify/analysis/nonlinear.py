@@ -22,8 +22,8 @@ data. The trust region is ±0.1 rad for angles (and gains) and ±5% of the robot
 lengths. Without it a fixed-point refit can collapse the robot onto the point, a trivial global
 solution. The profile is flat when the refit brings the residual down to FLAT_RTOL = 1e-5 of its
 value before the refit: the data then cannot tell the shifted parameter from nominal. On the
-notes' PUMA cases flat profiles end at ≤ 1e-7 and identifiable ones at ≥ 3e-2 (solver
-tolerances 1e-10, at most 50 evaluations), so the threshold sits well inside the gap.
+notes' PUMA cases flat profiles end at ≤ 1e-7 and identifiable ones at ≥ 3e-2 (bounded
+Levenberg–Marquardt, lsq.py, at most 50 iterations), so the threshold sits well inside the gap.
 """
 from __future__ import annotations
 
@@ -37,6 +37,7 @@ FLAT_RTOL = 1e-5
 ANGLE_BOUND = 0.1
 LENGTH_BOUND = 0.05  # of the robot's reach
 DELTA = 1e-3
+MAX_ITER = 50  # Levenberg–Marquardt iterations per refit (lsq.py)
 
 
 @dataclass
@@ -83,7 +84,7 @@ class Profile:
 
 def profile(setup, name: str, free: list[str]) -> Profile:
     """Fix `name` at nominal + δ and refit the `free` robot parameters and all nuisance ones."""
-    from scipy.optimize import least_squares
+    from .lsq import bounded_lm
 
     robot = setup.robot
     L = robot.reach
@@ -121,8 +122,7 @@ def profile(setup, name: str, free: list[str]) -> Profile:
     r0 = float(np.linalg.norm(fun(np.zeros(m + len(nu0)))))
     if r0 == 0.0:
         return Profile(True, 0.0, ())
-    sol = least_squares(fun, np.zeros(m + len(nu0)), jac=jac, bounds=(-bound, bound), method="trf",
-                        x_scale=1.0, xtol=1e-10, ftol=1e-10, gtol=1e-10, max_nfev=50)
+    sol = bounded_lm(fun, jac, np.zeros(m + len(nu0)), -bound, bound, max_iter=MAX_ITER)
     r1 = float(np.linalg.norm(sol.fun))
     frac = np.abs(sol.x[:m]) / bound[:m]
     order = np.argsort(-frac)[:4]

@@ -2,8 +2,8 @@
 
 If column k is Σ b_j·column j (SI), the measurements see φ_j + b_j·φ_k for each partner j, so
 those are the identifiable combinations: `d2 + d3`, `d5 + 0.1·alpha5`. A relation that ties
-every length in proportion and no angle is the scale of the whole mechanism: "all lengths
-(scale)". Coefficients are shown exactly when they are a short rational (a Fraction with
+every length in proportion to its nominal value (after the dependencies found before it) is
+the scale of the whole mechanism: "all lengths (scale)"; classify.py tests that. Coefficients are shown exactly when they are a short rational (a Fraction with
 denominator ≤ 1000 matching to 1e-9 relative), else to 4 significant digits.
 """
 from __future__ import annotations
@@ -48,14 +48,13 @@ def significant(b: np.ndarray) -> np.ndarray:
     return np.flatnonzero(np.abs(b) > DROP * max(np.abs(b).max(initial=0.0), 1e-300))
 
 
-def make_relation(setup, scaled, names: list[str], k: int, base: list[int], b: np.ndarray) -> Relation:
+def make_relation(scaled, names: list[str], k: int, base: list[int], b: np.ndarray,
+                  is_scale: bool = False) -> Relation:
     from ..report.symbols import symbol
 
-    robot = setup.robot
     keep = significant(b)
     partners = {names[base[i]]: float(b[i] * scaled.col_scale[base[i]] / scaled.col_scale[k]) for i in keep}
-    lengths = [nm for nm in partners if robot.is_length(nm)]
-    if robot.is_length(names[k]) and len(lengths) == len(partners) and len(lengths) >= 3:
+    if is_scale:
         return Relation(partners, "scale", "all lengths (scale)", "all lengths (scale)")
     text = ", ".join(f"{nm}{_term(c, names[k])}" for nm, c in partners.items())
     syms = ", ".join(f"{symbol(nm)}{_term(c, symbol(names[k]))}" for nm, c in partners.items())

@@ -23,14 +23,8 @@ def add_analyze(sub) -> None:
 def run_analyze(args) -> int:
     from ..analysis.api import analyze
     from ..report.analysis_report import FORMATS
-    from .method_args import parse_fix
-
     setup = prepare_setup(args)
-    order = None
-    if args.order:
-        order = list(parse_fix([f"{t}=0" for t in args.order.split(",")], setup.names))
-        if len(order) != len(args.order.split(",")):
-            raise InputError("a parameter is listed twice", "--order")
+    order = parse_order(args.order, setup.names) if args.order else None
     if sys.stderr.isatty():
         print(f"analysing {setup.robot.name} / {setup.method.name} with {setup.n_poses} poses…", file=sys.stderr)
     result = analyze(None, setup=setup, order=order, profiles=not args.no_profile)
@@ -39,3 +33,22 @@ def run_analyze(args) -> int:
         for w in result.warnings:
             print(f"identify analyze: warning: {w}", file=sys.stderr)
     return 0
+
+
+def parse_order(text: str, names) -> list[str]:
+    """'a0,d1,...' (code names or the notes' symbols) -> code names, each parameter once."""
+    from ..report.symbols import symbol
+
+    by_symbol = {symbol(nm): nm for nm in names}
+    order = []
+    for key in (t.strip() for t in text.split(",")):
+        name = key if key in names else by_symbol.get(key)
+        if name is None:
+            raise InputError(f"unknown parameter {key!r}", "--order")
+        if name in order:
+            raise InputError(f"{key!r} is listed twice", "--order")
+        order.append(name)
+    missing = [nm for nm in names if nm not in order]
+    if missing:
+        raise InputError(f"must list every parameter once; missing {', '.join(missing)}", "--order")
+    return order
