@@ -68,6 +68,7 @@ class Method:
     measures: str = ""  # one line: what is measured
     rows_per_pose: int = 3
     min_poses: int = 1  # below this the equations cannot even be formed meaningfully
+    default_poses: int = 32  # the notes' 32 angle sets
     needs_columns: tuple[str, ...] = ()  # extra poses-file columns ("group", "rod")
 
     def add_options(self, parser) -> None:  # method-specific CLI options

@@ -11,12 +11,15 @@ m = the number of poses:
     O4 = σmin² / σmax             Nahvi & Hollerbach 1996   noise amplification index
     O5 = 1 / Σ 1/σi               Sun & Hollerbach 2008     A-optimality-like
 
-All are "larger is better" and zero for a rank-deficient set. Selection works with the
-information matrix S = JᵀJ (σ² = its eigenvalues), so the helpers below accept eigenvalues too.
+All are "larger is better" and zero for a rank-deficient set (σmin ≤ RTOL·σmax, as the
+analysis counts rank). Selection works with the information matrix S = JᵀJ (σ² = its
+eigenvalues), so the helpers below accept eigenvalues too.
 """
 from __future__ import annotations
 
 import numpy as np
+
+from ..analysis.rank import RTOL
 
 NAMES = ("O1", "O2", "O3", "O4", "O5")
 SOURCES = {
@@ -28,14 +31,18 @@ SOURCES = {
 }
 
 
-def observability(sigma, m: int) -> dict[str, float]:
-    """The five indices from singular values `sigma` (any order) of a set of `m` poses."""
+def observability(sigma, m: int, rtol: float = RTOL) -> dict[str, float]:
+    """The five indices from singular values `sigma` (any order) of a set of `m` poses.
+
+    A σ at or below rtol·σmax (the analysis' rank tolerance) counts as zero: the set is then
+    rank-deficient on these parameters and every index is 0.
+    """
     s = np.sort(np.abs(np.asarray(sigma, dtype=float)))[::-1]
     if s.size == 0 or m < 1:
         return {k: 0.0 for k in NAMES}
     smax, smin = float(s[0]), float(s[-1])
-    if smin <= 0.0 or not np.isfinite(smin):
-        return {"O1": 0.0, "O2": 0.0, "O3": max(smin, 0.0), "O4": 0.0, "O5": 0.0}
+    if not smin > rtol * smax or not np.isfinite(smin):
+        return {k: 0.0 for k in NAMES}
     return {
         "O1": float(np.exp(np.mean(np.log(s))) / np.sqrt(m)),
         "O2": smin / smax,
@@ -45,16 +52,16 @@ def observability(sigma, m: int) -> dict[str, float]:
     }
 
 
-def observability_batch(sigma: np.ndarray, m: int) -> dict[str, np.ndarray]:
+def observability_batch(sigma: np.ndarray, m: int, rtol: float = RTOL) -> dict[str, np.ndarray]:
     """`observability` for a stack of singular-value vectors (K, p), any order along p."""
     s = np.sort(np.abs(np.asarray(sigma, dtype=float)), axis=-1)[..., ::-1]
     smax, smin = s[..., 0], s[..., -1]
-    ok = smin > 0
+    ok = smin > rtol * smax
     with np.errstate(divide="ignore", invalid="ignore"):
         out = {
             "O1": np.where(ok, np.exp(np.mean(np.log(np.where(ok[..., None], s, 1.0)), axis=-1)) / np.sqrt(m), 0.0),
             "O2": np.where(ok, smin / smax, 0.0),
-            "O3": np.maximum(smin, 0.0),
+            "O3": np.where(ok, smin, 0.0),
             "O4": np.where(ok, smin * smin / smax, 0.0),
             "O5": np.where(ok, 1.0 / np.sum(1.0 / np.where(ok[..., None], s, 1.0), axis=-1), 0.0),
         }

@@ -14,7 +14,8 @@ information matrix of the projected Jacobian (S = J_redᵀ J_red, σ² = eig S),
 
 Adding pose i to a set changes both determinants by rank-k updates (matrix determinant lemma):
 log det(M + A_iᵀA_i) − log det M = log det(I_k + A_i M⁻¹ A_iᵀ), evaluated for all candidates at
-once from one triangular solve; the Schur complement itself changes by a rank-k term
+once (one d×d triangular inverse, one product, N small k×k Cholesky factorisations, no SVD per
+candidate); the Schur complement itself changes by a rank-k term
 S' = S + B̃_iᵀ (I + C_i M_nn⁻¹ C_iᵀ)⁻¹ B̃_i, B̃_i = B_i − C_i M_nn⁻¹ M_nr (Woodbury), which
 serves the other criteria. δ is a tiny ridge (1e-10 of the mean per-pose diagonal) that keeps M
 invertible while a set is still rank-deficient; reported indices never use it (they come from
@@ -24,11 +25,17 @@ Selection: greedy forward selection (log det S until the base set has full rank 
 gives the smallest number of poses, `min_full_rank` — then the chosen criterion), then exchange
 passes: for O1 DETMAX excursions (Mitchell 1974) and Fedorov exchange (Fedorov 1972, in Cook &
 Nachtsheim's modified form), for O2..O5 the same exchange on that criterion (a first-order
-eigenvalue estimate over all candidates, then the exact value on a shortlist).
-Continuous bound: Titterington's multiplicative algorithm for the D_s-optimal weights.
+eigenvalue estimate over all candidates, then the exact value on a shortlist). Because a single
+pose on a new unknown point adds nothing until a second joins it, one-at-a-time moves cannot
+open a new point; methods with nuisance unknowns therefore get a second start from the
+continuous design's heaviest poses, and the better result is kept.
+Continuous bound: Titterington's multiplicative algorithm for the D_s-optimal weights, which
+also tells the O1 exchange where to search first (`search_pool`); a last pass over all
+candidates decides the final local optimum.
 """
 from __future__ import annotations
 
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -43,8 +50,9 @@ RANDOM_SETS = 100
 SHORTLIST = 24  # exact evaluations per step for O2..O5 (after the first-order estimate)
 RIDGE = 1e-10
 MAX_PASSES = 20
-DESIGN_TOL = 1e-4  # stop the multiplicative algorithm when max d_i <= p·(1 + DESIGN_TOL)
+DESIGN_TOL = 1e-3  # stop the multiplicative algorithm when max d_i <= p·(1 + DESIGN_TOL)
 DESIGN_MAXIT = 5000
+PRUNE = 1e-7  # weights below this leave the working set of the multiplicative algorithm
 
 
 @dataclass
@@ -97,6 +105,8 @@ class Design:
 
 @dataclass
 class Selection:
+    """The chosen poses and the summary figures (all indices from the exact SVD)."""
+
     indices: np.ndarray  # chosen candidate indices, ascending
     setup: object  # the candidates' setup on the chosen poses
     criterion: str
@@ -119,6 +129,44 @@ class Selection:
     min_poses_lower: int
     seed: int = 0
     warnings: list = field(default_factory=list)
+
+
+# --------------------------------------------------------------------------------------------
+# BLAS threads
+
+
+@contextmanager
+def single_thread_blas():
+    """Run OpenBLAS single-threaded inside the block, then restore its thread count.
+
+    The products here are small (candidates × rows per pose × ~30 columns); a threaded BLAS
+    gains little on them and, on a busy machine, its spinning threads make them many times
+    slower. Found by the loaded libraries' names (Linux); elsewhere this does nothing.
+    """
+    handles = []
+    try:
+        import ctypes
+
+        with open("/proc/self/maps") as fh:
+            paths = sorted({f for f in (ln.split()[-1] for ln in fh if ln.strip()) if "openblas" in f and ".so" in f})
+        for path in paths:
+            lib = ctypes.CDLL(path)
+            for get, set_ in (("scipy_openblas_get_num_threads64_", "scipy_openblas_set_num_threads64_"),
+                              ("scipy_openblas_get_num_threads", "scipy_openblas_set_num_threads"),
+                              ("openblas_get_num_threads64_", "openblas_set_num_threads64_"),
+                              ("openblas_get_num_threads", "openblas_set_num_threads")):
+                if hasattr(lib, get) and hasattr(lib, set_):
+                    n = int(getattr(lib, get)())
+                    getattr(lib, set_)(1)
+                    handles.append((getattr(lib, set_), n))
+                    break
+    except Exception:  # not Linux, not OpenBLAS: leave the BLAS as it is
+        pass
+    try:
+        yield
+    finally:
+        for set_, n in handles:
+            set_(n)
 
 
 # --------------------------------------------------------------------------------------------
@@ -211,7 +259,8 @@ def _logdet_schur(cand: Candidates, M: np.ndarray) -> float:
 def _whiten(L: np.ndarray, X: np.ndarray) -> np.ndarray:
     """Y with Y Yᵀ = X L⁻ᵀ L⁻¹ Xᵀ = X M⁻¹ Xᵀ, X (n, k, q), M = L Lᵀ (q, q)."""
     n, k, q = X.shape
-    return solve_triangular(L, X.reshape(-1, q).T, lower=True, check_finite=False).T.reshape(n, k, q)
+    Linv = solve_triangular(L, np.eye(q), lower=True, check_finite=False)
+    return (X.reshape(-1, q) @ Linv.T).reshape(n, k, q)
 
 
 def d_gains(cand: Candidates, M: np.ndarray, which=None, sign: float = 1.0) -> np.ndarray:
@@ -225,6 +274,15 @@ def d_gains(cand: Candidates, M: np.ndarray, which=None, sign: float = 1.0) -> n
         pb = cand.pb
         Yc = _whiten(np.linalg.cholesky(M[pb:, pb:]), np.ascontiguousarray(A[:, :, pb:]))
         g = g - logdet_pd(eye + sign * (Yc @ np.swapaxes(Yc, 1, 2)))
+    return g
+
+
+def _add_gains(cand: Candidates, M: np.ndarray, pool=None) -> np.ndarray:
+    """`d_gains` for all candidates, or only for `pool` (the rest -inf)."""
+    if pool is None:
+        return d_gains(cand, M)
+    g = np.full(cand.N, -np.inf)
+    g[pool] = d_gains(cand, M, which=pool)
     return g
 
 
@@ -323,19 +381,21 @@ def _greedy_rank(cand: Candidates, limit: int | None = None, progress=None) -> t
 def min_full_rank(setup_or_cand, progress=None) -> MinRank:
     """The smallest number of poses (found by greedy selection) giving the base set full rank,
     with a counting lower bound; equal numbers prove the minimum."""
-    cand = setup_or_cand if isinstance(setup_or_cand, Candidates) else prepare_candidates(setup_or_cand)
-    chosen, ok = _greedy_rank(cand, progress=progress)
+    with single_thread_blas():
+        cand = setup_or_cand if isinstance(setup_or_cand, Candidates) else prepare_candidates(setup_or_cand)
+        chosen, ok = _greedy_rank(cand, progress=progress)
     if not ok:  # cannot happen: the base set is defined on these candidates
         raise RuntimeError("the candidates do not reach full rank on their own base set")
     return MinRank(len(chosen), np.array(chosen, dtype=int), lower_bound(cand), cand.pb)
 
 
-def _greedy_continue(cand: Candidates, chosen: list[int], count: int, crit: str, progress=None) -> list[int]:
+def _greedy_continue(cand: Candidates, chosen: list[int], count: int, crit: str, progress=None,
+                     pool=None) -> list[int]:
     chosen = list(chosen)
     M = _info(cand, chosen)
     while len(chosen) < count:
         if crit == "O1":
-            g = d_gains(cand, M)
+            g = _add_gains(cand, M, pool)
             g[chosen] = -np.inf
             i = int(np.argmax(g))
         else:
@@ -351,10 +411,11 @@ def _tol(value: float) -> float:
     return 1e-10 * max(1.0, abs(value))
 
 
-def detmax(cand: Candidates, chosen: list[int], max_excursion: int = 3, max_iter: int = 200) -> list[int]:
+def detmax(cand: Candidates, chosen: list[int], max_excursion: int = 3, max_iter: int = 200,
+           pool=None) -> list[int]:
     """Mitchell's DETMAX: excursions that add s poses greedily, then remove s (the ones whose
     removal costs least), kept when log det S grows; s = 1, then longer excursions after a
-    failure, up to `max_excursion`."""
+    failure, up to `max_excursion`. `pool`: the candidates that may enter (default all)."""
     chosen = list(chosen)
     best = _logdet_schur(cand, _info(cand, chosen))
     for _ in range(max_iter):
@@ -363,12 +424,14 @@ def detmax(cand: Candidates, chosen: list[int], max_excursion: int = 3, max_iter
             trial = list(chosen)
             M = _info(cand, trial)
             for _ in range(s):
-                g = d_gains(cand, M)
+                g = _add_gains(cand, M, pool)
                 g[trial] = -np.inf
                 i = int(np.argmax(g))
+                if not np.isfinite(g[i]):
+                    break  # no candidate left to add
                 trial.append(i)
                 M += cand.A[i].T @ cand.A[i]
-            for _ in range(s):
+            while len(trial) > len(chosen):
                 loss = d_gains(cand, M, which=trial, sign=-1.0)
                 j = int(np.argmax(loss))
                 i = trial.pop(j)
@@ -383,10 +446,11 @@ def detmax(cand: Candidates, chosen: list[int], max_excursion: int = 3, max_iter
 
 
 def fedorov(cand: Candidates, chosen: list[int], crit: str = "O1", max_passes: int = MAX_PASSES,
-            progress=None) -> list[int]:
+            progress=None, pool=None) -> list[int]:
     """Fedorov exchange in Cook & Nachtsheim's modified form: for each chosen pose in turn,
     the best swap with any candidate outside the set (all candidates scored at once: determinant
-    lemma for O1, first-order estimate + exact shortlist otherwise); passes until none improves."""
+    lemma for O1, first-order estimate + exact shortlist otherwise); passes until none improves.
+    `pool` (O1 only): the candidates that may enter (default all)."""
     chosen = list(chosen)
     for pas in range(max_passes):
         M = _info(cand, chosen)
@@ -397,7 +461,7 @@ def fedorov(cand: Candidates, chosen: list[int], crit: str = "O1", max_passes: i
             Mj = M - cand.A[out].T @ cand.A[out]
             others = chosen[:pos] + chosen[pos + 1:]
             if crit == "O1":
-                g = d_gains(cand, Mj)
+                g = _add_gains(cand, Mj, pool)
                 g[others] = -np.inf
                 i = int(np.argmax(g))
                 value = _logdet_schur(cand, Mj) + float(g[i])
@@ -419,37 +483,86 @@ def fedorov(cand: Candidates, chosen: list[int], crit: str = "O1", max_passes: i
 # Continuous (approximate) design
 
 
-def continuous_design(cand: Candidates, start=None, tol: float = DESIGN_TOL, maxit: int = DESIGN_MAXIT,
-                      progress=None) -> Design:
-    """D_s-optimal weights on the candidates by Titterington's multiplicative algorithm:
-    w_i ← w_i · d_i(w) / p, d_i = tr(A_i M⁻¹ A_iᵀ) − tr(C_i M_nn⁻¹ C_iᵀ) (the variance function
-    of the base parameters, Σ w_i d_i = p). Stops when max_i d_i ≤ p(1 + tol); by the
-    equivalence theorem log det S* ≤ log det S(w) + (max_i d_i − p)."""
-    N, k, d, pb = cand.N, cand.k, cand.d, cand.pb
-    Af = cand.A.reshape(-1, d)
-    w = np.full(N, 1.0 / N) if start is None else np.asarray(start, dtype=float) / np.sum(start)
-    logdet, gap, it = -np.inf, np.inf, 0
-    for it in range(1, maxit + 1):
-        wr = np.repeat(w, k)
-        M = (Af * wr[:, None]).T @ Af
-        L = np.linalg.cholesky(M)
-        Y = solve_triangular(L, Af.T, lower=True, check_finite=False)
-        dv = np.sum(Y * Y, axis=0).reshape(N, k).sum(axis=1)
-        logdet = 2.0 * float(np.sum(np.log(np.diag(L))))
-        if cand.rn:
-            Ln = np.linalg.cholesky(M[pb:, pb:])
-            Yc = solve_triangular(Ln, Af[:, pb:].T, lower=True, check_finite=False)
-            dv = dv - np.sum(Yc * Yc, axis=0).reshape(N, k).sum(axis=1)
-            logdet -= 2.0 * float(np.sum(np.log(np.diag(Ln))))
-        dv = np.maximum(dv, 0.0)
-        gap = float(dv.max()) - pb
-        if gap <= tol * pb:
-            break
-        w = w * dv / pb
-        w /= w.sum()
-        if progress and it % 50 == 0:
+def _packed_information(cand: Candidates):
+    """Per-candidate information matrices A_iᵀA_i, upper triangles packed: (N, d(d+1)/2),
+    with the index pairs, so that M(w) = unpack(Fᵀw) and tr(A_iᵀA_i X) = F_i · pack2(X)."""
+    d = cand.d
+    iu = np.triu_indices(d)
+    info = np.einsum("nka,nkb->nab", cand.A, cand.A)
+    return np.ascontiguousarray(info[:, iu[0], iu[1]]), iu
+
+
+def _design_eval(cand: Candidates, iu, m_packed: np.ndarray) -> tuple[float, np.ndarray]:
+    """From M(w) packed: log det S(w) and x with d_i = F_i · x = tr(A_iᵀA_i (M⁻¹ − [0, M_nn⁻¹]))."""
+    d, pb = cand.d, cand.pb
+    M = np.zeros((d, d))
+    M[iu] = m_packed
+    M = M + np.triu(M, 1).T
+    L = np.linalg.cholesky(M)
+    Li = solve_triangular(L, np.eye(d), lower=True, check_finite=False)
+    X = Li.T @ Li
+    ld = 2.0 * float(np.sum(np.log(np.diag(L))))
+    if cand.rn:
+        Ln = np.linalg.cholesky(M[pb:, pb:])
+        Lni = solve_triangular(Ln, np.eye(d - pb), lower=True, check_finite=False)
+        X[pb:, pb:] -= Lni.T @ Lni
+        ld -= 2.0 * float(np.sum(np.log(np.diag(Ln))))
+    return ld, np.where(iu[0] == iu[1], 1.0, 2.0) * X[iu]
+
+
+def continuous_design(cand: Candidates, tol: float = DESIGN_TOL, maxit: int = DESIGN_MAXIT,
+                      check_every: int = 20, progress=None) -> Design:
+    """D_s-optimal weights on the candidates by Titterington's multiplicative algorithm.
+
+    w_i ← w_i · (d_i(w)/p)^λ, d_i = tr(A_i M⁻¹ A_iᵀ) − tr(C_i M_nn⁻¹ C_iᵀ) (the variance
+    function of the base parameters; Σ w_i d_i = p). λ = 4 (over-relaxed) while log det S
+    increases, halved at each decrease (λ = 1 is the classical step). Weights below PRUNE
+    leave the working set; every `check_every` iterations d_i is evaluated on all
+    candidates, poses with d_i > p re-enter, and the iteration stops once max_i d_i ≤ p(1 + tol):
+    by the equivalence theorem (concavity of log det S) log det S* ≤ log det S(w) + (max_i d_i − p),
+    so the bound is certified on all candidates, not only on the working set.
+    """
+    N, pb = cand.N, cand.pb
+    F, iu = _packed_information(cand)
+    active = np.arange(N)
+    wa, Fa = np.full(N, 1.0 / N), F
+    lam, prev_ld, prev = 4.0, -np.inf, None
+    ld, gap, it = -np.inf, np.inf, 0
+    while it < maxit:
+        it += 1
+        full = it % check_every == 1
+        ld, x = _design_eval(cand, iu, wa @ Fa)
+        if lam > 0.125 and ld < prev_ld - 1e-13 * max(1.0, abs(prev_ld)):
+            (active, wa, Fa), lam, prev_ld = prev, lam / 2.0, -np.inf  # overshot: halve λ
+            continue
+        if full:
+            dv = np.maximum(F @ x, 0.0)
+            gap = float(dv.max()) - pb
+            if gap <= tol * pb:
+                break
+            out = np.ones(N, dtype=bool)
+            out[active] = False
+            back = np.flatnonzero(out & (dv > pb))
+            if back.size:  # dropped too early: re-enter with a small weight
+                w = np.zeros(N)
+                w[active], w[back] = wa, 100.0 * PRUNE
+                active = np.flatnonzero(w > 0)
+                wa, Fa, prev_ld = w[active] / w.sum(), F[active], -np.inf
+                continue
+            da = dv[active]
+        else:
+            da = np.maximum(Fa @ x, 0.0)
+        prev, prev_ld = (active, wa, Fa), ld
+        wa = wa * (da / pb) ** lam
+        wa /= wa.sum()
+        keep = wa >= PRUNE
+        if not keep.all():
+            active, wa, Fa = active[keep], wa[keep] / wa[keep].sum(), Fa[keep]
+        if progress and it % 100 == 0:
             progress(f"continuous design: iteration {it}, gap {gap:.2g}")
-    return Design(w, logdet, max(gap, 0.0), it)
+    w = np.zeros(N)
+    w[active] = wa
+    return Design(w, ld, max(gap, 0.0), it)
 
 
 # --------------------------------------------------------------------------------------------
@@ -462,7 +575,13 @@ def random_sets(cand: Candidates, count: int, n_sets: int, rng: np.random.Genera
 
 def select_poses(setup, count: int, criterion: str = "O1", seed: int = 0, n_random: int = RANDOM_SETS,
                  progress=None, design: bool = True) -> Selection:
-    """Choose `count` of the setup's poses (the candidates) maximising `criterion`."""
+    """Choose `count` of the setup's poses (the candidates) maximising `criterion` (O1..O5).
+
+    Greedy forward selection, then exchange passes (DETMAX and Fedorov for O1, an exchange on
+    the criterion otherwise); the summary figures (all five indices, `n_random` random sets of
+    the same size, the continuous D-optimal bound) come with it. Deterministic: the selection
+    does not use `seed`; the random sets draw from `np.random.SeedSequence([seed, 1])`.
+    """
     if criterion not in CRITERIA:
         raise InputError(f"unknown criterion {criterion!r}; choose from {', '.join(CRITERIA)}", "--criterion")
     N = setup.n_poses
@@ -470,53 +589,110 @@ def select_poses(setup, count: int, criterion: str = "O1", seed: int = 0, n_rand
     if count < 1:
         raise InputError(f"must be at least 1, got {count}", "--count")
     if count > N:
-        raise InputError(f"{count} poses cannot be chosen from {N} candidates", "--count")
+        raise InputError(f"{count} poses cannot be chosen from {N} candidates; give more candidates "
+                         "or a smaller --count", "--count")
+    need = getattr(setup.method, "min_poses", 1)
+    if count < need:
+        raise InputError(f"too few poses: {count}; the {setup.method.name} method needs at least {need}", "--count")
     if seed < 0:
         raise InputError(f"must be >= 0, got {seed}", "--seed")
+    with single_thread_blas():
+        return _select(setup, count, criterion, seed, n_random, progress, design)
+
+
+def _improve(cand: Candidates, chosen: list[int], criterion: str, full_rank: bool, progress=None,
+             pool=None) -> list[int]:
+    """Exchange passes from `chosen`. With a `pool` (O1), first among the pool's candidates,
+    then among all of them, so the result is a local optimum over every candidate."""
+    if criterion == "O1" or not full_rank:
+        for where in ([pool, None] if pool is not None else [None]):
+            for _ in range(MAX_PASSES):  # alternate until neither finds an improvement
+                before = sorted(chosen)
+                chosen = detmax(cand, chosen, pool=where)
+                chosen = fedorov(cand, chosen, "O1", progress=progress, pool=where)
+                if sorted(chosen) == before:
+                    break
+        return chosen
+    return fedorov(cand, chosen, criterion, progress=progress)
+
+
+def _exact_value(cand: Candidates, idx, criterion: str) -> float:
+    sigma, _ = exact_sigma(cand, idx)
+    return float(criterion_from_eigenvalues(sigma ** 2, criterion))
+
+
+def search_pool(cand: Candidates, des: Design, count: int, prefix) -> np.ndarray:
+    """The candidates the continuous D-optimal design gives weight (at least 2·count + 4), plus
+    `prefix`: the O1 exchange searches these first (fewer evaluations), then all candidates,
+    which decides the final local optimum."""
+    least = min(cand.N, 2 * count + 4)  # room for DETMAX's excursions
+    pool = np.flatnonzero(des.weights > 0)
+    if pool.size < least:
+        pool = np.argsort(-des.weights, kind="stable")[:least]
+    return np.union1d(pool, np.asarray(prefix, dtype=int))
+
+
+def _select(setup, count, criterion, seed, n_random, progress, design) -> Selection:
+    N = setup.n_poses
     cand = prepare_candidates(setup)
     warnings = []
+    des = None
+    if design or cand.rn:
+        if progress:
+            progress("continuous design")
+        des = continuous_design(cand, progress=progress)
     prefix, _ = _greedy_rank(cand, progress=progress)
     n_min = len(prefix)
-    if count < n_min:
+    full = count >= n_min
+    if not full:
         warnings.append(f"{count} poses cannot give the {cand.pb} identifiable parameters full rank: "
-                        f"at least {n_min} are needed (greedy; no fewer than {lower_bound(cand)} can)")
+                        f"at least {n_min} are needed (found by greedy selection; no fewer than "
+                        f"{lower_bound(cand)} can)")
         chosen = prefix[:count]
-    else:
-        chosen = _greedy_continue(cand, prefix, count, criterion, progress)
-    rank_ok = count >= n_min
-    if criterion == "O1" or not rank_ok:
-        for _ in range(MAX_PASSES):  # alternate until neither finds an improvement
-            before = sorted(chosen)
-            chosen = detmax(cand, chosen)
-            chosen = fedorov(cand, chosen, "O1", progress=progress)
-            if sorted(chosen) == before:
-                break
-    else:
-        chosen = fedorov(cand, chosen, criterion, progress=progress)
+    pool = search_pool(cand, des, count, prefix) if des is not None and criterion == "O1" else None
+    if full:
+        chosen = _greedy_continue(cand, prefix, count, criterion, progress, pool=pool)
+    chosen = _improve(cand, chosen, criterion, full, progress, pool=pool)
+    if des is not None and cand.rn and full:
+        # The nuisance couples poses: a single pose on a new point (or plane) adds nothing until a
+        # second joins it, so one-at-a-time moves cannot open a new group. A second start from the
+        # continuous design's heaviest poses can; the better of the two is kept.
+        other = [int(i) for i in np.argsort(-des.weights, kind="stable")[:count]]
+        other = _improve(cand, other, criterion, _full_rank(cand, other), progress, pool=pool)
+        if _exact_value(cand, other, criterion) > _exact_value(cand, chosen, criterion) + \
+                _tol(_exact_value(cand, chosen, criterion)):
+            chosen = other
     idx = np.array(sorted(chosen), dtype=int)
     sigma, r = exact_sigma(cand, idx)
     ind = observability(sigma, count)
 
+    if progress:
+        progress(f"{n_random} random sets")
     rng = np.random.default_rng(np.random.SeedSequence([seed, 1]))
     sets = random_sets(cand, count, n_random, rng)
-    rs = observability_batch(exact_sigma_batch(cand, sets), count)
+    rs = observability_batch(exact_sigma_batch(cand, sets), count) if n_random else {}
     med = {k: float(np.median(v)) for k, v in rs.items()}
     best = {k: float(np.max(v)) for k, v in rs.items()}
 
-    if design:
-        if progress:
-            progress("continuous design")
-        des = continuous_design(cand, progress=progress)
-        ld_chosen = 2.0 * float(np.sum(np.log(sigma))) if np.all(sigma > 0) else -np.inf
-        eff = float(np.exp((ld_chosen - cand.pb * np.log(count) - des.logdet) / cand.pb))
-        eff_cert = eff * float(np.exp(-des.gap / cand.pb))
+    nan = float("nan")
+    b_ld, b_gap, eff, eff_cert = nan, nan, nan, nan
+    if des is not None and design:
         b_ld, b_gap = des.logdet, des.gap
-    else:
-        b_ld, b_gap, eff, eff_cert = float("nan"), float("nan"), float("nan"), float("nan")
+        if r >= cand.pb:
+            ld_chosen = 2.0 * float(np.sum(np.log(sigma))) - cand.pb * np.log(count)  # normalised
+            # M* is the best normalised design known: the algorithm's, or the chosen poses with
+            # equal weights should they be better (the algorithm stops within its tolerance).
+            b_ld = max(b_ld, ld_chosen)
+            upper = des.logdet + b_gap  # ≥ log det M* of the true optimum (equivalence theorem)
+            eff = float(np.exp((ld_chosen - b_ld) / cand.pb))
+            eff_cert = float(np.exp((ld_chosen - max(upper, b_ld)) / cand.pb))
+        else:
+            eff = eff_cert = 0.0
     return Selection(idx, setup.subset(idx), criterion, count, N, cand.base_names, sigma, r, ind, med, best,
                      n_random, b_ld, float(np.exp(b_ld)), float(np.exp(b_ld / (2 * cand.pb))), b_gap, eff,
                      eff_cert, n_min, lower_bound(cand), seed, warnings)
 
 
 __all__ = ["CRITERIA", "Candidates", "Design", "MinRank", "Selection", "continuous_design", "d_gains",
-           "detmax", "exact_sigma", "fedorov", "min_full_rank", "prepare_candidates", "select_poses"]
+           "detmax", "exact_sigma", "exact_sigma_batch", "fedorov", "lower_bound", "min_full_rank",
+           "prepare_candidates", "search_pool", "select_poses", "single_thread_blas"]

@@ -1,0 +1,141 @@
+#!/usr/bin/env python3
+"""Benchmark: optimal pose selection (`identify poses`).
+
+    python benchmarks/bench_select.py [--repeat 3] [--seed 0]
+
+Prints, for puma560:
+
+  * 30 poses from 1,000 candidates (methods pose and position): the five indices of the chosen
+    set against the median and best of 100 random sets, and the D-efficiency against the
+    continuous D-optimal bound (target >= 0.97);
+  * 30 poses from 5,000 candidates, end to end (candidates, selection, summary and poses file;
+    target <= 2 s): in-process median of --repeat runs, and one run as a fresh process
+    (interpreter start and imports included);
+  * fixed-point, 32 poses: how far the chosen poses' tips are from the common point on the
+    nominal model (target <= 1e-9 m);
+  * the time of each stage for one 5,000-candidate run.
+
+Reports only; no assertions.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from identify import load_robot  # noqa: E402
+from identify.methods import get_method  # noqa: E402
+from identify.methods.base import tool_points  # noqa: E402
+from identify.poses import select as sel  # noqa: E402
+
+TARGET_EFF = 0.97
+TARGET_SECONDS = 2.0
+TARGET_POINT = 1e-9
+
+CLI = ("import sys; sys.path.insert(0, {root!r}); import identify.cli.commands as c; "
+       "from identify.cli.poses_cmd import add_poses; "
+       "c.REGISTRY = c.REGISTRY if add_poses in c.REGISTRY else [*c.REGISTRY, add_poses]; "
+       "from identify.cli import main; sys.exit(main(sys.argv[1:]))")
+
+
+def cands(method: str, n: int, seed: int):
+    m = get_method(method)
+    return m.make_poses(m.prepare(load_robot("puma560"), {}), n, np.random.default_rng(seed))
+
+
+def run_cli(argv) -> int:
+    from identify.cli import commands, main
+    from identify.cli.poses_cmd import add_poses
+
+    if add_poses not in commands.REGISTRY:
+        commands.REGISTRY = [*commands.REGISTRY, add_poses]
+    return main(argv)
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args(argv)
+    print(f"python {platform.python_version()}, numpy {np.__version__}, {platform.machine()}, "
+          f"{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.1f}" if hasattr(os, "getloadavg") else "")
+
+    print("\n30 poses from 1,000 candidates (puma560, criterion O1)")
+    print(f"{'method':10s} {'base p':>6s} {'O1 chosen':>10s} {'median':>9s} {'best':>9s} "
+          f"{'D-eff':>7s} {'certified':>9s} {'target':>7s} {'time':>7s}")
+    for method in ("pose", "position"):
+        c = cands(method, 1000, args.seed)
+        t = time.perf_counter()
+        s = sel.select_poses(c, 30, "O1", seed=args.seed)
+        dt = time.perf_counter() - t
+        print(f"{method:10s} {len(s.base_names):6d} {s.indices_chosen['O1']:10.5f} {s.random_median['O1']:9.5f} "
+              f"{s.random_best['O1']:9.5f} {s.d_efficiency:7.4f} {s.d_efficiency_certified:9.4f} "
+              f"{'>= ' + str(TARGET_EFF):>7s} {dt:6.2f}s")
+        for k in ("O2", "O3", "O4", "O5"):
+            print(f"{'':10s} {k:>6s} {s.indices_chosen[k]:10.5g} {s.random_median[k]:9.5g} {s.random_best[k]:9.5g}")
+
+    print(f"\n30 poses from 5,000 candidates, end to end (target <= {TARGET_SECONDS:g} s)")
+    with tempfile.TemporaryDirectory() as tmp:
+        for method in ("pose", "position", "fixed-point"):
+            argv = ["poses", "puma560", "--method", method, "--candidates", "5000", "--count", "30",
+                    "--seed", str(args.seed), "--output", f"{tmp}/p.csv", "--summary", f"{tmp}/s.md"]
+            times = []
+            for _ in range(args.repeat):
+                t = time.perf_counter()
+                rc = run_cli(argv)
+                times.append(time.perf_counter() - t)
+            t = time.perf_counter()
+            proc = subprocess.run([sys.executable, "-c", CLI.format(root=str(ROOT)), *argv], capture_output=True)
+            fresh = time.perf_counter() - t
+            eff = next((ln for ln in Path(f"{tmp}/s.md").read_text().splitlines() if "D-efficiency" in ln), "")
+            print(f"{method:12s} in-process median {np.median(times):5.2f} s (min {min(times):.2f}), fresh process "
+                  f"{fresh:5.2f} s, exit {rc}/{proc.returncode}; {eff.split(':')[-1].strip()}")
+
+        print(f"\nfixed-point, 32 poses from 1,000 candidates (target <= {TARGET_POINT:g} m)")
+        run_cli(["poses", "puma560", "--method", "fixed-point", "--count", "32", "--seed", str(args.seed),
+                 "--output", f"{tmp}/fp.csv", "--summary", f"{tmp}/fp.md"])
+        from identify.cli.method_args import attach_poses_file
+
+        m = get_method("fixed-point")
+        setup = attach_poses_file(m.prepare(load_robot("puma560"), {}), f"{tmp}/fp.csv")
+        p, *_ = tool_points(setup.robot, setup.Q, setup.robot.values, setup.rod)
+        print(f"{setup.n_poses} poses; largest tip distance from their mean {np.abs(p - p.mean(0)).max():.2e} m, "
+              f"from the nominal point {np.abs(p - np.array([0.6, -0.4, 0.3])).max():.2e} m")
+
+    print("\nstages of one selection, pose, 5,000 candidates, 30 poses (the steps of select_poses)")
+    clock = [time.perf_counter()]
+
+    def lap(what):
+        now = time.perf_counter()
+        print(f"  {what:40s} {now - clock[0]:6.3f} s")
+        clock[0] = now
+
+    c = cands("pose", 5000, args.seed)
+    lap("candidates (method.make_poses)")
+    with sel.single_thread_blas():
+        cand = sel.prepare_candidates(c)
+        lap("Jacobian, scaling, base set")
+        des = sel.continuous_design(cand)
+        lap("continuous design (Titterington)")
+        prefix, _ = sel._greedy_rank(cand)
+        pool = sel.search_pool(cand, des, 30, prefix)
+        chosen = sel._greedy_continue(cand, prefix, 30, "O1", pool=pool)
+        lap(f"greedy forward selection (pool {pool.size})")
+        sel._improve(cand, chosen, "O1", True, pool=pool)
+        lap("DETMAX + Fedorov exchange")
+        rng = np.random.default_rng(np.random.SeedSequence([args.seed, 1]))
+        sel.exact_sigma_batch(cand, sel.random_sets(cand, 30, sel.RANDOM_SETS, rng))
+        lap("100 random sets")
+
+if __name__ == "__main__":
+    main()
