@@ -25,15 +25,26 @@ REPORTS = {
     "ur5-position.md": ["ur5", "--method", "position", "--rod", "0.1"],
     "ur5-position-hayati.md": ["ur5", "--method", "position", "--rod", "0.1", "--convention", "hayati"],
     "fourbar-closed-loop.md": ["fourbar", "--method", "closed-loop"],
+    # Real poses: the 1,000 grid poses of the UR5 laser-tracker data set (identify/data), with
+    # the tracker's frame (base) and the reflector's position on the flange (tool) free.
+    "ur5-lasertracker-grid.md": ["ur5", "--method", "position", "--base", "free", "--tool", "free",
+                                 "--poses-file", "{folder}/ur5-lasertracker-grid-poses.csv"],
 }
+UR5_POSES = "ur5-lasertracker-grid-poses.csv"
 
 
 def generate(folder: Path) -> list[Path]:
     from identify.cli import main
 
-    out = []
+    from identify.data import ur5_lasertracker
+    from identify.poses.files import poses_csv
+
+    poses = folder / UR5_POSES
+    poses.write_text(poses_csv(ur5_lasertracker("grid")["Q"]))
+    out = [poses]
     for name, args in REPORTS.items():
         path = folder / name
+        args = [a.replace("{folder}", str(folder)) for a in args]
         code = main(["analyze", *args, "--output", str(path)])
         if code != 0:
             raise SystemExit(f"identify analyze {' '.join(args)} failed with exit {code}")

@@ -98,9 +98,12 @@ def analyze(robot, method: str = "pose", poses=None, *, seed: int = 0, options: 
         if unknown or sorted(order) != sorted(setup.names):
             raise InputError(f"must list each parameter once; unknown or missing: "
                              f"{unknown or sorted(set(setup.names) - set(order))}", "--order")
-    result = classify(setup, order=order, profiles=profiles)
-    needs_ref = any(p.status not in ("identifiable", "computed") for p in result.parameters)
-    ref = reference_statuses(setup, max(REFERENCE_POSES, setup.n_poses), result.order) if needs_ref else None
+    from ..blas import single_thread_blas
+
+    with single_thread_blas():
+        result = classify(setup, order=order, profiles=profiles)
+        needs_ref = any(p.status not in ("identifiable", "computed") for p in result.parameters)
+        ref = reference_statuses(setup, max(REFERENCE_POSES, setup.n_poses), result.order) if needs_ref else None
     assign_causes(setup, result, ref)
     warnings = list(result.warnings)
     if any(p.profile_flat for p in result.parameters) and any(p.relation and p.relation.kind == "scale"

@@ -96,8 +96,9 @@ def assign_causes(setup, result, reference: dict | None) -> None:
         elif rel is not None and _parallel_translations(setup, [p.name, *rel.partners], axis=2) \
                 and all(abs(abs(c) - 1) < 1e-6 for c in rel.partners.values()):
             p.cause = "parallel-axis"
-            p.note = (f"parallel consecutive axes: only {rel.symbols} is identifiable; Hayati's β "
-                      "(--convention hayati) removes this")
+            p.note = f"parallel consecutive axes: only {rel.symbols} is identifiable"
+            if all(nm[0] == "d" and nm[1:].isdigit() for nm in [p.name, *rel.partners]):
+                p.note += "; Hayati's β (--convention hayati) removes this"
         elif rel is not None and setup.robot.closed and _parallel_translations(setup, [p.name, *rel.partners], 0):
             p.cause = "four-bar"
             p.note = f"parallelogram loop: links stay parallel, only {rel.symbols} is identifiable"

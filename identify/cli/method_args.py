@@ -34,7 +34,7 @@ def add_method_arguments(p: argparse.ArgumentParser, poses: bool = True) -> None
 
 
 def method_options(args) -> dict:
-    keys = ("point", "points", "rod", "rods", "measure", "base", "plane", "plane_known", "placement", "handle")
+    keys = ("point", "points", "rod", "rods", "measure", "base", "plane", "plane_known", "placement", "handle", "tool")
     return {k: getattr(args, k, None) for k in keys}
 
 

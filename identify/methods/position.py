@@ -26,6 +26,8 @@ class Position(Method):
         parser.add_argument("--base", choices=["known", "free"], help="base frame known (default) or free "
                             "(6 unknowns, for a tracker in its own frame)")
         parser.add_argument("--rod", type=float, help="probe rod / target offset along the last z axis, m")
+        parser.add_argument("--tool", choices=["known", "free"], help="tool point known (default) or free "
+                            "(3 unknowns: the target's position on the flange)")
 
     def prepare(self, robot, options: dict) -> Setup:
         text = options.get("measure") or "x,y,z"
@@ -38,6 +40,8 @@ class Position(Method):
             from .fixed_point import with_rod
 
             robot = with_rod(robot, float(options["rod"]))
+        if options.get("tool") == "free":
+            robot = robot.with_families("tool")
         rows = tuple(AXES.index(c) for c in coords)
         setup = empty_setup(self, robot, options={"rows": rows})
         if options.get("base") == "free":

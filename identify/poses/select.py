@@ -35,13 +35,13 @@ candidates decides the final local optimum.
 """
 from __future__ import annotations
 
-from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.linalg import solve_triangular
 
 from ..analysis import rank
+from ..blas import single_thread_blas
 from ..errors import InputError
 from .indices import NAMES, criterion_from_eigenvalues, logdet_pd, observability, observability_batch
 
@@ -133,40 +133,6 @@ class Selection:
 
 # --------------------------------------------------------------------------------------------
 # BLAS threads
-
-
-@contextmanager
-def single_thread_blas():
-    """Run OpenBLAS single-threaded inside the block, then restore its thread count.
-
-    The products here are small (candidates × rows per pose × ~30 columns); a threaded BLAS
-    gains little on them and, on a busy machine, its spinning threads make them many times
-    slower. Found by the loaded libraries' names (Linux); elsewhere this does nothing.
-    """
-    handles = []
-    try:
-        import ctypes
-
-        with open("/proc/self/maps") as fh:
-            paths = sorted({f for f in (ln.split()[-1] for ln in fh if ln.strip()) if "openblas" in f and ".so" in f})
-        for path in paths:
-            lib = ctypes.CDLL(path)
-            for get, set_ in (("scipy_openblas_get_num_threads64_", "scipy_openblas_set_num_threads64_"),
-                              ("scipy_openblas_get_num_threads", "scipy_openblas_set_num_threads"),
-                              ("openblas_get_num_threads64_", "openblas_set_num_threads64_"),
-                              ("openblas_get_num_threads", "openblas_set_num_threads")):
-                if hasattr(lib, get) and hasattr(lib, set_):
-                    n = int(getattr(lib, get)())
-                    getattr(lib, set_)(1)
-                    handles.append((getattr(lib, set_), n))
-                    break
-    except Exception:  # not Linux, not OpenBLAS: leave the BLAS as it is
-        pass
-    try:
-        yield
-    finally:
-        for set_, n in handles:
-            set_(n)
 
 
 # --------------------------------------------------------------------------------------------
