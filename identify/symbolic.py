@@ -46,6 +46,8 @@ from .robot import Robot
 
 _PAIRS = {0: (1, 2), 1: (2, 0), 2: (0, 1)}  # rotation about k turns column u towards column v
 _MEASURE_ROWS = {"position": 3, "pose": 6}
+_CHOP = 1e-13  # float coefficients below this are rounding residue (see `tidy`)
+_TR10I_TERMS = 48  # sums longer than this are left expanded by `tidy` (PUMA 560: at most 12)
 
 
 # -- symbols and exact values ---------------------------------------------------------------
@@ -120,14 +122,27 @@ class SymbolicWalk:
 
     axes: list  # three sympy 3x1 matrices
     origin: object  # sympy 3x1
-    step_axis: list
-    step_origin: list
+    step_axis: list  # per step: world direction of its axis (3x1)
+    step_origin: list  # per step: world origin of the frame it acts in (3x1)
+    step_frame: list  # per step: the three world axis columns of that frame
+    step_trig: list  # per step: (cos, sin) of its angle, the translation amount, or None (zero)
     q: tuple  # joint symbols
     params: list  # per all_parameter_names: symbol or exact value
 
 
-def symbolic_walk(robot: Robot, nominal: bool = False, keep=()) -> SymbolicWalk:
-    """Walk `robot.steps` symbolically (see the module docstring for `nominal` and `keep`)."""
+def symbolic_walk(robot: Robot, nominal: bool = False, keep=(), simplify: bool = False,
+                  float_trig: bool = True) -> SymbolicWalk:
+    """Walk `robot.steps` symbolically (see the module docstring for `nominal` and `keep`).
+
+    `simplify` tidies every frame entry as soon as it is made (`tidy`), so that angle sums are
+    collected one joint at a time (cos(q1 + q2), then cos(q1 + q2 + q3), ...). That is cheap when
+    only q is symbolic; with symbolic parameters the expansion it needs grows quickly.
+
+    `float_trig` (nominal values only): the sine and cosine of a constant angle that is not an
+    exact multiple of π (say a calibrated α = −89.98°) are evaluated to 15-digit floats. Kept
+    exact, every such rotation doubles the number of terms (cos(1/20)·sin(1/10)·... cannot
+    merge), and a calibrated 6-axis arm takes minutes; as floats the coefficients merge.
+    """
     import sympy
 
     q = joint_symbols(robot)
@@ -135,43 +150,124 @@ def symbolic_walk(robot: Robot, nominal: bool = False, keep=()) -> SymbolicWalk:
     cols = [sympy.Matrix([1, 0, 0]), sympy.Matrix([0, 1, 0]), sympy.Matrix([0, 0, 1])]
     origin = sympy.zeros(3, 1)
     s_axis, s_origin = [], []
+    s_frame, s_trig = [], []
+    fix = (lambda m: m.applyfunc(tidy)) if simplify else (lambda m: m)
     for s in robot.steps:
         amount = vals[s.param]
         if s.joint >= 0:
             amount = amount + (q[s.joint] if s.gain < 0 else vals[s.gain] * q[s.joint])
         s_axis.append(cols[s.axis])
         s_origin.append(origin)
+        s_frame.append(cols)
         if amount == 0:
+            s_trig.append(None)
             continue  # identity step (recorded above: its column still exists)
         if s.kind == "P":
-            origin = origin + amount * cols[s.axis]
+            s_trig.append(amount)
+            origin = fix(origin + amount * cols[s.axis])
         else:
             u, v = _PAIRS[s.axis]
-            c, sn = sympy.cos(amount), sympy.sin(amount)
+            c, sn = _cos_sin(amount, float_trig)
+            s_trig.append((c, sn))
             cu, cv = cols[u], cols[v]
             cols = list(cols)
-            cols[u] = c * cu + sn * cv
-            cols[v] = c * cv - sn * cu
-    return SymbolicWalk(cols, origin, s_axis, s_origin, q, vals)
+            cols[u] = fix(c * cu + sn * cv)
+            cols[v] = fix(c * cv - sn * cu)
+    return SymbolicWalk(cols, origin, s_axis, s_origin, s_frame, s_trig, q, vals)
 
 
-def symbolic_fk(robot: Robot, nominal: bool = False, keep=()):
-    """Base-to-tool transform as (R 3x3, p 3x1) sympy matrices, in q1..qn and (unless `nominal`)
-    the parameters named after `robot.all_parameter_names`."""
+def _cos_sin(amount, float_trig: bool):
     import sympy
 
-    w = symbolic_walk(robot, nominal, keep)
+    c, sn = sympy.cos(amount), sympy.sin(amount)
+    if float_trig and amount.is_number and (c.has(sympy.cos, sympy.sin) or sn.has(sympy.cos, sympy.sin)):
+        c, sn = sympy.Float(math.cos(float(amount)), 15), sympy.Float(math.sin(float(amount)), 15)
+    return c, sn
+
+
+def _tip_in_step_frames(robot: Robot, w: SymbolicWalk, simplify: bool, down_to: int = 0) -> list:
+    """Per step k >= `down_to`: the tip's coordinates in the frame step k acts in,
+    T_k·T_{k+1}···0, built backwards from the tip (so it holds only the joint variables from
+    step k on). Entries below `down_to` are None."""
+    import sympy
+
+    fix = (lambda m: m.applyfunc(tidy)) if simplify else (lambda m: m)
+    v = sympy.zeros(3, 1)
+    out = [None] * len(robot.steps)
+    for k in range(len(robot.steps) - 1, down_to - 1, -1):
+        s, trig = robot.steps[k], w.step_trig[k]
+        if trig is not None:
+            v = list(v)
+            if s.kind == "P":
+                v[s.axis] = v[s.axis] + trig
+            else:  # new-frame coordinates (.., v_u, v_v) -> old: rotate by the step's angle
+                (c, sn), (a, b) = trig, _PAIRS[s.axis]
+                v[a], v[b] = c * v[a] - sn * v[b], sn * v[a] + c * v[b]
+            v = fix(sympy.Matrix(v))
+        out[k] = v
+    return out
+
+
+def tidy(expr):
+    """A cheap trigonometric normal form: expand; replace sin(x)**2 by 1 − cos(x)**2 (so
+    sin² + cos² cancels: the exact normal form for these identities); expand again; collect
+    cos(a)cos(b) − sin(a)sin(b) into cos(a + b) etc. (sympy's fu rule TR10i).
+
+    Applied entry by entry during the walk and once more on the Jacobian columns. On the nominal
+    PUMA 560 (24 columns) that takes ~0.2 s and gives expressions no longer than
+    ``trigsimp(expand(.))`` does in ~3 s (UR5: ~0.3 s against ~20 s); trigsimp alone also leaves
+    product-to-sum terms like sin(q1 − q3), and simplify() takes minutes. Sums of more than
+    `_TR10I_TERMS` terms are left expanded (TR10i tries every pair of terms).
+    """
+    import sympy
+    from sympy.simplify.fu import TR10i
+
+    if not expr.has(sympy.sin, sympy.cos):
+        return expr if expr.is_number else sympy.expand(expr)
+    e = sympy.expand(expr)
+    e = e.replace(lambda x: x.is_Pow and isinstance(x.base, sympy.sin) and x.exp.is_Integer and x.exp >= 2,
+                  lambda x: (1 - sympy.cos(x.base.args[0]) ** 2) ** (x.exp // 2) * sympy.sin(x.base.args[0]) ** (x.exp % 2))
+    e = sympy.expand(e)
+    if e.has(sympy.Float):  # float_trig coefficients: drop rounding residue (sin² + cos² − 1 ~ 1e-17)
+        e = e.xreplace({f: sympy.S.Zero for f in e.atoms(sympy.Float) if abs(f) < _CHOP})
+    if e.is_Add and len(e.args) > _TR10I_TERMS:
+        return e
+    return TR10i(e)
+
+
+def symbolic_fk(robot: Robot, nominal: bool = False, keep=(), simplify: bool | None = None,
+                float_trig: bool = True):
+    """Base-to-tool transform as (R 3x3, p 3x1) sympy matrices, in q1..qn and (unless `nominal`)
+    the parameters named after `robot.all_parameter_names`. `simplify` (default: when nominal and
+    nothing kept) tidies the entries as the walk goes (`tidy`)."""
+    import sympy
+
+    simplify = (nominal and not keep) if simplify is None else simplify
+    w = symbolic_walk(robot, nominal, keep, simplify, float_trig)
     return sympy.Matrix.hstack(*w.axes), w.origin
 
 
 # -- the symbolic Jacobian -------------------------------------------------------------------
-def _columns(robot: Robot, w: SymbolicWalk, names, measure: str):
-    """Per name: (position column 3x1, rotation column 3x1), from the recorded walk."""
+def _columns(robot: Robot, w: SymbolicWalk, names, measure: str, local: bool = False):
+    """Per name: (position column 3x1, rotation column 3x1), from the recorded walk.
+
+    `local`: take the cross product in the step's own frame, w × (p − o) = R_k (e × v_k) with
+    v_k the tip in that frame (`_tip_in_step_frames`): the same vector, but a product of an
+    upstream factor (R_k) and a downstream one (v_k) that needs no cancelling, where the world
+    form multiplies two long world vectors and relies on sin² + cos² = 1 to shrink back. Used
+    when simplifying (several times faster on the nominal PUMA, ~4x on a calibrated one), for
+    rotation steps whose frame moves with q (a constant frame, e.g. the base's, gains nothing).
+    """
     import sympy
 
     index = {nm: k for k, nm in enumerate(robot.all_parameter_names)}
     owner = {s.param: k for k, s in enumerate(robot.steps)}
     gain_of = {s.gain: k for k, s in enumerate(robot.steps) if s.gain >= 0}
+    moving = [local and any(c.has(*w.q) for col in f for c in col) for f in w.step_frame]
+    wanted = [owner.get(index[nm], gain_of.get(index[nm])) for nm in names if nm in index]
+    wanted = [k for k in wanted if k is not None and moving[k] and robot.steps[k].kind == "R"]
+    tips = _tip_in_step_frames(robot, w, True, min(wanted)) if wanted else None
+
     p = w.origin
     out = []
     for nm in names:
@@ -187,6 +283,12 @@ def _columns(robot: Robot, w: SymbolicWalk, names, measure: str):
         axis = w.step_axis[st]
         if s.kind == "P":
             col_p, col_r = axis, sympy.zeros(3, 1)
+        elif moving[st]:
+            e = sympy.zeros(3, 1)
+            e[s.axis] = 1
+            ev = e.cross(tips[st])
+            col_p = sum((ev[j] * w.step_frame[st][j] for j in range(3)), sympy.zeros(3, 1))
+            col_r = axis
         else:
             col_p, col_r = axis.cross(p - w.step_origin[st]), axis
         if scale is not None:
@@ -196,41 +298,39 @@ def _columns(robot: Robot, w: SymbolicWalk, names, measure: str):
 
 
 def symbolic_jacobian(robot: Robot, names=None, measure: str = "position", nominal: bool = False,
-                      keep=(), simplify: bool | None = None):
+                      keep=(), simplify: bool | None = None, float_trig: bool = True):
     """The identification Jacobian of one pose as a sympy Matrix: 3 rows (x, y, z) for
     "position", 6 (then the world rotation vector) for "pose"; one column per name (default
     `robot.parameter_names`), derivatives with respect to SI values.
 
     `nominal=True` substitutes the nominal parameter values exactly (except `keep`), leaving q.
-    `simplify` (default: only when nominal and nothing kept) runs `trigsimp` on every entry.
+    `simplify` (default: only when nominal and nothing kept) tidies the frames during the walk
+    and every entry at the end (`tidy`; cheap when only q is symbolic). `float_trig`: see
+    `symbolic_walk` (constant angles that are not multiples of π get float sines and cosines).
     """
     import sympy
 
     if measure not in _MEASURE_ROWS:
         raise ValueError(f"unknown measure {measure!r}; choose from {', '.join(_MEASURE_ROWS)}")
     names = robot.parameter_names if names is None else tuple(names)
-    w = symbolic_walk(robot, nominal, keep)
-    cols = _columns(robot, w, names, measure)
+    simplify = (nominal and not keep) if simplify is None else simplify
+    w = symbolic_walk(robot, nominal, keep, simplify, float_trig)
+    cols = _columns(robot, w, names, measure, local=simplify)
     blocks = [cp if cr is None else cp.col_join(cr) for cp, cr in cols]
     J = sympy.Matrix.hstack(*blocks) if blocks else sympy.zeros(_MEASURE_ROWS[measure], 0)
-    if simplify is None:
-        simplify = nominal and not keep
     if simplify:
         memo: dict = {}
-        J = J.applyfunc(lambda e: memo[e] if e in memo else memo.setdefault(e, _cheap_simplify(e)))
+        J = J.applyfunc(lambda e: memo[e] if e in memo else memo.setdefault(e, _final(e)))
     return J
 
 
-def _cheap_simplify(expr):
-    """``trigsimp(expand(expr))``: expanding first gives trigsimp a flat sum of products of
-    sines and cosines, which it collects into sin(q2 + q3) etc. Measured on the nominal PUMA 560
-    (24 columns): ~2 s in all, against ~3 s for trigsimp alone (whose results are also longer,
-    with product-to-sum terms like sin(q1 − q3)), 2 s for fu(), and minutes for simplify()."""
+def _final(expr):
+    """`tidy`, then the shorter of that and its common factors pulled out (factor_terms)."""
     import sympy
 
-    if expr.is_number or not expr.has(sympy.sin, sympy.cos):
-        return expr
-    return sympy.trigsimp(sympy.expand(expr))
+    e = tidy(expr)
+    f = sympy.factor_terms(e)
+    return f if sympy.count_ops(f) < sympy.count_ops(e) else e
 
 
 def lambdify_jacobian(robot: Robot, names=None, measure: str = "position"):
