@@ -25,30 +25,26 @@ def jacobian_blocks(robot: Robot, Q, values: np.ndarray | None = None, names=Non
     gain_of = {s.gain: k for k, s in enumerate(robot.steps) if s.gain >= 0}
     N = w.origin.shape[0]
     p = w.origin
-    step_of = np.empty(len(names), dtype=int)
-    gain_cols = []
+    Jp = np.empty((N, 3, len(names)))
+    Jr = np.empty((N, 3, len(names))) if rotation else None
     for c, nm in enumerate(names):
         k = index[nm]
         if k in owner:
-            step_of[c] = owner[k]
+            st, scale = owner[k], None
         else:  # a gain: the column of the step it multiplies, times q
-            step_of[c] = gain_of[k]
-            gain_cols.append(c)
-    # Gather every column's world axis and origin, then one vectorised cross product.
-    axes = np.stack([np.broadcast_to(w.step_axis[st], (N, 3)) for st in step_of], axis=2)
-    rot = np.array([robot.steps[st].kind == "R" for st in step_of])
-    Jp = axes.copy()
-    if rot.any():
-        origins = np.stack([np.broadcast_to(w.step_origin[st], (N, 3)) for st in step_of[rot]], axis=2)
-        Jp[:, :, rot] = np.cross(axes[:, :, rot], p[:, :, None] - origins, axis=1)
-    Jr = None
-    if rotation:
-        Jr = np.where(rot[None, None, :], axes, 0.0)
-    for c in gain_cols:
-        q = w.joint_values[:, robot.steps[step_of[c]].joint][:, None]
-        Jp[:, :, c] *= q
+            st = gain_of[k]
+            scale = w.joint_values[:, robot.steps[st].joint][:, None]
+        s = robot.steps[st]
+        axis = w.step_axis[st]
+        if s.kind == "P":
+            col_p, col_r = axis, 0.0
+        else:
+            col_p, col_r = np.cross(axis, p - w.step_origin[st]), axis
+        if scale is not None:
+            col_p, col_r = col_p * scale, col_r * scale
+        Jp[:, :, c] = col_p
         if rotation:
-            Jr[:, :, c] *= q
+            Jr[:, :, c] = col_r
     return p, Jp, Jr, w
 
 

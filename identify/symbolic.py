@@ -21,16 +21,26 @@ With ``nominal=True`` the robot's nominal values are substituted *exactly* (`exa
 lengths via ``nsimplify(rational=True)``, so 0.4318 is 2159/5000; angles that are multiples of
 π/12 become exact multiples of π, so cos(−π/2) is 0 and whole terms drop out), leaving only q
 symbolic. Steps whose amount is exactly zero are skipped (as the numeric walk does), which is
-what keeps nominal expressions short.
+what keeps nominal expressions short. Other constant angles (a calibrated α = −89.98°) get
+15-digit float sines and cosines (`float_trig`): kept exact they multiply out without end.
 
-Simplification is cheap by design: per entry ``trigsimp`` only when parameters are substituted
-(nominal mode: ~0.1 s per PUMA column); with parameters symbolic the entries are left as the walk
-builds them (products of sines and cosines, unexpanded). `lambdify_jacobian` compiles the
-all-symbolic Jacobian with common-subexpression elimination.
+Simplification is cheap by design, and only on by default in nominal mode (`tidy`: expand,
+sin² → 1 − cos², collect angle sums with sympy's TR10i rule, applied to every frame entry as
+the walk goes, so sums build up one joint at a time). Two more things keep it fast: the
+Jacobian's cross products are taken in each step's own frame, R_k·(e × v_k) with v_k the tip
+seen from that frame, built backwards (the same vector as w × (p − o), but with nothing to
+cancel), and a constant leading transform (base, Rx(α0)·Tx(a0)) is applied once at the end.
+trigsimp gives no shorter results 10-80x slower (PUMA 560: 3 s, UR5: 20 s) and simplify()
+takes minutes. With parameters symbolic the entries are left as the walk builds them (products
+of sines and cosines, unexpanded, sharing sub-trees); `lambdify_jacobian` compiles them with a
+DAG-aware common-subexpression elimination.
 
-Timing (this machine, Python 3, sympy 1.14): ``symbolic_report(load_robot('puma560'))`` in a
-fresh interpreter takes about 2.6 s wall time, sympy import (~0.4 s) included
-(``python3 -c "import identify, identify.symbolic as s; s.symbolic_report(identify.load_robot('puma560'))"``).
+Timing (this machine, 2 CPUs, Python 3.11, sympy 1.14): ``symbolic_report(load_robot('puma560'))``
+in a fresh interpreter takes about 0.5 s wall time, sympy import (~0.25 s) included; the
+Jacobian itself ~0.15 s (``time python3 -c "import identify, identify.symbolic as s;
+s.symbolic_report(identify.load_robot('puma560'))"``; up to ~1 s when the machine is busy).
+UR5: ~0.55 s. A "calibrated" 6-axis arm (no round angles, so nothing drops out) takes ~7-11 s
+and gives pages of output; a calibrated 4-axis SCARA ~1 s.
 
 sympy is imported inside the functions only: importing this module is cheap (the CLI imports it
 lazily, and must start fast).
@@ -39,6 +49,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -47,7 +58,7 @@ from .robot import Robot
 _PAIRS = {0: (1, 2), 1: (2, 0), 2: (0, 1)}  # rotation about k turns column u towards column v
 _MEASURE_ROWS = {"position": 3, "pose": 6}
 _CHOP = 1e-13  # float coefficients below this are rounding residue (see `tidy`)
-_TR10I_TERMS = 48  # sums longer than this are left expanded by `tidy` (PUMA 560: at most 12)
+_TR10I_TERMS = 24  # sums longer than this are left expanded by `tidy` (PUMA 560, UR5: at most 8)
 
 
 # -- symbols and exact values ---------------------------------------------------------------
@@ -139,41 +150,68 @@ def symbolic_walk(robot: Robot, nominal: bool = False, keep=(), simplify: bool =
     only q is symbolic; with symbolic parameters the expansion it needs grows quickly.
 
     `float_trig` (nominal values only): the sine and cosine of a constant angle that is not an
-    exact multiple of π (say a calibrated α = −89.98°) are evaluated to 15-digit floats. Kept
+    exact multiple of π/12 (say a calibrated α = −89.98°) are evaluated to 15-digit floats. Kept
     exact, every such rotation doubles the number of terms (cos(1/20)·sin(1/10)·... cannot
     merge), and a calibrated 6-axis arm takes minutes; as floats the coefficients merge.
     """
-    import sympy
-
     q = joint_symbols(robot)
     vals = _parameter_vector(robot, nominal, keep)
+    return _walk(robot, vals, q, 0, len(robot.steps), simplify, float_trig)
+
+
+def _walk(robot: Robot, vals, q, start: int, stop: int, simplify: bool, float_trig: bool) -> SymbolicWalk:
+    """Walk steps[start:stop] from the identity frame; per-step lists are indexed like
+    `robot.steps` (None outside the range)."""
+    import sympy
+
     cols = [sympy.Matrix([1, 0, 0]), sympy.Matrix([0, 1, 0]), sympy.Matrix([0, 0, 1])]
     origin = sympy.zeros(3, 1)
-    s_axis, s_origin = [], []
-    s_frame, s_trig = [], []
+    none = [None] * len(robot.steps)
+    s_axis, s_origin, s_frame, s_trig = list(none), list(none), list(none), list(none)
     fix = (lambda m: m.applyfunc(tidy)) if simplify else (lambda m: m)
-    for s in robot.steps:
+    for k in range(start, stop):
+        s = robot.steps[k]
         amount = vals[s.param]
         if s.joint >= 0:
             amount = amount + (q[s.joint] if s.gain < 0 else vals[s.gain] * q[s.joint])
-        s_axis.append(cols[s.axis])
-        s_origin.append(origin)
-        s_frame.append(cols)
+        s_axis[k], s_origin[k], s_frame[k] = cols[s.axis], origin, cols
         if amount == 0:
-            s_trig.append(None)
             continue  # identity step (recorded above: its column still exists)
         if s.kind == "P":
-            s_trig.append(amount)
+            s_trig[k] = amount
             origin = fix(origin + amount * cols[s.axis])
         else:
             u, v = _PAIRS[s.axis]
             c, sn = _cos_sin(amount, float_trig)
-            s_trig.append((c, sn))
+            s_trig[k] = (c, sn)
             cu, cv = cols[u], cols[v]
             cols = list(cols)
             cols[u] = fix(c * cu + sn * cv)
             cols[v] = fix(c * cv - sn * cu)
     return SymbolicWalk(cols, origin, s_axis, s_origin, s_frame, s_trig, q, vals)
+
+
+def _split_walk(robot: Robot, nominal: bool, keep, float_trig: bool):
+    """For simplifying: the constant leading steps (base, and e.g. Rx(α0)·Tx(a0)) walked on their
+    own, giving (R0, t0), and the rest walked from the identity frame. Everything downstream is
+    then R0·(local): a non-trivial base rotation is applied once, at the end, instead of
+    multiplying into every frame of the chain (which made the walk ~5x slower)."""
+    import sympy
+
+    q = joint_symbols(robot)
+    vals = _parameter_vector(robot, nominal, keep)
+    m = next((k for k, s in enumerate(robot.steps) if s.joint >= 0), len(robot.steps))
+    pre = _walk(robot, vals, q, 0, m, True, float_trig)
+    rest = _walk(robot, vals, q, m, len(robot.steps), True, float_trig)
+    return m, sympy.Matrix.hstack(*pre.axes), pre.origin, pre, rest
+
+
+def _rotate(R0, v):
+    """R0·v for a constant rotation R0, expanded (coefficients merge) but not re-collected: the
+    angle sums were collected in `v`, and TR10i over the ~3x longer rotated sums costs ~10x."""
+    if all(x in (0, 1, -1) for x in R0):  # a signed permutation (the usual case: no base rotation)
+        return R0 * v
+    return (R0 * v).applyfunc(lambda e: tidy(e, collect=False))
 
 
 def _cos_sin(amount, float_trig: bool):
@@ -208,7 +246,7 @@ def _tip_in_step_frames(robot: Robot, w: SymbolicWalk, simplify: bool, down_to: 
     return out
 
 
-def tidy(expr):
+def tidy(expr, collect: bool = True):
     """A cheap trigonometric normal form: expand; replace sin(x)**2 by 1 − cos(x)**2 (so
     sin² + cos² cancels: the exact normal form for these identities); expand again; collect
     cos(a)cos(b) − sin(a)sin(b) into cos(a + b) etc. (sympy's fu rule TR10i).
@@ -230,7 +268,7 @@ def tidy(expr):
     e = sympy.expand(e)
     if e.has(sympy.Float):  # float_trig coefficients: drop rounding residue (sin² + cos² − 1 ~ 1e-17)
         e = e.xreplace({f: sympy.S.Zero for f in e.atoms(sympy.Float) if abs(f) < _CHOP})
-    if e.is_Add and len(e.args) > _TR10I_TERMS:
+    if not collect or (e.is_Add and len(e.args) > _TR10I_TERMS):
         return e
     return TR10i(e)
 
@@ -243,13 +281,17 @@ def symbolic_fk(robot: Robot, nominal: bool = False, keep=(), simplify: bool | N
     import sympy
 
     simplify = (nominal and not keep) if simplify is None else simplify
-    w = symbolic_walk(robot, nominal, keep, simplify, float_trig)
-    return sympy.Matrix.hstack(*w.axes), w.origin
+    if not simplify:
+        w = symbolic_walk(robot, nominal, keep, False, float_trig)
+        return sympy.Matrix.hstack(*w.axes), w.origin
+    _, R0, t0, _, rest = _split_walk(robot, nominal, keep, float_trig)
+    R = sympy.Matrix.hstack(*(_rotate(R0, c) for c in rest.axes))
+    return R, (t0 + _rotate(R0, rest.origin)).applyfunc(tidy)
 
 
 # -- the symbolic Jacobian -------------------------------------------------------------------
-def _columns(robot: Robot, w: SymbolicWalk, names, measure: str, local: bool = False):
-    """Per name: (position column 3x1, rotation column 3x1), from the recorded walk.
+def _columns(robot: Robot, w: SymbolicWalk, names, measure: str, local: bool = False, frame=None):
+    """Per name: (position column 3x1, rotation column 3x1), from the recorded walk `w`.
 
     `local`: take the cross product in the step's own frame, w × (p − o) = R_k (e × v_k) with
     v_k the tip in that frame (`_tip_in_step_frames`): the same vector, but a product of an
@@ -257,22 +299,28 @@ def _columns(robot: Robot, w: SymbolicWalk, names, measure: str, local: bool = F
     form multiplies two long world vectors and relies on sin² + cos² = 1 to shrink back. Used
     when simplifying (several times faster on the nominal PUMA, ~4x on a calibrated one), for
     rotation steps whose frame moves with q (a constant frame, e.g. the base's, gains nothing).
+
+    `frame` = (m, pre, R0, t0): `w` covers steps m.. from the identity frame (`_split_walk`),
+    `pre` the constant steps before m; columns are then rotated into the world by R0.
     """
     import sympy
 
     index = {nm: k for k, nm in enumerate(robot.all_parameter_names)}
+    unknown = [nm for nm in names if nm not in index]
+    if unknown:
+        raise ValueError(f"{robot.name}: unknown parameter(s) {unknown}")
     owner = {s.param: k for k, s in enumerate(robot.steps)}
     gain_of = {s.gain: k for k, s in enumerate(robot.steps) if s.gain >= 0}
-    moving = [local and any(c.has(*w.q) for col in f for c in col) for f in w.step_frame]
-    wanted = [owner.get(index[nm], gain_of.get(index[nm])) for nm in names if nm in index]
+    m, pre, R0, t0 = frame if frame is not None else (0, None, None, None)
+    moving = [local and f is not None and any(c.has(*w.q) for col in f for c in col) for f in w.step_frame]
+    wanted = [owner.get(index[nm], gain_of.get(index[nm])) for nm in names]
     wanted = [k for k in wanted if k is not None and moving[k] and robot.steps[k].kind == "R"]
     tips = _tip_in_step_frames(robot, w, True, min(wanted)) if wanted else None
+    p_world = None
+    fin = _final if local else (lambda e: e)
 
-    p = w.origin
     out = []
     for nm in names:
-        if nm not in index:
-            raise ValueError(f"{robot.name}: unknown parameter {nm!r}")
         k = index[nm]
         if k in owner:
             st, scale = owner[k], None
@@ -280,17 +328,28 @@ def _columns(robot: Robot, w: SymbolicWalk, names, measure: str, local: bool = F
             st = gain_of[k]
             scale = w.q[robot.steps[st].joint]
         s = robot.steps[st]
-        axis = w.step_axis[st]
-        if s.kind == "P":
-            col_p, col_r = axis, sympy.zeros(3, 1)
-        elif moving[st]:
-            e = sympy.zeros(3, 1)
-            e[s.axis] = 1
-            ev = e.cross(tips[st])
-            col_p = sum((ev[j] * w.step_frame[st][j] for j in range(3)), sympy.zeros(3, 1))
-            col_r = axis
+        if st < m:  # a constant leading step: world quantities from `pre`
+            if p_world is None:
+                p_world = t0 + _rotate(R0, w.origin)
+            axis = pre.step_axis[st]
+            if s.kind == "P":
+                col_p, col_r = axis, sympy.zeros(3, 1)
+            else:
+                col_p, col_r = axis.cross(p_world - pre.step_origin[st]).applyfunc(fin), axis
         else:
-            col_p, col_r = axis.cross(p - w.step_origin[st]), axis
+            axis = w.step_axis[st]
+            if s.kind == "P":
+                col_p, col_r = axis, sympy.zeros(3, 1)
+            elif moving[st]:
+                e = sympy.zeros(3, 1)
+                e[s.axis] = 1
+                ev = e.cross(tips[st])
+                col_p = sum((ev[j] * w.step_frame[st][j] for j in range(3)), sympy.zeros(3, 1))
+                col_p, col_r = col_p.applyfunc(fin), axis
+            else:
+                col_p, col_r = axis.cross(w.origin - w.step_origin[st]).applyfunc(fin), axis
+            if R0 is not None:
+                col_p, col_r = _rotate(R0, col_p), _rotate(R0, col_r)
         if scale is not None:
             col_p, col_r = col_p * scale, col_r * scale
         out.append((col_p, col_r) if measure == "pose" else (col_p, None))
@@ -305,8 +364,9 @@ def symbolic_jacobian(robot: Robot, names=None, measure: str = "position", nomin
 
     `nominal=True` substitutes the nominal parameter values exactly (except `keep`), leaving q.
     `simplify` (default: only when nominal and nothing kept) tidies the frames during the walk
-    and every entry at the end (`tidy`; cheap when only q is symbolic). `float_trig`: see
-    `symbolic_walk` (constant angles that are not multiples of π get float sines and cosines).
+    and every entry at the end (`tidy`; cheap when only q is symbolic, slow otherwise).
+    `float_trig`: see `symbolic_walk` (constant angles that are not multiples of π/12 get float
+    sines and cosines).
     """
     import sympy
 
@@ -314,16 +374,16 @@ def symbolic_jacobian(robot: Robot, names=None, measure: str = "position", nomin
         raise ValueError(f"unknown measure {measure!r}; choose from {', '.join(_MEASURE_ROWS)}")
     names = robot.parameter_names if names is None else tuple(names)
     simplify = (nominal and not keep) if simplify is None else simplify
-    w = symbolic_walk(robot, nominal, keep, simplify, float_trig)
-    cols = _columns(robot, w, names, measure, local=simplify)
-    blocks = [cp if cr is None else cp.col_join(cr) for cp, cr in cols]
-    J = sympy.Matrix.hstack(*blocks) if blocks else sympy.zeros(_MEASURE_ROWS[measure], 0)
     if simplify:
-        memo: dict = {}
-        J = J.applyfunc(lambda e: memo[e] if e in memo else memo.setdefault(e, _final(e)))
-    return J
+        m, R0, t0, pre, rest = _split_walk(robot, nominal, keep, float_trig)
+        cols = _columns(robot, rest, names, measure, local=True, frame=(m, pre, R0, t0))
+    else:
+        cols = _columns(robot, symbolic_walk(robot, nominal, keep, False, float_trig), names, measure)
+    blocks = [cp if cr is None else cp.col_join(cr) for cp, cr in cols]
+    return sympy.Matrix.hstack(*blocks) if blocks else sympy.zeros(_MEASURE_ROWS[measure], 0)
 
 
+@lru_cache(maxsize=4096)  # sympy expressions are immutable and hashable; columns repeat a lot
 def _final(expr):
     """`tidy`, then the shorter of that and its common factors pulled out (factor_terms)."""
     import sympy
@@ -408,10 +468,11 @@ def _lambdify(robot: Robot, entries: list):
 def symbolic_report(robot: Robot, fmt: str = "md", names=None) -> str:
     """The symbolic position-Jacobian columns ∂p/∂(parameter), one block per active parameter.
 
-    Nominal parameter values are substituted exactly and the joint variables q1..qn kept
-    symbolic (each column is the derivative at the nominal geometry, as a function of the pose);
-    keeping all parameters symbolic makes the PUMA 560 columns pages long.
-    `fmt`: "md" (Markdown with LaTeX displays) or "text" (sympy's str()).
+    Nominal parameter values are substituted (exactly, see `exact_value`) and the joint
+    variables q1..qn kept symbolic: each column is the derivative at the nominal geometry, as a
+    function of the pose. Keeping all parameters symbolic makes the PUMA 560 columns pages long
+    (and their simplification slow). `fmt`: "md" (Markdown with LaTeX displays) or "text"
+    (sympy's str()). `names`: the columns (default `robot.parameter_names`).
     """
     import sympy
 
@@ -422,15 +483,20 @@ def symbolic_report(robot: Robot, fmt: str = "md", names=None) -> str:
     names = robot.parameter_names if names is None else tuple(names)
     J = symbolic_jacobian(robot, names, "position", nominal=True)
     qs = ", ".join(f"q{i}" for i in range(1, robot.n + 1))
+    angles = [v for nm, v in zip(robot.all_parameter_names, robot.values) if _is_angle(robot, nm)]
+    round_angles = all(exact_value(v, True).is_zero or exact_value(v, True).has(sympy.pi) for v in angles)
+    how = "exactly: lengths as fractions, angles as multiples of π" if round_angles else (
+        "lengths as exact fractions, angles that are multiples of 15° as multiples of π, the sines "
+        "and cosines of other constant angles as decimals, shown to 6 significant digits")
+    J = J.applyfunc(lambda e: e.xreplace({f: sympy.Float(f, 6) for f in e.atoms(sympy.Float)}))
     lines: list[str] = []
     if fmt == "md":
         ln = _latex_names(robot)
         lines += [f"# Symbolic position Jacobian: {robot.name}", "",
                   f"Substitution: the nominal parameter values of `{robot.name}` are substituted "
-                  f"(exactly: lengths as rationals, angles as multiples of π); the joint variables "
-                  f"{qs} stay symbolic (radians, or metres for prismatic joints). Each column is "
-                  "∂p/∂(parameter) at the nominal geometry, p the tool point in the base frame "
-                  f"({robot.convention}, SI units).", ""]
+                  f"({how}); the joint variables {qs} stay symbolic (radians, or metres for "
+                  "prismatic joints). Each column is ∂p/∂(parameter) at the nominal geometry, "
+                  f"p the tool point in the base frame ({robot.convention}, SI units).", ""]
         for c, nm in enumerate(names):
             col = J[:, c]
             body = r" \\ ".join(sympy.latex(e, symbol_names=ln) for e in col)
@@ -439,7 +505,7 @@ def symbolic_report(robot: Robot, fmt: str = "md", names=None) -> str:
                       f"\\begin{{bmatrix}} {body} \\end{{bmatrix}} $$", ""]
     else:
         lines += [f"Symbolic position Jacobian: {robot.name}",
-                  f"Substitution: nominal parameter values substituted (exact); joint variables "
+                  f"Substitution: nominal parameter values substituted ({how}); joint variables "
                   f"{qs} symbolic. Columns dp/d(parameter) at the nominal geometry, rows x, y, z "
                   f"({robot.convention}, SI units).", ""]
         for c, nm in enumerate(names):

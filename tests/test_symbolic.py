@@ -31,12 +31,30 @@ def _families_robot() -> identify.Robot:
     return r.with_families("gains", "base", "tool")
 
 
+def _calibrated_scara() -> identify.Robot:
+    """A "calibrated" robot: every geometric parameter off its round value by ~1e-3, so no angle
+    is a multiple of π/12 and the nominal walk takes the float_trig path."""
+    base = identify.load_robot("scara")
+    rng = np.random.default_rng(5)
+    return base.with_values({nm: base.nominal()[nm] + 1e-3 * rng.normal() for nm in base.parameter_names})
+
+
+def _hayati() -> identify.Robot:
+    """A Hayati-convention arm (Rx(α)·Ry(β)·Tx(a)·Rz(θ) rows) with nearly parallel axes 2, 3."""
+    J = identify.Joint
+    return identify.Robot("hayati3", "hayati",
+                          (J("R", a=0.0, alpha=0.0, beta=0.0), J("R", a=0.5, alpha=math.pi / 2, beta=0.01),
+                           J("R", a=0.4, alpha=0.0, beta=-0.02, theta=0.1)), tool_xyz=(0.3, 0.0, 0.1))
+
+
 ROBOTS = {
     "puma560": lambda: identify.load_robot("puma560"),  # mdh
     "puma560-dh": lambda: identify.load_robot("puma560-dh"),  # dh
     "stanford": lambda: identify.load_robot("stanford"),  # dh with a prismatic joint
-    "families": _families_robot,
+    "families": _families_robot,  # gains, base, tool (with rpy) switched on
 }
+ROBOTS["calibrated-scara"] = _calibrated_scara  # mdh with a prismatic joint, no round angles
+ROBOTS["hayati"] = _hayati
 
 
 @lru_cache(maxsize=None)
@@ -101,18 +119,34 @@ def test_jacobian_layout(key):
     _close(f(q), identify.jacobian(r, q, names=names))
 
 
-@pytest.mark.parametrize("key", ["puma560", "stanford", "families"])
-def test_nominal_jacobian_matches_numeric(key):
-    """nominal=True substitutes the exact nominal values: still the same Jacobian."""
+@pytest.mark.parametrize("simplify", [None, False])  # None: the default (simplified) path
+@pytest.mark.parametrize("key", list(ROBOTS))
+def test_nominal_jacobian_matches_numeric(key, simplify):
+    """nominal=True substitutes the nominal values (exactly where they are round): still the
+    same Jacobian, whether simplified (local cross products, base rotation applied last,
+    `tidy`) or not (the plain world-frame walk)."""
     r = robot(key)
+    q = S.joint_symbols(r)
     for measure in MEASURES:
-        J = S.symbolic_jacobian(r, measure=measure, nominal=True, simplify=False)
-        q = S.joint_symbols(r)
+        J = S.symbolic_jacobian(r, measure=measure, nominal=True, simplify=simplify)
         assert J.free_symbols <= set(q)
         f = sympy.lambdify([q], list(J), "numpy")
         for qv in _poses(r, 7, N=3):
             got = np.array([float(v) for v in f(qv)]).reshape(J.shape)
             _close(got, identify.jacobian(r, qv, measure))
+
+
+@pytest.mark.parametrize("key", list(ROBOTS))
+def test_nominal_fk_matches_numeric(key):
+    r = robot(key)
+    q = S.joint_symbols(r)
+    for simplify in (None, False):
+        R, p = S.symbolic_fk(r, nominal=True, simplify=simplify)
+        assert (R.free_symbols | p.free_symbols) <= set(q)
+        f = sympy.lambdify([q], list(R.row_join(p)), "numpy")
+        for qv in _poses(r, 11, N=3):
+            got = np.array([float(v) for v in f(qv)]).reshape(3, 4)
+            _close(got, r.fk(qv)[0][:3, :])
 
 
 def test_nominal_keep_leaves_those_symbolic():
@@ -234,6 +268,13 @@ def test_report_families_robot():
     r = robot("families")
     text = S.symbolic_report(r, fmt="md")
     assert "## tool_roll" in text and r"\mathrm{tool}_{\mathrm{roll}}" in text and "## K1" in text
+    assert "shown to 6 significant digits" in text  # its base/tool angles are not multiples of 15°
+
+
+def test_report_hayati_floats_are_rounded():
+    text = S.symbolic_report(robot("hayati"), fmt="text")
+    assert "β1 (beta1):" in text
+    assert "0.999950000416665" not in text and "0.99995*cos(q1)" in text  # cos(0.01), 6 digits
 
 
 def test_import_does_not_load_sympy():
