@@ -226,3 +226,23 @@ def test_cli_errors_exit_2(cli, tmp_path, capsys):
     err = capsys.readouterr().err
     assert "warning" in err and "at least 6" in err
     assert "\r" not in err  # no progress when stderr is not a terminal
+
+
+def test_selected_fixed_point_poses_give_the_notes_table(tmp_path):
+    """`identify poses ... --count 32` then `identify analyze --poses-file` on them: the notes'
+    one-point table (statuses from the analysis of the chosen poses, not from the defaults)."""
+    import json
+
+    from identify.cli import main
+
+    poses = tmp_path / "poses.csv"
+    report = tmp_path / "report.json"
+    assert main(["poses", "puma560", "--method", "fixed-point", "--count", "32", "--output", str(poses),
+                 "--summary", str(tmp_path / "summary.md")]) == 0
+    assert main(["analyze", "puma560", "--method", "fixed-point", "--poses-file", str(poses), "--no-profile",
+                 "--format", "json", "--output", str(report)]) == 0
+    marks = {p["name"]: p["mark"] for p in json.loads(report.read_text())["parameters"]}
+    assert {n for n, m in marks.items() if m == "×"} == {"a0", "d1", "alpha0", "theta1", "theta6"}
+    assert {n for n, m in marks.items() if m == "◎"} == {"d3", "d6"}
+    assert {n for n, m in marks.items() if m == "●"} == {"alpha5", "theta5"}
+    assert sum(m == "○" for m in marks.values()) == 15
