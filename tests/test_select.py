@@ -16,6 +16,7 @@ from identify.errors import InputError
 from identify.methods import get_method
 from identify.methods.base import tool_points
 from identify.poses import select as sel
+from identify.poses import exchange as ex
 from identify.poses.indices import (criterion_from_eigenvalues, observability, rank1_logdet_update,
                                     rankk_logdet_update)
 
@@ -88,14 +89,14 @@ def test_candidate_gains_equal_direct_schur_determinants(fixed300):
     # on M and M_nn) equal log det of the projected information computed from scratch.
     c = sel.prepare_candidates(fixed300)
     chosen = list(range(0, 60, 3))
-    M = sel._info(c, chosen)
+    M = ex._info(c, chosen)
     g = sel.d_gains(c, M)
     for i in (1, 7, 150, 299):
-        direct = sel._logdet_schur(c, sel._info(c, chosen + [i])) - sel._logdet_schur(c, M)
+        direct = ex._logdet_schur(c, ex._info(c, chosen + [i])) - ex._logdet_schur(c, M)
         assert g[i] == pytest.approx(direct, rel=1e-8, abs=1e-10)
     # and the Schur complement is the projected Jacobian's information (σ² = its eigenvalues)
     s, r = sel.exact_sigma(c, chosen)
-    S, _ = sel._schur(c, sel._info(c, chosen))
+    S, _ = ex._schur(c, ex._info(c, chosen))
     assert r == c.pb
     assert np.sort(np.linalg.eigvalsh(S))[::-1] == pytest.approx(s ** 2, rel=1e-6)
 

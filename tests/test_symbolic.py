@@ -52,9 +52,9 @@ ROBOTS = {
     "puma560-dh": lambda: identify.load_robot("puma560-dh"),  # dh
     "stanford": lambda: identify.load_robot("stanford"),  # dh with a prismatic joint
     "families": _families_robot,  # gains, base, tool (with rpy) switched on
+    "calibrated-scara": _calibrated_scara,  # mdh with a prismatic joint, no round angles
+    "hayati": _hayati,
 }
-ROBOTS["calibrated-scara"] = _calibrated_scara  # mdh with a prismatic joint, no round angles
-ROBOTS["hayati"] = _hayati
 
 
 @lru_cache(maxsize=None)

@@ -71,7 +71,7 @@ class _Progress:
 
 def run_poses(args) -> int:
     from ..poses.files import poses_csv
-    from ..poses.select import single_thread_blas
+    from ..blas import single_thread_blas
 
     if args.seed < 0:
         raise InputError(f"must be >= 0, got {args.seed}", "--seed")
