@@ -15,7 +15,8 @@ def add_jacobian(sub) -> None:
     p.add_argument("robot", metavar="ROBOT")
     p.add_argument("--symbolic", action="store_true", help="symbolic position-Jacobian columns (sympy)")
     p.add_argument("--q", help="comma-separated joint values (rad or m) for the numeric Jacobian; default 0")
-    p.add_argument("--measure", choices=["position", "pose"], default="position")
+    p.add_argument("--measure", choices=["position", "pose"], default="position",
+                   help="rows: position (3 per pose) or pose (6); numeric only")
     p.add_argument("--format", choices=["md", "text", "csv"], default="md",
                    help="md (Markdown with LaTeX), text or csv (numeric only)")
     p.add_argument("--convention", choices=["dh", "mdh", "hayati"], help="convert the robot first")
@@ -27,6 +28,11 @@ def run_jacobian(args) -> int:
     robot = robot_for_args(args)
     if args.symbolic:
         from ..symbolic import symbolic_report
+
+        if args.measure != "position":
+            raise InputError("the symbolic report has the position columns only", "--measure")
+        if args.format == "csv":
+            raise InputError("the symbolic report is md or text, not csv", "--format")
 
         write_text(symbolic_report(robot, fmt="text" if args.format == "text" else "md"), args.output)
         return 0

@@ -12,6 +12,14 @@ def _fmt(x: float, deg: bool = False) -> str:
     return f"{v:.6g}"
 
 
+def _plus(var: str, offset: float, deg: bool) -> str:
+    """'q2' for a zero offset, else 'q2 + 5' (or 'q2 − 5')."""
+    v = _fmt(offset, deg)
+    if v == "0":
+        return var
+    return f"{var} − {v[1:]}" if v.startswith("-") else f"{var} + {v}"
+
+
 def robot_table(robot: Robot) -> str:
     """Markdown: one row per joint, angles in degrees, lengths in metres, as the notes print."""
     dh = robot.convention == "dh"
@@ -27,10 +35,10 @@ def robot_table(robot: Robot) -> str:
     lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for i, j in enumerate(robot.joints, start=1):
         var = "q" if j.type == "P" else None
-        d = f"q{i} + {_fmt(j.d)}" if var else _fmt(j.d)
-        th = f"q{i} + {_fmt(j.theta, True)}" if j.type == "R" else _fmt(j.theta, True)
+        d = _plus(f"q{i}", j.d, False) if var else _fmt(j.d)
+        th = _plus(f"q{i}", j.theta, True) if j.type == "R" else _fmt(j.theta, True)
         if j.passive:
-            th = f"# + {_fmt(j.theta, True)}"
+            th = _plus("#", j.theta, True)
         if j.limits is None:
             lim = "—"
         else:
@@ -46,11 +54,11 @@ def robot_table(robot: Robot) -> str:
         lines.append("| " + " | ".join(row) + " |")
     lines.append("")
     if any(robot.base_xyz) or any(robot.base_rpy):
-        lines.append(f"Base: xyz {list(map(_fmt, robot.base_xyz))} m, rpy "
-                     f"{[_fmt(v, True) for v in robot.base_rpy]} deg")
-    tool = f"Tool: xyz {list(map(_fmt, robot.tool_xyz))} m"
+        lines.append(f"Base: xyz ({', '.join(map(_fmt, robot.base_xyz))}) m, rpy "
+                     f"({', '.join(_fmt(v, True) for v in robot.base_rpy)}) deg")
+    tool = f"Tool: xyz ({', '.join(map(_fmt, robot.tool_xyz))}) m"
     if robot.tool_rpy is not None:
-        tool += f", rpy {[_fmt(v, True) for v in robot.tool_rpy]} deg"
+        tool += f", rpy ({', '.join(_fmt(v, True) for v in robot.tool_rpy)}) deg"
     lines.append(tool)
     lines += ["", f"Parameters ({len(robot.parameter_names)}): " + ", ".join(robot.parameter_names)]
     return "\n".join(lines) + "\n"
