@@ -85,18 +85,20 @@ def solve_ik(robot: Robot, count: int, rng: np.random.Generator, target, rod: fl
         if sum(len(f) for f in found) >= count:
             return np.concatenate(found)[:count]
     got = sum(len(f) for f in found)
-    reach = max_reach(robot, rng, rod)
+    near, far = reach(robot, rng, rod)
     raise InputError(f"unreachable: only {got} of {tried} IK attempts reached it within the joint limits; "
-                     f"the tool reaches at most {reach:.3f} m from the base origin", what)
+                     f"the tool stays between {near:.3f} and {far:.3f} m from the base origin", what)
 
 
-def max_reach(robot: Robot, rng: np.random.Generator, rod: float = 0.0) -> float:
-    """Farthest tool point from the base origin over 4,000 random configurations."""
+def reach(robot: Robot, rng: np.random.Generator, rod: float = 0.0) -> tuple[float, float]:
+    """Nearest and farthest tool point from the base origin over 4,000 random configurations
+    within the limits (a sampled estimate of the workspace's radial extent)."""
     from ..methods.base import tool_pose
 
     Q = random_configurations(robot, 4000, rng)
     p, _ = tool_pose(robot, Q, robot.values, np.full(len(Q), rod))
-    return float(np.linalg.norm(p, axis=1).max())
+    dist = np.linalg.norm(p, axis=1)
+    return float(dist.min()), float(dist.max())
 
 
-__all__ = ["joint_names", "random_configurations", "solve_ik", "max_reach"]
+__all__ = ["joint_names", "random_configurations", "solve_ik", "reach"]
