@@ -14,18 +14,12 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
+from ..poses.indices import NAMES as CRITERIA
+from ..poses.indices import SOURCES
 from ..report.output import write_text
 from .method_args import add_method_arguments, attach_poses_file, prepare_setup
 
 DEFAULT_CANDIDATES = 1000
-CRITERIA = ("O1", "O2", "O3", "O4", "O5")
-WHAT = {
-    "O1": "(σ1···σp)^(1/p)/√m: volume, D-optimality (Borm & Menq 1991)",
-    "O2": "σmin/σmax: inverse condition number (Driels & Pathre 1990)",
-    "O3": "σmin: worst direction, E-optimality (Nahvi, Hollerbach & Hayward 1994)",
-    "O4": "σmin²/σmax: noise amplification index (Nahvi & Hollerbach 1996)",
-    "O5": "1/Σ(1/σi): A-optimality-like (Sun & Hollerbach 2008)",
-}
 
 
 def add_poses(sub) -> None:
@@ -196,7 +190,7 @@ def _markdown(d: dict) -> str:
     for k in CRITERIA:
         med, best = d["random_median"][k], d["random_best"][k]
         out.append(f"| {k} | {_fmt(d['indices'][k])} | {_fmt(med) if med is not None else '-'} | "
-                   f"{_fmt(best) if best is not None else '-'} | {WHAT[k]} |")
+                   f"{_fmt(best) if best is not None else '-'} | {SOURCES[k]} |")
     out += ["", f"Random sets: {d['random_sets']} sets of {d['count']} poses from the same candidates; "
             "best is each index's best value over them.", ""]
     eff = d["d_efficiency"]

@@ -22,12 +22,13 @@ import numpy as np
 from ..analysis.rank import RTOL
 
 NAMES = ("O1", "O2", "O3", "O4", "O5")
+# What each index is and who proposed it (docs/observability.md has the references).
 SOURCES = {
-    "O1": "Borm & Menq 1991 (D-optimality)",
-    "O2": "Driels & Pathre 1990 (inverse condition number)",
-    "O3": "Nahvi, Hollerbach & Hayward 1994 (E-optimality)",
-    "O4": "Nahvi & Hollerbach 1996 (noise amplification)",
-    "O5": "Sun & Hollerbach 2008 (A-optimality-like)",
+    "O1": "(σ1···σp)^(1/p)/√m: volume, D-optimality (Borm & Menq 1991)",
+    "O2": "σmin/σmax: inverse condition number (Driels & Pathre 1990)",
+    "O3": "σmin: worst direction, E-optimality (Nahvi, Hollerbach & Hayward 1994)",
+    "O4": "σmin²/σmax: noise amplification index (Nahvi & Hollerbach 1996)",
+    "O5": "1/Σ(1/σi): A-optimality-like (Sun & Hollerbach 2008)",
 }
 
 
