@@ -3,8 +3,9 @@
 If column k is Σ b_j·column j (SI), the measurements see φ_j + b_j·φ_k for each partner j, so
 those are the identifiable combinations: `d2 + d3`, `d5 + 0.1·alpha5`. A relation that ties
 every length in proportion to its nominal value (after the dependencies found before it) is
-the scale of the whole mechanism: "all lengths (scale)"; classify.py tests that. Coefficients are shown exactly when they are a short rational (a Fraction with
-denominator ≤ 1000 matching to 1e-9 relative), else to 4 significant digits.
+the scale of the whole mechanism: "all lengths (scale)"; classify.py tests that. Coefficients
+are shown exactly when they are a short rational (a Fraction with denominator ≤ 1000 matching
+to 1e-9 relative), else to 4 significant digits.
 """
 from __future__ import annotations
 

@@ -9,14 +9,13 @@ from __future__ import annotations
 
 import json
 import sys
-from pathlib import Path
 
 import numpy as np
 
 from ..errors import InputError
 from ..poses.indices import NAMES as CRITERIA
 from ..poses.indices import SOURCES
-from ..report.output import write_text
+from ..report.output import check_output, write_text
 from .method_args import add_method_arguments, attach_poses_file, prepare_setup
 
 DEFAULT_CANDIDATES = 1000
@@ -64,14 +63,12 @@ class _Progress:
 
 
 def run_poses(args) -> int:
-    from ..poses.files import poses_csv
     from ..blas import single_thread_blas
 
     if args.seed < 0:
         raise InputError(f"must be >= 0, got {args.seed}", "--seed")
-    for opt, path in (("--summary", args.summary), ("--output", args.output)):
-        if path and path != "-" and not (Path(path).parent if str(Path(path).parent) else Path(".")).is_dir():
-            raise InputError("folder does not exist", f"{opt} {path}")
+    check_output(args.summary, "--summary")
+    check_output(args.output)
     progress = _Progress()
     try:
         with single_thread_blas():
@@ -81,14 +78,8 @@ def run_poses(args) -> int:
     for w in sel.warnings:
         print(f"identify poses: warning: {w}", file=sys.stderr)
     if args.output:
-        chosen = sel.setup
-        need = method.needs_columns
-        rod = None
-        if "rod" in need:  # the file holds absolute rod lengths; point contact keeps the extension
-            rods = chosen.options.get("rods")
-            rod = chosen.rod + (rods[0] if rods else 0.0)
-        write_text(poses_csv(chosen.Q, chosen.group if "group" in need else None, rod), args.output)
-    write_text(summary(sel, args, source), args.summary)
+        write_text(method.poses_file(sel.setup), args.output)
+    write_text(summary(sel, args, source), args.summary, "--summary")
     return 0
 
 
@@ -111,7 +102,7 @@ def _choose(args, progress):
     if args.min:
         count = min_full_rank(cands, progress=progress).count
     else:
-        count = getattr(method, "default_poses", 32) if args.count is None else args.count
+        count = method.default_poses if args.count is None else args.count
     sel = select_poses(cands, count, args.criterion, seed=args.seed, progress=progress)
     return sel, method, source
 

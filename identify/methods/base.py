@@ -91,6 +91,18 @@ class Method:
         r = np.zeros(N) if rod is None else np.asarray(rod, dtype=float)
         return replace(setup, Q=Q, group=g, rod=r)
 
+    def file_rod(self, setup: Setup) -> np.ndarray:
+        """The `rod` column a poses file holds for these poses (as `with_poses` reads it)."""
+        return setup.rod
+
+    def poses_file(self, setup: Setup) -> str:
+        """The poses as a poses file (q1..qn, plus the group/rod columns the method reads)."""
+        from ..poses.files import poses_csv
+
+        need = self.needs_columns
+        return poses_csv(setup.Q, setup.group if "group" in need else None,
+                         self.file_rod(setup) if "rod" in need else None)
+
     def residual(self, setup: Setup, values: np.ndarray, nuisance: np.ndarray) -> np.ndarray:
         raise NotImplementedError
 
@@ -126,15 +138,17 @@ def tool_pose(robot: Robot, Q: np.ndarray, values: np.ndarray, rod: np.ndarray):
     return p, w.axes
 
 
-def tool_points(robot: Robot, Q: np.ndarray, values: np.ndarray, rod: np.ndarray, rotation: bool = False):
+def tool_points(robot: Robot, Q: np.ndarray, values: np.ndarray, rod: np.ndarray, rotation: bool = False,
+                names=None):
     """Tool points with a per-pose rod extension along the tool z axis, and their Jacobian.
 
     The rod shifts the point by Δ·z; a rotation column w × (p − o) then gains Δ·(w × z), a
-    translation column is unchanged. Returns (p (N,3), Jp (N,3,p), Jr (N,3,p)|None, walk).
+    translation column is unchanged. Returns (p (N,3), Jp (N,3,p), Jr (N,3,p)|None, walk), with
+    columns `names` (default `robot.parameter_names`).
     """
     from ..jacobian import jacobian_blocks
 
-    p, Jp, Jr, w = jacobian_blocks(robot, Q, values, rotation=True)
+    p, Jp, Jr, w = jacobian_blocks(robot, Q, values, names, rotation=True)
     if np.any(rod):
         z = w.axes[2]
         p = p + rod[:, None] * z

@@ -65,7 +65,11 @@ class PointContact(Method):
             Qs.append(Q)
             gs.append(np.full(k, g))
             rs.append(np.full(k, delta))
-        return self.with_poses(setup, np.concatenate(Qs), np.concatenate(gs), np.concatenate(rs) + setup.options["rods"][0])
+        # rs already holds the extension beyond the first rod: attach as the base class does.
+        return Method.with_poses(self, setup, np.concatenate(Qs), np.concatenate(gs), np.concatenate(rs))
+
+    def file_rod(self, setup: Setup) -> np.ndarray:
+        return setup.rod + setup.options["rods"][0]  # the file holds absolute rod lengths
 
     def with_poses(self, setup: Setup, Q, group=None, rod=None) -> Setup:
         n_points = len(setup.options["points"])

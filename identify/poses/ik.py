@@ -31,20 +31,18 @@ def _solve(robot, target_p, target_R, Q, rod, active, iters=60):
     from ..methods.base import tool_points
 
     names = joint_names(robot)
-    idx = [robot.all_parameter_names.index(nm) for nm in names]
     lim = robot.limits
     vals = robot.values
     err = np.full(Q.shape[0], np.inf)
     full = target_R is not None
     for _ in range(iters):
-        p, Jp, Jr, w = tool_points(robot, Q, vals, rod, rotation=True)
+        p, J, Jr, w = tool_points(robot, Q, vals, rod, rotation=True, names=names)
         e = target_p - p
-        J = Jp[:, :, idx]
         if full:
             ax = w.axes
             e_rot = 0.5 * sum(np.cross(ax[k], target_R[:, :, k]) for k in range(3))
             e = np.concatenate([e, e_rot], axis=1)
-            J = np.concatenate([J, Jr[:, :, idx]], axis=1)
+            J = np.concatenate([J, Jr], axis=1)
         err = np.abs(e).max(axis=1)
         if np.all(err < TOL):
             break
