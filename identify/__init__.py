@@ -1,23 +1,21 @@
 """identify: which kinematic parameters can a measurement method identify?
 
-Public API (mirrors the CLI): `load_robot`, `jacobian`, `analyze`, `select_poses`, ...
-Heavy modules (sympy, pandas) are imported only when used.
+The pipeline is the package layout, each layer importing only those below it:
+model → io → kinematics → methods → analysis → design → estimation → report → cli.
+The public API mirrors the CLI; heavy third-party packages (sympy, pandas, matplotlib,
+scipy.optimize) are imported only where they are used.
 """
 from __future__ import annotations
 
-from .analysis.api import Analysis, analyze, build_setup
+from .analysis import Analysis, analyze
+from .design import Selection, select_poses
 from .errors import InputError
-from .jacobian import jacobian, numeric_jacobian
-from .kinematics import fk
-from .robot import Joint, Robot
-from .robot_file import builtin_names, load_robot
+from .io import builtin_names, load_robot
+from .kinematics import fk, jacobian, numeric_jacobian
+from .methods import METHODS, Experiment, JointReadings, Points, Poses, experiment
+from .model import Family, Joint, Parameter, Robot, Unit, convert
+from .version import __version__
 
-
-def select_poses(*args, **kwargs):
-    """Optimal measurement poses (see `identify.poses.select.select_poses`)."""
-    from .poses.select import select_poses as _select
-
-    return _select(*args, **kwargs)
-
-__all__ = ["Analysis", "InputError", "analyze", "build_setup", "select_poses", "Joint", "Robot", "builtin_names", "fk", "jacobian", "load_robot", "numeric_jacobian"]
-__version__ = "0.1.0"
+__all__ = ["Analysis", "Experiment", "Family", "InputError", "JointReadings", "Joint", "METHODS", "Parameter",
+           "Points", "Poses", "Robot", "Selection", "Unit", "__version__", "analyze", "builtin_names", "convert",
+           "experiment", "fk", "jacobian", "load_robot", "numeric_jacobian", "select_poses"]

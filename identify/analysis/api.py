@@ -1,16 +1,18 @@
 """`identify.analyze`: the analysis pipeline as one call, mirroring `identify analyze`."""
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ..blas import single_thread_blas
 from ..errors import InputError
-from ..methods import Setup, get_method
-from ..robot import Robot
+from ..methods import Experiment, experiment
+from ..model import lookup
 from .causes import assign_causes, reference_statuses
 from .classify import ParameterStatus, classify
 from .rank import RTOL
+from .status import Status
 
 REFERENCE_POSES = 200  # well-spread poses used to tell "excitation" from structural causes
 
@@ -29,87 +31,128 @@ class Analysis:
     warnings: list[str] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
     rank_tolerance: float = RTOL
-    setup: Setup | None = field(default=None, repr=False)
+    experiment: Experiment | None = field(default=None, repr=False)
 
     @property
     def table(self):
         """The parameter table as a pandas DataFrame (pandas is imported only here)."""
         import pandas as pd
 
-        return pd.DataFrame([{"name": p.name, "symbol": p.symbol, "status": p.status, "mark": p.mark,
-                              "rank": p.rank, "relation": p.relation.text if p.relation else None,
-                              "cause": p.cause, "profile_flat": p.profile_flat, "note": p.note}
-                             for p in self.parameters])
+        return pd.DataFrame([_row(p) for p in self.parameters])
 
-    def status(self, name: str) -> str:
-        return next(p.status for p in self.parameters if p.name == name)
+    def status(self, name: str) -> Status:
+        return self.parameter(name).status
+
+    def parameter(self, name: str) -> ParameterStatus:
+        for p in self.parameters:
+            if name in (p.name, p.symbol):
+                return p
+        raise KeyError(name)
 
     def to_dict(self) -> dict:
         """Exactly the documented JSON schema."""
         return {"robot": self.robot, "method": self.method, "poses": self.poses, "rank": self.rank,
                 "condition_number": _finite(self.condition_number),
                 "singular_values": [float(v) for v in self.singular_values],
-                "parameters": [{"name": p.name, "symbol": p.symbol, "status": p.status, "mark": p.mark,
-                                "rank": p.rank, "relation": p.relation.text if p.relation else None,
-                                "cause": p.cause, "profile_flat": bool(p.profile_flat)} for p in self.parameters]}
+                "parameters": [_row(p) for p in self.parameters]}
+
+
+def _row(p: ParameterStatus) -> dict:
+    out = {"name": p.name, "symbol": p.symbol, "status": p.status.value, "mark": p.mark, "rank": p.rank,
+           "relation": p.relation.text if p.relation else None, "cause": p.cause.value if p.cause else None,
+           "profile_flat": bool(p.profile_flat)}
+    if p.status is Status.KNOWN:
+        out["known_value"] = p.known_value
+        out["if_free"] = _row(p.if_free) if p.if_free is not None else None
+    return out
 
 
 def _finite(x: float):
     return float(x) if np.isfinite(x) else None
 
 
-def build_setup(robot, method: str = "pose", poses=None, *, seed: int = 0, options: dict | None = None,
-                fix: dict | None = None, group=None, rod=None) -> Setup:
-    """Robot (name, path or Robot) + method + poses (count, (N, n) array, or None) -> Setup."""
-    from ..robot_file import load_robot
-
-    robot = robot if isinstance(robot, Robot) else load_robot(robot)
-    m = get_method(method)
-    setup = m.prepare(robot, dict(options or {}))
-    if fix:
-        setup.robot = setup.robot.with_values(fix)
-        setup.fixed.update(fix)
-    if poses is None or isinstance(poses, (int, np.integer)):
-        count = m.default_poses if poses is None else int(poses)
-        if count < m.min_poses:
-            raise InputError(f"too few poses: {count}; the {m.name} method needs at least {m.min_poses}", "poses")
-        return m.make_poses(setup, count, np.random.default_rng(seed))
-    Q = np.atleast_2d(np.asarray(poses, dtype=float))
-    if Q.shape[1] != setup.robot.n:
-        raise InputError(f"expected {setup.robot.n} joint columns, got {Q.shape[1]}", "poses")
-    return m.with_poses(setup, Q, group, rod)
-
-
-def analyze(robot, method: str = "pose", poses=None, *, seed: int = 0, options: dict | None = None,
-            fix: dict | None = None, order: list[str] | None = None, profiles: bool = True,
-            group=None, rod=None, setup: Setup | None = None) -> Analysis:
+def analyze(robot, method=None, options=None, *, poses=None, poses_file=None, group=None, rod=None, seed: int = 0,
+            fix=None, convention: str | None = None, gains: bool = False, order=None,
+            profiles: bool = True) -> Analysis:
     """Which parameters can `method` identify on `robot` with these poses?
 
-    `poses`: a count of random valid poses (default: the method's), or an (N, n) array of joint
-    values (SI) with optional `group`/`rod` arrays. `order` changes the incremental order.
+    `robot` is a robot (name, path or `Robot`) built into an experiment with the other
+    arguments (see `identify.experiment`), or an `Experiment` itself. `order` changes the
+    incremental order (code names or table symbols, each free parameter once).
     """
-    if setup is None:
-        setup = build_setup(robot, method, poses, seed=seed, options=options, fix=fix, group=group, rod=rod)
-    if setup.n_poses < setup.method.min_poses:
-        raise InputError(f"too few poses: {setup.n_poses}; the {setup.method.name} method needs at least "
-                         f"{setup.method.min_poses}", "poses")
-    if order is not None:
-        unknown = [nm for nm in order if nm not in setup.names]
-        if unknown or sorted(order) != sorted(setup.names):
-            raise InputError(f"must list each parameter once; unknown or missing: "
-                             f"{unknown or sorted(set(setup.names) - set(order))}", "--order")
-    from ..blas import single_thread_blas
-
+    exp = robot if isinstance(robot, Experiment) else experiment(
+        robot, method, options, fix=fix, poses=poses, poses_file=poses_file, group=group, rod=rod, seed=seed,
+        convention=convention, gains=gains)
+    order = parse_order(order, exp) if order is not None else None
     with single_thread_blas():
-        result = classify(setup, order=order, profiles=profiles)
-        needs_ref = any(p.status not in ("identifiable", "computed") for p in result.parameters)
-        ref = reference_statuses(setup, max(REFERENCE_POSES, setup.n_poses), result.order) if needs_ref else None
-    assign_causes(setup, result, ref)
-    warnings = list(result.warnings)
-    if any(p.profile_flat for p in result.parameters) and any(p.relation and p.relation.kind == "scale"
-                                                              for p in result.parameters):
+        result = classify(exp, order=order, profiles=profiles)
+        needs_ref = any(p.status is not Status.IDENTIFIABLE for p in result.parameters)
+        ref = reference_statuses(exp, max(REFERENCE_POSES, exp.n_poses), result.order) if needs_ref else None
+        assign_causes(exp, result, ref)
+        rows = _all_rows(exp, result)
+    warnings = list(exp.warnings) + list(result.warnings)
+    scale = any(r.relation is not None and r.relation.kind == "scale" for p in rows for r in (p, p.if_free) if r)
+    if scale and any(p.profile_flat for p in result.parameters):
         warnings.append("the fixed length pins the scale only at first order; two rods of known, different "
                         "lengths (--method multi-rod) fix it for finite moves too")
-    return Analysis(robot=setup.robot.name, method=setup.method.name, poses=setup.n_poses, rank=result.rank,
+    return Analysis(robot=exp.model.name, method=exp.method.name, poses=exp.n_poses, rank=result.rank,
                     condition_number=result.condition_number, singular_values=result.singular_values,
-                    parameters=result.parameters, warnings=warnings, notes=list(setup.notes), setup=setup)
+                    parameters=rows, warnings=warnings, notes=list(exp.notes), experiment=exp)
+
+
+def _all_rows(exp: Experiment, result) -> list[ParameterStatus]:
+    """The table: the classified free parameters, the known ones (with the status each would
+    have were it unknown) and the computed ones, in the incremental order."""
+    by_name = {p.name: p for p in result.parameters}
+    if_free = {}
+    if exp.known:
+        freed = replace(exp, known={})
+        loose = classify(freed, order=_order_with(freed, result.order), profiles=False)
+        ref = reference_statuses(freed, max(REFERENCE_POSES, freed.n_poses), loose.order)
+        assign_causes(freed, loose, ref)
+        if_free = {p.name: p for p in loose.parameters if p.name in exp.known}
+    rows, rank = [], 0
+    for p in exp.model.active_parameters:
+        if p.name in by_name:
+            continue
+        st = Status.KNOWN if p.name in exp.known else Status.COMPUTED
+        by_name[p.name] = ParameterStatus(p, st, 0, known_value=exp.known.get(p.name), if_free=if_free.get(p.name))
+    for name in _order_with(exp, result.order, computed=True):
+        row = by_name[name]
+        if row.status in (Status.KNOWN, Status.COMPUTED):
+            row.rank = rank
+        rank = row.rank
+        rows.append(row)
+    return rows
+
+
+def _order_with(exp: Experiment, order: list[str], computed: bool = False) -> list[str]:
+    """`order` (of free parameters) with the model's other active parameters put back at their
+    table positions relative to it."""
+    names = [p.name for p in exp.model.active_parameters
+             if computed or p.name not in exp.computed]
+    free = [nm for nm in order if nm in names]
+    slots = iter(free)
+    return [next(slots) if nm in set(free) else nm for nm in names]
+
+
+def parse_order(order, exp: Experiment) -> list[str]:
+    """'a0,d1,...' or a list (code names or table symbols) -> code names, each free parameter once."""
+    items = [t.strip() for t in order.split(",")] if isinstance(order, str) else list(order)
+    out = []
+    for key in items:
+        p = lookup(exp.free, str(key))
+        if p is None:
+            known = lookup(exp.model.parameters, str(key))
+            why = "it is known or computed, not an unknown" if known is not None else "unknown parameter"
+            raise InputError(f"{key!r}: {why}", "--order")
+        if p.name in out:
+            raise InputError(f"{key!r} is listed twice", "--order")
+        out.append(p.name)
+    missing = [p.symbol for p in exp.free if p.name not in out]
+    if missing:
+        raise InputError(f"must list every unknown parameter once; missing {', '.join(missing)}", "--order")
+    return out
+
+
+__all__ = ["Analysis", "analyze", "parse_order"]

@@ -16,15 +16,18 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import InputError
 from ..kinematics import walk
-from ..report.symbols import symbol
+from ..model import Family
+from .classify import first_order_statuses
+from .status import Cause, Status
 
 IMMOBILE = 1e-9  # rad or m: a joint whose readings span less than this does not move
 PARALLEL = 1e-9  # |sin| between two world axes below which they are parallel (exact geometry)
 
 
 def immobile_joints(setup) -> list[int]:
-    robot = setup.robot
+    robot = setup.model
     Q = setup.Q
     return [i for i in range(robot.n) if not robot.joints[i].passive and np.ptp(Q[:, i]) < IMMOBILE]
 
@@ -40,7 +43,7 @@ def fused_parameters(robot, joint: int) -> set[str]:
 
 
 def _step_of(robot, name):
-    at = robot.all_parameter_names.index(name)
+    at = robot.index(name)
     for k, s in enumerate(robot.steps):
         if s.param == at:
             return k, s
@@ -50,7 +53,7 @@ def _step_of(robot, name):
 def _parallel_translations(setup, names: list[str], axis: int | None) -> bool:
     """All named parameters are translations (along `axis` if given) with world axes parallel
     in every pose."""
-    robot = setup.robot
+    robot = setup.model
     w = walk(robot, setup.Q[: min(len(setup.Q), 64)], record=True)
     dirs = []
     for nm in names:
@@ -63,62 +66,55 @@ def _parallel_translations(setup, names: list[str], axis: int | None) -> bool:
 
 def assign_causes(setup, result, reference: dict | None) -> None:
     """Fill `cause` and `note` of every parameter of a classification `result`.
-    `reference`: name -> status from an analysis with many well-spread poses (or None)."""
+    `reference`: name -> independent (bool) in an analysis with many well-spread poses (or None)."""
     still = immobile_joints(setup)
-    fused = {nm: i for i in still for nm in fused_parameters(setup.robot, i)}
+    fused = {nm: i for i in still for nm in fused_parameters(setup.model, i)}
     for p in result.parameters:
         rel = p.relation
-        if p.status == "identifiable":
+        if p.status is Status.IDENTIFIABLE:
             continue
-        if p.status == "computed":
-            p.note = "computed from the loop: a passive joint's variable"
-            continue
-        if p.name in fused and (reference is None or reference.get(p.name) == "identifiable"):
-            p.cause = "immobility"
+        if p.name in fused and (reference is None or reference.get(p.name)):
+            p.cause = Cause.IMMOBILITY
             p.note = (f"joint {fused[p.name] + 1} does not move in these poses: move it, or merge its "
                       "neighbouring links into one virtual link")
-        elif reference is not None and reference.get(p.name) == "identifiable":
-            p.cause = "excitation"
+        elif reference is not None and reference.get(p.name):
+            p.cause = Cause.EXCITATION
             p.note = ("these poses do not excite it; it is ○ with a large set of well-spread poses: "
                       "measure more or better-spread poses")
-        elif p.status == "unidentifiable":
-            p.cause = "no-effect"
+        elif p.status is Status.UNIDENTIFIABLE:
+            p.cause = Cause.NO_EFFECT
             p.note = "no effect on the measurement, at any order"
-        elif p.status == "weak":
-            p.cause = "second-order"
+        elif p.status is Status.WEAK:
+            p.cause = Cause.SECOND_ORDER
             rel_txt = f" ({rel.symbols})" if rel else ""
             p.note = (f"dependent at first order{rel_txt} but not exactly: the residual along the relation "
                       f"grows like ε^{p.order}; converges, but not completely calibrated")
         elif rel is not None and rel.kind == "scale":
-            p.cause = "linear-entry"
+            p.cause = Cause.LINEAR_ENTRY
             p.note = ("the lengths enter linearly, so the whole geometry can be scaled: fix one length "
                       f"({p.symbol} here) or use two rods of known lengths (multi-rod)")
         elif rel is not None and _parallel_translations(setup, [p.name, *rel.partners], axis=2) \
                 and all(abs(abs(c) - 1) < 1e-6 for c in rel.partners.values()):
-            p.cause = "parallel-axis"
+            p.cause = Cause.PARALLEL_AXIS
             p.note = f"parallel consecutive axes: only {rel.symbols} is identifiable"
-            if all(nm[0] == "d" and nm[1:].isdigit() for nm in [p.name, *rel.partners]):
+            if all(setup.model.parameter(nm).family is Family.D for nm in [p.name, *rel.partners]):
                 p.note += "; Hayati's β (--convention hayati) removes this"
-        elif rel is not None and setup.robot.closed and _parallel_translations(setup, [p.name, *rel.partners], 0):
-            p.cause = "four-bar"
+        elif rel is not None and setup.model.closed and _parallel_translations(setup, [p.name, *rel.partners], 0):
+            p.cause = Cause.FOUR_BAR
             p.note = f"parallelogram loop: links stay parallel, only {rel.symbols} is identifiable"
         else:
-            p.cause = "redundant"
+            p.cause = Cause.REDUNDANT
             p.note = (f"duplicates {rel.symbols}: the same motion is described twice" if rel else
                       "duplicates other parameters")
-        if p.name in setup.fixed:
-            p.note += f" (known: {setup.fixed[p.name]:g})"
 
 
 def reference_statuses(setup, count: int, order: list[str] | None = None) -> dict | None:
-    """Statuses (first order only) with `count` fresh, well-spread poses from the method."""
-    from .classify import first_order_statuses
-
+    """First-order independence (name -> bool) with `count` fresh, well-spread poses."""
     try:
-        ref = setup.method.make_poses(setup, count, np.random.default_rng(12345))
-    except Exception:  # a method or target that cannot make poses: no reference, no excitation cause
+        ref = setup.make_poses(count, np.random.default_rng(12345))
+    except InputError:  # a method or target that cannot make poses: no reference, no excitation cause
         return None
     return first_order_statuses(ref, order)
 
 
-__all__ = ["assign_causes", "reference_statuses", "immobile_joints", "fused_parameters", "symbol"]
+__all__ = ["assign_causes", "reference_statuses", "immobile_joints", "fused_parameters"]

@@ -1,6 +1,7 @@
-"""Classification of every parameter: ○ identifiable, ● weak, ◎ combination, × unidentifiable,
-# computed — from the scaled Jacobian's incremental rank, the null-space relations and the
-higher-order test (nonlinear.py); then the profile checks and the causes (causes.py).
+"""Classification of every parameter: ○ identifiable, ● weak, ◎ combination, × unidentifiable
+— from the scaled Jacobian's incremental rank, the null-space relations and the higher-order
+test (nonlinear.py); then the profile checks (nonlinear.py) and the causes (causes.py).
+Known and computed parameters are not unknowns: they get their own statuses (api.py).
 """
 from __future__ import annotations
 
@@ -8,26 +9,38 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..model import Parameter
 from . import nonlinear, rank
 from .relations import Relation, make_relation, significant
-
-MARKS = {"identifiable": "○", "weak": "●", "combination": "◎", "unidentifiable": "×", "computed": "#"}
+from .status import Cause, Status
 
 
 @dataclass
 class ParameterStatus:
-    name: str
-    symbol: str
-    status: str
-    mark: str
-    rank: int  # rank after this parameter was added (the notes' column)
-    relation: Relation | None
-    cause: str | None
-    profile_flat: bool
+    parameter: Parameter
+    status: Status
+    rank: int  # rank after this parameter was added (the reference tables' column)
+    relation: Relation | None = None
+    cause: Cause | None = None
+    profile_flat: bool = False
     note: str = ""
     profile_ratio: float | None = None
     moved: tuple = ()
     order: int | None = None  # order of the higher-order effect for ● (2 = ε²)
+    known_value: float | None = None  # SI, for a known parameter
+    if_free: "ParameterStatus | None" = None  # for a known parameter: its status were it unknown
+
+    @property
+    def name(self) -> str:
+        return self.parameter.name
+
+    @property
+    def symbol(self) -> str:
+        return self.parameter.symbol
+
+    @property
+    def mark(self) -> str:
+        return self.status.mark
 
 
 @dataclass
@@ -40,14 +53,15 @@ class Classification:
     warnings: list[str] = field(default_factory=list)
 
 
-def classify(setup, order: list[str] | None = None, profiles: bool = True) -> Classification:
-    from ..report.symbols import symbol
-
-    names = list(setup.names)
+def classify(setup, order: list[str] | None = None, profiles: bool = True, obs=None) -> Classification:
+    """Classify the experiment's free parameters (`setup` is an Experiment), in `order`."""
+    obs = setup.simulate() if obs is None else obs
+    params = list(setup.free)
+    names = [p.name for p in params]
     order = names if order is None else list(order)
     pos = {nm: k for k, nm in enumerate(names)}
     col_order = [pos[nm] for nm in order]
-    S = rank.scale_and_reduce(setup)
+    S = rank.scale_and_reduce(setup, obs)
     R = rank.triangular_factor(S.J)
     s = rank.singular_values(R)
     smax = float(s[0]) if s.size else 0.0
@@ -58,10 +72,8 @@ def classify(setup, order: list[str] | None = None, profiles: bool = True) -> Cl
     relations: list[np.ndarray] = []  # earlier dependencies, as null vectors (scaled)
     for k_ord, k in enumerate(col_order):
         nm = names[k]
-        st = ParameterStatus(nm, symbol(nm), "identifiable", "○", ranks[k_ord], None, None, False)
-        if nm in setup.computed:
-            st.status = "computed"
-        elif k in base:
+        st = ParameterStatus(params[k], Status.IDENTIFIABLE, ranks[k_ord])
+        if k in base:
             base_so_far.append(k)
         else:
             colnorm = float(np.linalg.norm(R[:, k]))
@@ -74,32 +86,31 @@ def classify(setup, order: list[str] | None = None, profiles: bool = True) -> Cl
                 keep = significant(b)
                 v[np.array(partners, dtype=int)[keep]] = -b[keep]
                 is_scale = scale is not None and explained_by(v, relations, scale)
-                st.relation = make_relation(S, names, k, partners, b, is_scale)
+                st.relation = make_relation(S, params, k, partners, b, is_scale)
                 relations.append(v)
-            ho = nonlinear.higher_order(setup, S, v)
+            ho = nonlinear.higher_order(setup, obs, S, v)
             st.order = ho.order
             if ho.exact:
-                st.status = "combination" if st.relation is not None else "unidentifiable"
+                st.status = Status.COMBINATION if st.relation is not None else Status.UNIDENTIFIABLE
             else:
-                st.status = "weak"
-        st.mark = MARKS[st.status]
+                st.status = Status.WEAK
         statuses[nm] = st
     params = [statuses[nm] for nm in order]
     n_base = len(base)
     cond = float(smax / s[n_base - 1]) if n_base else float("inf")
     result = Classification(params, n_base, s, cond, order)
     if profiles:
-        run_profiles(setup, result)
+        run_profiles(setup, obs, result)
     return result
 
 
 def scale_direction(setup, S, R, smax: float) -> np.ndarray | None:
     """The scaling of every length in proportion to its nominal value (scaled coordinates),
     if it leaves the measurements unchanged (‖J·s‖ ≤ RTOL·σ_max·‖s‖), else None."""
-    robot = setup.robot
-    nominal = robot.values[robot.parameter_index]
-    s = np.array([nominal[k] / S.col_scale[k] if robot.is_length(nm) else 0.0
-                  for k, nm in enumerate(setup.names)])
+    robot = setup.model
+    nominal = robot.values
+    s = np.array([nominal[robot.index(p.name)] / S.col_scale[k] if p.is_length else 0.0
+                  for k, p in enumerate(setup.free)])
     norm = np.linalg.norm(s)
     if norm == 0 or np.linalg.norm(R @ s) > rank.RTOL * smax * norm:
         return None
@@ -131,34 +142,34 @@ def duplicate_of(R: np.ndarray, k: int, earlier: list[int]) -> int | None:
     return None
 
 
-def first_order_statuses(setup, order: list[str] | None = None) -> dict[str, str]:
-    """name -> 'identifiable' or 'dependent', from the incremental rank alone (cheap), adding
-    the parameters in `order` (default table order) as the full analysis does."""
+def first_order_statuses(setup, order: list[str] | None = None) -> dict[str, bool]:
+    """name -> True (independent of those before it) or False, from the incremental rank
+    alone (cheap), adding the parameters in `order` (default table order) as the full
+    analysis does."""
     S = rank.scale_and_reduce(setup)
     R = rank.triangular_factor(S.J)
     s = rank.singular_values(R)
     pos = {nm: k for k, nm in enumerate(setup.names)}
     cols = [pos[nm] for nm in (order or setup.names)]
     _, base = rank.incremental_rank(R, cols, float(s[0]) if s.size else 0.0)
-    return {nm: ("identifiable" if k in base else "dependent") for k, nm in enumerate(setup.names)}
+    return {nm: k in base for k, nm in enumerate(setup.names)}
 
 
-def run_profiles(setup, result: Classification) -> None:
-    """Profile check for every ○ and ● parameter not fixed by the user or the method."""
-    from ..report.symbols import symbol
-
-    free_all = [p.name for p in result.parameters if p.status in ("identifiable", "weak") and p.name not in setup.fixed]
+def run_profiles(setup, obs, result: Classification) -> None:
+    """Profile check for every ○ and ● parameter."""
+    free_all = [p.name for p in result.parameters if p.status in (Status.IDENTIFIABLE, Status.WEAK)]
+    symbols = {p.name: p.symbol for p in setup.free}
     flat = []
     for p in result.parameters:
         if p.name not in free_all:
             continue
-        pr = nonlinear.profile(setup, p.name, [nm for nm in free_all if nm != p.name])
+        pr = nonlinear.profile(setup, obs, p.name, [nm for nm in free_all if nm != p.name])
         p.profile_flat, p.profile_ratio, p.moved = pr.flat, pr.ratio, pr.moved
         if pr.flat:
             flat.append(p)
     if flat:
         movers = sorted({m for p in flat for m, _ in p.moved[:3]})
         result.warnings.append(
-            "profile flat for " + ", ".join(symbol(p.name) for p in flat)
+            "profile flat for " + ", ".join(p.symbol for p in flat)
             + ": a finite change of each is absorbed exactly by the others (moving most: "
-            + ", ".join(symbol(m) for m in movers) + "), although the first-order rank counts them.")
+            + ", ".join(symbols.get(m, m) for m in movers) + "), although the first-order rank counts them.")

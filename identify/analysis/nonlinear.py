@@ -48,12 +48,17 @@ class HigherOrder:
 
 
 def _values_along(setup, names_idx, direction_si: np.ndarray, eps: float) -> np.ndarray:
-    v = setup.robot.values
+    v = setup.model.values
     v[names_idx] += eps * direction_si
     return v
 
 
-def higher_order(setup, scaled, v_scaled: np.ndarray) -> HigherOrder:
+def free_index(setup) -> np.ndarray:
+    """Positions of the experiment's free parameters in the model's full value vector."""
+    return np.array([setup.model.index(p.name) for p in setup.free], dtype=int)
+
+
+def higher_order(setup, obs, scaled, v_scaled: np.ndarray) -> HigherOrder:
     """Leftover of the residual along the relation `v_scaled` after first-order absorption by
     the relation's own parameters and the method's unknowns."""
     from .rank import orthonormal_basis
@@ -61,12 +66,12 @@ def higher_order(setup, scaled, v_scaled: np.ndarray) -> HigherOrder:
     p = len(setup.names)
     involved = np.flatnonzero(v_scaled)
     U = orthonormal_basis(scaled.J_full[:, np.r_[involved, np.arange(p, scaled.J_full.shape[1])]])
-    idx = setup.robot.parameter_index
-    e0 = setup.residual()
+    idx = free_index(setup)
+    e0 = setup.residual(obs)
     M = e0.size
     left = []
     for eps in EPS:
-        de = (setup.residual(_values_along(setup, idx, v_scaled * scaled.col_scale, eps)) - e0) * scaled.row_scale
+        de = (setup.residual(obs, _values_along(setup, idx, v_scaled * scaled.col_scale, eps)) - e0) * scaled.row_scale
         left.append(float(np.linalg.norm(de - U @ (U.T @ de))))
     floor = FLOOR * np.sqrt(M)
     if max(left) <= floor:
@@ -82,27 +87,24 @@ class Profile:
     moved: tuple[tuple[str, float], ...]  # the parameters that moved most, (name, fraction of bound)
 
 
-def profile(setup, name: str, free: list[str]) -> Profile:
-    """Fix `name` at nominal + δ and refit the `free` robot parameters and all nuisance ones."""
+def profile(setup, obs, name: str, free: list[str]) -> Profile:
+    """Fix `name` at nominal + δ and refit the `free` robot parameters and all method unknowns."""
     from .lsq import bounded_lm
 
-    robot = setup.robot
+    robot = setup.model
     L = robot.reach
-    all_names = robot.all_parameter_names
-    pos = {nm: k for k, nm in enumerate(all_names)}
     act = {nm: k for k, nm in enumerate(setup.names)}
     base = robot.values
-    base[pos[name]] += DELTA
-    f_idx = np.array([pos[nm] for nm in free], dtype=int)
+    base[robot.index(name)] += DELTA
+    f_idx = np.array([robot.index(nm) for nm in free], dtype=int)
     f_col = np.array([act[nm] for nm in free], dtype=int)
-    is_len = [robot.is_length(nm) for nm in free] + list(setup.nuisance_is_length)
+    is_len = [robot.parameter(nm).is_length for nm in free] + [p.is_length for p in setup.unknowns]
     scale = np.array([L if il else 1.0 for il in is_len])
     bound = np.array([LENGTH_BOUND if il else ANGLE_BOUND for il in is_len])  # scaled units
-    nu0 = setup.nuisance_values.copy()
+    nu0 = setup.unknown_values.copy()
     x0_si = np.r_[base[f_idx], nu0]
     m = len(free)
-    _, _, rows_len = setup.jacobians()
-    row = np.where(rows_len, 1.0 / L, 1.0)
+    row = np.where(setup.jacobian(obs).row_is_length, 1.0 / L, 1.0)
 
     def unpack(x):
         si = x0_si + x * scale
@@ -112,12 +114,12 @@ def profile(setup, name: str, free: list[str]) -> Profile:
 
     def fun(x):
         v, nu = unpack(x)
-        return setup.residual(v, nu) * row
+        return setup.residual(obs, v, nu) * row
 
     def jac(x):
         v, nu = unpack(x)
-        Jr, Jn, _ = setup.jacobians(v, nu)
-        return np.hstack([Jr[:, f_col], Jn]) * row[:, None] * scale[None, :]
+        MJ = setup.jacobian(obs, v, nu)
+        return np.hstack([MJ.robot[:, f_col], MJ.unknowns]) * row[:, None] * scale[None, :]
 
     r0 = float(np.linalg.norm(fun(np.zeros(m + len(nu0)))))
     if r0 == 0.0:

@@ -34,14 +34,17 @@ class Scaled:
     L: float
 
 
-def scale_and_reduce(setup, values=None, nuisance=None) -> Scaled:
-    Jr, Jn, rows_len = setup.jacobians(values, nuisance)
-    L = setup.robot.reach
-    row = np.where(rows_len, 1.0 / L, 1.0)
-    col = np.array([L if setup.robot.is_length(nm) else 1.0 for nm in setup.names])
-    ncol = np.array([L if is_len else 1.0 for is_len in setup.nuisance_is_length])
-    Js = Jr * row[:, None] * col[None, :]
-    Jns = Jn * row[:, None] * ncol[None, :]
+def scale_and_reduce(exp, obs=None, values=None, unknowns=None) -> Scaled:
+    """The experiment's Jacobian at `values` (default nominal, on the data a nominal robot
+    gives), scaled by the reach L, with the method's unknowns projected out."""
+    obs = exp.simulate() if obs is None else obs
+    MJ = exp.jacobian(obs, values, unknowns)
+    L = exp.model.reach
+    row = np.where(MJ.row_is_length, 1.0 / L, 1.0)
+    col = np.array([L if p.is_length else 1.0 for p in exp.free])
+    ncol = np.array([L if p.is_length else 1.0 for p in exp.unknowns])
+    Js = MJ.robot * row[:, None] * col[None, :]
+    Jns = MJ.unknowns * row[:, None] * ncol[None, :]
     Qn = orthonormal_basis(Jns)
     Jred = Js - Qn @ (Qn.T @ Js) if Qn.shape[1] else Js
     return Scaled(Jred, np.hstack([Js, Jns]), Qn, col, ncol, row, L)

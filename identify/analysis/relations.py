@@ -49,14 +49,15 @@ def significant(b: np.ndarray) -> np.ndarray:
     return np.flatnonzero(np.abs(b) > DROP * max(np.abs(b).max(initial=0.0), 1e-300))
 
 
-def make_relation(scaled, names: list[str], k: int, base: list[int], b: np.ndarray,
-                  is_scale: bool = False) -> Relation:
-    from ..report.symbols import symbol
-
+def make_relation(scaled, params, k: int, base: list[int], b: np.ndarray, is_scale: bool = False) -> Relation:
+    """The relation of parameter `k` (index into `params`, the experiment's free parameter
+    records) with its partners `base`, from coefficients `b` in scaled units."""
     keep = significant(b)
-    partners = {names[base[i]]: float(b[i] * scaled.col_scale[base[i]] / scaled.col_scale[k]) for i in keep}
+    partners = {params[base[i]].name: float(b[i] * scaled.col_scale[base[i]] / scaled.col_scale[k]) for i in keep}
     if is_scale:
         return Relation(partners, "scale", "all lengths (scale)", "all lengths (scale)")
-    text = ", ".join(f"{nm}{_term(c, names[k])}" for nm, c in partners.items())
-    syms = ", ".join(f"{symbol(nm)}{_term(c, symbol(names[k]))}" for nm, c in partners.items())
+    by_name = {p.name: p for p in params}
+    me = params[k]
+    text = ", ".join(f"{nm}{_term(c, me.name)}" for nm, c in partners.items())
+    syms = ", ".join(f"{by_name[nm].symbol}{_term(c, me.symbol)}" for nm, c in partners.items())
     return Relation(partners, "linear", text, syms)

@@ -1,4 +1,4 @@
-"""Command line: `identify robots | show | jacobian | analyze | poses`.
+"""Layer 8, the command line: `identify robots | show | jacobian | analyze | poses`.
 
 User errors (InputError, bad options) exit 2 with one line on stderr; anything else is an
 internal error and exits 1, also without a traceback unless IDENTIFY_DEBUG is set.
@@ -10,7 +10,8 @@ import os
 import sys
 
 from ..errors import InputError
-from . import commands
+from ..version import __version__
+from .commands import REGISTRY
 
 
 class _Parser(argparse.ArgumentParser):
@@ -21,8 +22,9 @@ class _Parser(argparse.ArgumentParser):
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="identify", description="Which kinematic parameters can your measurement "
                      "method identify? Jacobians, rank analysis, pose selection.")
+    parser.add_argument("--version", action="version", version=f"identify {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser, metavar="COMMAND")
-    for register in commands.REGISTRY:
+    for register in REGISTRY:
         register(sub)
     return parser
 

@@ -4,31 +4,32 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
-from ..report.output import write_text
-from .robots import robot_for_args
+from ..io import check_output, write_text
+from ..kinematics import jacobian
+from ..methods import prepare_robot
+from ..report.symbolic import symbolic_report
+from .arguments import add_robot_arguments
 
 
 def add_jacobian(sub) -> None:
     p = sub.add_parser("jacobian", help="print the identification Jacobian",
                        description="Print the identification Jacobian of ROBOT: numerically at --q, or "
                        "symbolically (--symbolic: the position-Jacobian columns).")
-    p.add_argument("robot", metavar="ROBOT")
+    add_robot_arguments(p)
     p.add_argument("--symbolic", action="store_true", help="symbolic position-Jacobian columns (sympy)")
     p.add_argument("--q", help="comma-separated joint values (rad or m) for the numeric Jacobian; default 0")
     p.add_argument("--measure", choices=["position", "pose"], default="position",
                    help="rows: position (3 per pose) or pose (6); numeric only")
     p.add_argument("--format", choices=["md", "text", "csv"], default="md",
                    help="md (Markdown with LaTeX), text or csv (numeric only)")
-    p.add_argument("--convention", choices=["dh", "mdh", "hayati"], help="convert the robot first")
     p.add_argument("--output", help="write to this file instead of stdout")
     p.set_defaults(run=run_jacobian)
 
 
 def run_jacobian(args) -> int:
-    robot = robot_for_args(args)
+    check_output(args.output)
+    robot = prepare_robot(args.robot, args.convention)
     if args.symbolic:
-        from ..symbolic import symbolic_report
-
         if args.measure != "position":
             raise InputError("the symbolic report has the position columns only", "--measure")
         if args.format == "csv":
@@ -44,8 +45,6 @@ def run_jacobian(args) -> int:
             raise InputError("expected comma-separated numbers", f"--q {args.q}") from None
         if q.size != robot.n or not np.all(np.isfinite(q)):
             raise InputError(f"expected {robot.n} finite numbers", f"--q {args.q}")
-    from ..jacobian import jacobian
-
     J = jacobian(robot, q, args.measure)
     rows = ["x", "y", "z"] + (["rx", "ry", "rz"] if args.measure == "pose" else [])
     names = robot.parameter_names

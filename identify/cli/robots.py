@@ -1,8 +1,10 @@
 """`identify robots` and `identify show ROBOT`."""
 from __future__ import annotations
 
-from ..report.output import write_text
-from ..robot_file import builtin_names, load_robot
+from ..io import builtin_names, check_output, load_robot, write_text
+from ..methods import prepare_robot
+from ..report.robot_table import robot_table
+from .arguments import add_robot_arguments
 
 
 def add_robots(sub) -> None:
@@ -13,6 +15,7 @@ def add_robots(sub) -> None:
 
 
 def run_robots(args) -> int:
+    check_output(args.output)
     lines = ["| name | DOF | convention | source |", "|---|---|---|---|"]
     for name in builtin_names():
         r = load_robot(name)
@@ -23,27 +26,13 @@ def run_robots(args) -> int:
 
 def add_show(sub) -> None:
     p = sub.add_parser("show", help="print a robot's parameter table", description="Print a robot's link "
-                       "table in the notes' layout (Markdown). ROBOT is a built-in name or a YAML file.")
-    p.add_argument("robot", metavar="ROBOT")
-    p.add_argument("--convention", choices=["dh", "mdh", "hayati"], help="convert before printing")
+                       "table (Markdown). ROBOT is a built-in name or a YAML file.")
+    add_robot_arguments(p)
     p.add_argument("--output", help="write to this file instead of stdout")
     p.set_defaults(run=run_show)
 
 
 def run_show(args) -> int:
-    from ..report.robot_table import robot_table
-
-    robot = robot_for_args(args)
-    write_text(robot_table(robot), args.output)
+    check_output(args.output)
+    write_text(robot_table(prepare_robot(args.robot, args.convention)), args.output)
     return 0
-
-
-def robot_for_args(args):
-    """Load ROBOT and apply --convention when the command has it."""
-    robot = load_robot(args.robot)
-    conv = getattr(args, "convention", None)
-    if conv and conv != robot.convention:
-        from ..conventions import convert
-
-        robot = convert(robot, conv)
-    return robot

@@ -1,27 +1,13 @@
-"""Measurement methods, one module each, behind the interface in `base.py`.
+"""Layer 4, measurement methods: one module per method behind the interface in `base.py`
+(options, model, rows, residual, Jacobian, valid poses), the typed observations, and the front
+door that builds an `Experiment` (`experiment.py`). A new method goes in its own module and
+into `registry.METHODS`."""
+from .base import Method, MethodJacobian, MethodModel
+from .experiment import Experiment, attach_poses_file, experiment, parse_fix, prepare_robot
+from .observations import JointReadings, Observation, Points, Poses
+from .options import Options, cli_name
+from .registry import METHODS, build_options, get_method, methods_using
 
-A new method goes in its own module here and is added to `METHODS`.
-"""
-from __future__ import annotations
-
-from ..errors import InputError
-from .base import Method, Setup
-from .closed_loop import ClosedLoop
-from .fixed_point import FixedPoint
-from .multi_point import MultiPoint
-from .multi_rod import MultiRod
-from .plane import Plane
-from .pose import Pose
-from .position import Position
-
-METHODS: dict[str, Method] = {m.name: m for m in (Pose(), Position(), FixedPoint(), MultiPoint(), MultiRod(),
-                                                  Plane(), ClosedLoop())}
-
-
-def get_method(name: str) -> Method:
-    if name not in METHODS:
-        raise InputError(f"unknown method {name!r}; choose from {', '.join(METHODS)}", "--method")
-    return METHODS[name]
-
-
-__all__ = ["METHODS", "Method", "Setup", "get_method"]
+__all__ = ["METHODS", "Experiment", "JointReadings", "Method", "MethodJacobian", "MethodModel", "Observation",
+           "Options", "Points", "Poses", "attach_poses_file", "build_options", "cli_name", "experiment",
+           "get_method", "methods_using", "parse_fix", "prepare_robot"]

@@ -1,10 +1,12 @@
 """The common interface of measurement methods.
 
-A method says what it measures (`measures`), which unknowns it adds besides the robot's
-(`nuisance`: unknown points, a plane), its residual e(φ, ν) — zero when model and data agree —
-and the Jacobian rows of that residual, and how it makes valid poses on the nominal model.
-`prepare` turns a robot, poses and options into a `Setup`: everything the analysis, pose
-selection and calibration need, with no method-specific code left in them.
+A method says what it measures (`measures`, `observes`), which options it takes (`Options`, a
+frozen dataclass), how it models the robot and which unknowns it adds (`model`: a rod, a hinge
+row, an unknown point or plane), how many rows each pose gives and in which units
+(`row_units`), its residual e(φ, ν; data) — zero when model and data agree — and the exact
+Jacobian of that residual (`jacobian`), and how it makes valid poses on the nominal model
+(`make_poses`). Everything the analysis, pose selection and calibration need goes through
+these; none of them has method-specific code.
 """
 from __future__ import annotations
 
@@ -12,145 +14,90 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import InputError
-from ..robot import Robot
+from ..model import Parameter, Robot, Unit
+from .observations import JointReadings
+from .options import Options
 
 
-@dataclass
-class Setup:
-    """A method applied to a robot and a set of poses."""
+@dataclass(frozen=True, eq=False)
+class MethodModel:
+    """How a method models an experiment on a robot."""
 
-    method: "Method"
-    robot: Robot  # as the method models it (rod added, loop rows added, families switched on)
-    Q: np.ndarray  # (N, n) joint readings
-    group: np.ndarray  # (N,) int: which point / plane / rod group each pose belongs to
-    rod: np.ndarray  # (N,) float: extra tool length along the last z axis, per pose (0 if none)
-    nuisance_names: tuple[str, ...] = ()
-    nuisance_values: np.ndarray = field(default_factory=lambda: np.zeros(0))
-    nuisance_is_length: tuple[bool, ...] = ()
-    fixed: dict = field(default_factory=dict)  # parameter name -> known value (SI)
-    computed: tuple[str, ...] = ()  # parameters the method computes (a passive joint's offset)
-    target: np.ndarray | None = None  # measured data where the method compares with data
-    options: dict = field(default_factory=dict)
-    notes: list = field(default_factory=list)  # method facts worth printing in a report
+    robot: Robot  # the method's model: rod added to d_n, hinge row added, families switched on
+    unknowns: tuple[Parameter, ...] = ()  # the method's own unknowns (points, plane)
+    unknown_values: np.ndarray = field(default_factory=lambda: np.zeros(0))  # their nominal values
+    known: dict = field(default_factory=dict)  # parameters the method takes as known (the rod): SI
+    computed: tuple[str, ...] = ()  # parameters the method computes (a passive joint's angle)
+    settings: dict = field(default_factory=dict)  # the resolved settings (point, rods, plane), SI
+    notes: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True, eq=False)
+class MethodJacobian:
+    """The Jacobian of a method's residual at some parameter values."""
+
+    robot: np.ndarray  # (M, p): columns of the requested robot parameters
+    unknowns: np.ndarray  # (M, m): columns of the method's unknowns
+    row_units: tuple[Unit, ...]  # the unit of each row of one pose (pose-major rows)
 
     @property
-    def names(self) -> tuple[str, ...]:
-        return self.robot.parameter_names
+    def rows(self) -> int:
+        return self.robot.shape[0]
 
     @property
-    def n_poses(self) -> int:
-        return self.Q.shape[0]
-
-    def residual(self, values: np.ndarray | None = None, nuisance: np.ndarray | None = None) -> np.ndarray:
-        v = self.robot.values if values is None else values
-        nu = self.nuisance_values if nuisance is None else nuisance
-        return self.method.residual(self, v, nu)
-
-    def jacobians(self, values: np.ndarray | None = None, nuisance: np.ndarray | None = None):
-        """(J_robot (M, p) over `names`, J_nuisance (M, m), row_is_length (M,) bool)."""
-        v = self.robot.values if values is None else values
-        nu = self.nuisance_values if nuisance is None else nuisance
-        return self.method.jacobian(self, v, nu)
-
-    def subset(self, rows: np.ndarray) -> "Setup":
-        """The same setup on a subset (or reordering) of the poses."""
-        from dataclasses import replace
-
-        return replace(self, Q=self.Q[rows], group=self.group[rows], rod=self.rod[rows],
-                       target=None if self.target is None else self.target[rows])
+    def row_is_length(self) -> np.ndarray:
+        """(M,) True for rows in metres (the others are angles)."""
+        per_pose = np.array([u is Unit.LENGTH for u in self.row_units], dtype=bool)
+        return np.tile(per_pose, self.rows // max(len(per_pose), 1))
 
 
 class Method:
-    """Base class. Subclasses set the class attributes and implement the four methods."""
+    """Base class. Subclasses set the class attributes and implement the methods below."""
 
     name: str = ""
     measures: str = ""  # one line: what is measured
-    rows_per_pose: int = 3
+    observes: type = JointReadings  # the observation type its residual takes
+    Options: type[Options] = Options
     min_poses: int = 1  # below this the equations cannot even be formed meaningfully
     default_poses: int = 32  # the notes' 32 angle sets
-    needs_columns: tuple[str, ...] = ()  # extra poses-file columns ("group", "rod")
+    pose_columns: tuple[str, ...] = ()  # extra poses-file columns ("group", "rod")
 
-    def add_options(self, parser) -> None:  # method-specific CLI options
-        pass
-
-    def prepare(self, robot: Robot, options: dict) -> Setup:
-        """A `Setup` without poses yet (Q empty); `make_poses`/`with_poses` fill them."""
+    def model(self, robot: Robot, options: Options) -> MethodModel:
+        """The method's model of the robot, its unknowns, known and computed parameters."""
         raise NotImplementedError
 
-    def make_poses(self, setup: Setup, count: int, rng: np.random.Generator) -> Setup:
-        """`count` valid random poses on the nominal model (within joint limits)."""
+    def row_units(self, exp) -> tuple[Unit, ...]:
+        """The units of the rows one pose gives (their number is the rows per pose)."""
         raise NotImplementedError
 
-    def with_poses(self, setup: Setup, Q: np.ndarray, group=None, rod=None) -> Setup:
-        """Attach poses read from a file (group/rod columns where the method needs them)."""
-        from dataclasses import replace
-
-        N = Q.shape[0]
-        g = np.zeros(N, dtype=int) if group is None else np.asarray(group, dtype=int)
-        r = np.zeros(N) if rod is None else np.asarray(rod, dtype=float)
-        return replace(setup, Q=Q, group=g, rod=r)
-
-    def file_rod(self, setup: Setup) -> np.ndarray:
-        """The `rod` column a poses file holds for these poses (as `with_poses` reads it)."""
-        return setup.rod
-
-    def poses_file(self, setup: Setup) -> str:
-        """The poses as a poses file (q1..qn, plus the group/rod columns the method reads)."""
-        from ..poses.files import poses_csv
-
-        need = self.needs_columns
-        return poses_csv(setup.Q, setup.group if "group" in need else None,
-                         self.file_rod(setup) if "rod" in need else None)
-
-    def residual(self, setup: Setup, values: np.ndarray, nuisance: np.ndarray) -> np.ndarray:
+    def make_poses(self, exp, count: int, rng: np.random.Generator):
+        """`count` valid random poses on the nominal model: (Q, group, rod)."""
         raise NotImplementedError
 
-    def jacobian(self, setup: Setup, values: np.ndarray, nuisance: np.ndarray):
+    def simulate(self, exp, values: np.ndarray, unknowns: np.ndarray):
+        """The data a robot with these parameter values would give at the experiment's poses."""
+        return JointReadings()
+
+    def residual(self, exp, obs, values: np.ndarray, unknowns: np.ndarray) -> np.ndarray:
+        """(M,) model minus data, pose-major, at the model parameter values `values`
+        (`exp.model.all_parameter_names` order) and the method unknowns `unknowns`."""
         raise NotImplementedError
 
+    def jacobian(self, exp, obs, values: np.ndarray, unknowns: np.ndarray, names) -> MethodJacobian:
+        """The exact derivative of `residual` with respect to the robot parameters `names`
+        and to the method's unknowns."""
+        raise NotImplementedError
 
-def empty_setup(method: Method, robot: Robot, **kw) -> Setup:
-    return Setup(method=method, robot=robot, Q=np.zeros((0, robot.n)), group=np.zeros(0, dtype=int),
-                 rod=np.zeros(0), **kw)
+    # -- poses-file labels: the group/rod columns as the file holds them ------------------
+    def labels(self, exp, group, rod) -> tuple[np.ndarray, np.ndarray]:
+        """Internal (group, rod) arrays from the file's or caller's columns (None: absent)."""
+        N = exp.Q.shape[0]
+        return (np.zeros(N, dtype=int) if group is None else np.asarray(group, dtype=int),
+                np.zeros(N) if rod is None else np.asarray(rod, dtype=float))
 
-
-def parse_vector(text, option: str, n: int = 3) -> tuple[float, ...]:
-    """'0.6,-0.4,0.3' -> floats; an InputError naming the option otherwise."""
-    if isinstance(text, (list, tuple)):
-        vals = [float(v) for v in text]
-    else:
-        try:
-            vals = [float(v) for v in str(text).split(",")]
-        except ValueError:
-            raise InputError(f"expected {n} comma-separated numbers, got {text!r}", option) from None
-    if len(vals) != n or not all(np.isfinite(vals)):
-        raise InputError(f"expected {n} finite comma-separated numbers, got {text!r}", option)
-    return tuple(vals)
+    def file_labels(self, exp) -> dict[str, np.ndarray]:
+        """The group/rod columns a poses file holds for the experiment's poses."""
+        return {c: getattr(exp, c) for c in self.pose_columns}
 
 
-def tool_pose(robot: Robot, Q: np.ndarray, values: np.ndarray, rod: np.ndarray):
-    """Tool points (N, 3) with the per-pose rod extension, and the tool axes; no Jacobian."""
-    from ..kinematics import walk
-
-    w = walk(robot, Q, values)
-    p = w.origin + rod[:, None] * w.axes[2] if np.any(rod) else w.origin
-    return p, w.axes
-
-
-def tool_points(robot: Robot, Q: np.ndarray, values: np.ndarray, rod: np.ndarray, rotation: bool = False,
-                names=None):
-    """Tool points with a per-pose rod extension along the tool z axis, and their Jacobian.
-
-    The rod shifts the point by Δ·z; a rotation column w × (p − o) then gains Δ·(w × z), a
-    translation column is unchanged. Returns (p (N,3), Jp (N,3,p), Jr (N,3,p)|None, walk), with
-    columns `names` (default `robot.parameter_names`).
-    """
-    from ..jacobian import jacobian_blocks
-
-    p, Jp, Jr, w = jacobian_blocks(robot, Q, values, names, rotation=True)
-    if np.any(rod):
-        z = w.axes[2]
-        p = p + rod[:, None] * z
-        Jp = Jp + rod[:, None, None] * np.cross(Jr, z[:, :, None], axis=1)
-    return p, Jp, (Jr if rotation else None), w
+__all__ = ["Method", "MethodJacobian", "MethodModel"]

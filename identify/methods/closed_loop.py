@@ -2,108 +2,117 @@
 passive joint (Bennett & Hollerbach 1991), or any robot file with `loop: closed`.
 
 Door-hinge loop (an open arm): the hinge frame is the world frame; the arm is placed by row 1
-(α0 = 90°, a0 = 0.5 m, θ1 = 0, d1 = 0.2 m by default) and a row 7 is added for the handle
-(α6 = 0, a6 = 0.05 m, d7 = 0, θ7 = the hinge angle, passive). The loop closes when
-T_0^7 = Rz(θ_hinge) with zero translation: 5 equations per pose, the translation of T_0^7 and
-its tilt entries R[0,2], R[1,2]. The sixth, the hinge angle, is computed, so θ7 is `computed`.
+(α0 = 90°, a0 = 0.5 m, θ1 = 0, d1 = 0.2 m by default) and a row n+1 is added for the handle
+(α_n = 0, a_n = 0.05 m, d_{n+1} = 0, θ_{n+1} = the hinge angle, passive). The loop closes
+when T_0^{n+1} = Rz(θ_hinge) with zero translation: 5 equations per pose, the translation and
+the tilt entries R[0,2], R[1,2]. The sixth, the hinge angle, is computed.
 
 General loop (`loop: closed`, all joints sensed, e.g. the four-bar): the tool frame must
-coincide with the base frame: 6 equations per pose (translation and rotation vector).
+coincide with the base frame: 6 equations per pose, the translation and log(R).
 """
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from ..errors import InputError
-from ..robot import Joint
-from .base import Method, Setup, empty_setup, parse_vector, tool_points, tool_pose
-from .fixed_point import NOTES_ROD, with_rod
+from ..kinematics import solve_ik, tool_points, tool_pose
+from ..model import Family, Joint, Unit, convert
+from ..model.rotations import left_jacobian_inverse, rotation_log
+from .base import Method, MethodJacobian, MethodModel
+from .contact import NOTES_ROD, last_d, with_rod
+from .options import Options, length, option, vector
 
-PLACEMENT = (90.0, 0.5, 0.0, 0.2)  # α0 (deg), a0 (m), θ1 (deg), d1 (m): the notes' row 1
-HANDLE = 0.05  # a6, m: the handle offset from the hinge axis
+PLACEMENT = (90.0, 0.5, 0.0, 0.2)  # α0 (deg), a0 (m), θ1 (deg), d1 (m): the reference loop's row 1
+HANDLE = 0.05  # a_n, m: the handle offset from the hinge axis
+
+
+@dataclass(frozen=True)
+class ClosedLoopOptions(Options):
+    placement: tuple | None = option(help="row 1 of the hinge loop as alpha0_deg,a0,theta1_deg,d1 "
+                                     "(default 90,0.5,0,0.2)", parse=vector(4), metavar="A0,a0,T1,d1")
+    handle: float | None = option(help=f"handle offset a_n from the hinge axis, m (default {HANDLE})",
+                                  parse=length, metavar="M")
+    rod: float | None = option(help=f"rod along the last arm z axis, m (default {NOTES_ROD}); known: it is the "
+                               "length reference", parse=length, metavar="M")
 
 
 class ClosedLoop(Method):
     name = "closed-loop"
     measures = "joint readings of a closed kinematic loop (no end-point sensing)"
+    Options = ClosedLoopOptions
     min_poses = 1
     default_poses = 32
 
-    def add_options(self, parser) -> None:
-        parser.add_argument("--placement", help="row 1 of the hinge loop as alpha0_deg,a0,theta1_deg,d1 "
-                            "(default 90,0.5,0,0.2)")
-        parser.add_argument("--handle", type=float, help="handle offset a6 from the hinge axis, m (default 0.05)")
-        parser.add_argument("--rod", type=float, help="rod along the last arm z axis, m (default 0.1)")
-
-    def prepare(self, robot, options: dict) -> Setup:
+    def model(self, robot, options) -> MethodModel:
         if robot.closed:
-            model = robot.with_families("tool") if robot.tool_rpy is not None else robot
-            if model.tool_rpy is None:
+            given = sorted(options.given())
+            if given:
+                raise InputError(f"{robot.name} is a closed loop of its own (loop: closed); the door-hinge "
+                                 "options do not apply", f"--{given[0].replace('_', '-')}")
+            if robot.tool_rpy is None:
                 raise InputError("a closed loop needs a tool frame (xyz and rpy) that closes on the base", "tool")
-            return empty_setup(self, model, options={"general": True})
-        from ..conventions import convert
-
-        arm = convert(robot, "mdh") if robot.convention != "mdh" else robot
-        pl = parse_vector(options["placement"], "--placement", 4) if options.get("placement") else PLACEMENT
-        handle = HANDLE if options.get("handle") is None else float(options["handle"])
-        rod = NOTES_ROD if options.get("rod") is None else float(options["rod"])
+            return MethodModel(robot.with_families(Family.TOOL), settings={"loop": "general"})
+        arm = convert(robot, "mdh")
+        pl = options.placement or PLACEMENT
+        handle = HANDLE if options.handle is None else options.handle
+        rod = NOTES_ROD if options.rod is None else options.rod
         arm = with_rod(arm, rod)
         first = replace(arm.joints[0], alpha=np.radians(pl[0]), a=pl[1], theta=np.radians(pl[2]), d=pl[3])
         hinge = Joint("R", a=handle, d=0.0, alpha=0.0, theta=0.0, limits=(-np.pi, np.pi), passive=True)
         model = replace(arm, name=f"{robot.name}+hinge", joints=(first, *arm.joints[1:], hinge),
                         tool_xyz=(0.0, 0.0, 0.0), tool_rpy=None)
         n = model.n
-        setup = empty_setup(self, model, options={"general": False}, computed=(f"theta{n}",),
-                            fixed={f"d{n - 1}": model.joints[n - 2].d})
-        setup.notes.append(f"θ{n} is the hinge angle: computed from the loop, not measured. "
-                           f"D{n - 1} = {model.joints[n - 2].d:g} m (the rod) is the known length.")
-        return setup
+        rod_param = last_d(arm)
+        hinge_angle = model.joint_variable(n - 1)
+        note = (f"{hinge_angle.symbol} is the hinge angle: computed from the loop, not measured. "
+                f"{rod_param.symbol} = {model.joints[n - 2].d:g} m (the rod) is the known length.")
+        settings = {"loop": "hinge", "placement": list(pl), "handle": handle, "rod": rod}
+        return MethodModel(model, known={rod_param.name: model.joints[n - 2].d}, computed=(hinge_angle.name,),
+                           settings=settings, notes=(note,))
 
-    def rows(self, setup) -> int:
-        return 6 if setup.options["general"] else 5
+    def general(self, exp) -> bool:
+        return exp.settings["loop"] == "general"
 
-    def residual(self, setup: Setup, values, nuisance):
-        from ..kinematics import rotation_log
+    def row_units(self, exp):
+        return (Unit.LENGTH,) * 3 + (Unit.ANGLE,) * (3 if self.general(exp) else 2)
 
-        Q = self._readings(setup)
-        p, axes = tool_pose(setup.robot, Q, values, setup.rod)
-        if setup.options["general"]:
-            R = np.stack(axes, axis=2)
-            return np.concatenate([p, rotation_log(R)], axis=1).reshape(-1)
-        z = axes[2]
-        return np.concatenate([p, z[:, :2]], axis=1).reshape(-1)
-
-    def jacobian(self, setup: Setup, values, nuisance):
-        Q = self._readings(setup)
-        _, Jp, Jr, w = tool_points(setup.robot, Q, values, setup.rod, rotation=True)
-        N = setup.n_poses
-        if setup.options["general"]:
-            J = np.concatenate([Jp, Jr], axis=1)
-            rows_len = np.tile([True] * 3 + [False] * 3, N)
-        else:  # d(R[0:2, 2]) = (w × z)[0:2]
-            tilt = np.cross(Jr, w.axes[2][:, :, None], axis=1)[:, :2, :]
-            J = np.concatenate([Jp, tilt], axis=1)
-            rows_len = np.tile([True] * 3 + [False] * 2, N)
-        return J.reshape(N * J.shape[1], -1), np.zeros((N * J.shape[1], 0)), rows_len
-
-    def _readings(self, setup):
+    def readings(self, exp) -> np.ndarray:
         """Joint readings with the passive hinge at zero: its angle is what the loop computes."""
-        if setup.options["general"]:
-            return setup.Q
-        Q = setup.Q.copy()
+        if self.general(exp):
+            return exp.Q
+        Q = exp.Q.copy()
         Q[:, -1] = 0.0
         return Q
 
-    def make_poses(self, setup: Setup, count: int, rng) -> Setup:
-        from ..poses.ik import solve_ik
+    def residual(self, exp, obs, values, unknowns):
+        p, axes = tool_pose(exp.model, self.readings(exp), values, exp.rod)
+        if self.general(exp):
+            return np.concatenate([p, rotation_log(np.stack(axes, axis=2))], axis=1).reshape(-1)
+        return np.concatenate([p, axes[2][:, :2]], axis=1).reshape(-1)
 
-        model = setup.robot
-        if setup.options["general"]:
-            return self.with_poses(setup, _loop_poses(model, count, rng))
-        # Close the loop: T_0^6 · T_6^7 = Rz(h) for a random hinge angle h, so the arm's end
-        # frame 6 must be at Rz(h)·(T_6^7)⁻¹; solve full-pose IK for joints 1..6 with q7 = 0.
+    def jacobian(self, exp, obs, values, unknowns, names):
+        _, Jp, Jr, w = tool_points(exp.model, self.readings(exp), values, exp.rod, rotation=True, names=names)
+        N = exp.Q.shape[0]
+        if self.general(exp):  # d log(R) = J_l⁻¹(log R)·ω
+            Jl = left_jacobian_inverse(rotation_log(np.stack(w.axes, axis=2)))
+            J = np.concatenate([Jp, Jl @ Jr], axis=1)
+        else:  # d(R[0:2, 2]) = (ω × z)[0:2]
+            J = np.concatenate([Jp, np.cross(Jr, w.axes[2][:, :, None], axis=1)[:, :2, :]], axis=1)
+        return MethodJacobian(J.reshape(N * J.shape[1], -1), np.zeros((N * J.shape[1], 0)), self.row_units(exp))
+
+    def make_poses(self, exp, count: int, rng):
+        model = exp.model
+        zeros = (np.zeros(count, dtype=int), np.zeros(count))
+        if self.general(exp):  # the first joint driven at random, the others by IK
+            eye = np.eye(3)
+            active = np.r_[False, np.ones(model.n - 1, bool)]
+            Q = solve_ik(model, count, rng, lambda k: (np.zeros((k, 3)), np.tile(eye, (k, 1, 1))), active=active,
+                         what="the closed loop")
+            return (Q, *zeros)
+        # Close the loop: T_0^n · T_n^{n+1} = Rz(h) for a random hinge angle h, so the arm's end
+        # frame must be at Rz(h)·(T_n^{n+1})⁻¹; full-pose IK for the arm's joints with the hinge at 0.
         arm_active = np.r_[np.ones(model.n - 1, bool), False]
 
         def target(k):
@@ -115,15 +124,4 @@ class ClosedLoop(Method):
 
         Q = solve_ik(model, count, rng, target, active=arm_active, what="the hinge loop (--placement)")
         Q[:, -1] = 0.0  # the hinge is not sensed; any residual rotation about z is its angle
-        return self.with_poses(setup, Q)
-
-
-def _loop_poses(model, count, rng):
-    """Poses of a general closed loop: the first joint driven at random, the others by IK."""
-    from ..poses.ik import solve_ik
-
-    eye = np.eye(3)
-    active = np.r_[False, np.ones(model.n - 1, bool)]
-    return solve_ik(model, count, rng, lambda k: (np.zeros((k, 3)), np.tile(eye, (k, 1, 1))), active=active,
-                    what="the closed loop")
-
+        return (Q, *zeros)

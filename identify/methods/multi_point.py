@@ -1,25 +1,29 @@
 """`multi-point`: several unknown points, each touched by the tip several times."""
 from __future__ import annotations
 
-from .base import Setup, parse_vector
-from .fixed_point import NOTES_POINT, NOTES_ROD, PointContact
+from dataclasses import dataclass
 
-NOTES_POINTS = (NOTES_POINT, (0.5, 0.3, -0.2))  # the notes' two points, metres
+from .contact import NOTES_POINT, NOTES_ROD, PointContact
+from .options import Options, length, option, points
+
+NOTES_POINTS = (NOTES_POINT, (0.5, 0.3, -0.2))  # the reference tables' two points, metres
+
+
+@dataclass(frozen=True)
+class MultiPointOptions(Options):
+    points: tuple | None = option(help="the touched points as x,y,z;x,y,z;... in metres (default: the robot's, "
+                                  "else 0.6,-0.4,0.3;0.5,0.3,-0.2)", parse=points, metavar="X,Y,Z;...")
+    rod: float | None = option(help=f"probe rod length along the last z axis, m (default {NOTES_ROD}); "
+                               "known: it is the length reference", parse=length, metavar="M")
 
 
 class MultiPoint(PointContact):
     name = "multi-point"
+    Options = MultiPointOptions
     min_poses = 2
-    needs_columns = ("group",)
+    pose_columns = ("group",)
 
-    def add_options(self, parser) -> None:
-        parser.add_argument("--points", help="the points as x,y,z;x,y,z;... in metres "
-                            "(default 0.6,-0.4,0.3;0.5,0.3,-0.2)")
-        parser.add_argument("--rod", type=float, help="probe rod length along the last z axis, m (default 0.1)")
-
-    def prepare(self, robot, options: dict) -> Setup:
-        pts = NOTES_POINTS
-        if options.get("points"):
-            pts = [parse_vector(t, "--points") for t in str(options["points"]).split(";")]
-        rod = NOTES_ROD if options.get("rod") is None else float(options["rod"])
-        return self._build(robot, pts, [rod], fix_rod=True)
+    def contacts(self, robot, options):
+        pts = options.points or robot.defaults.get("points") or NOTES_POINTS
+        rod = NOTES_ROD if options.rod is None else options.rod
+        return [tuple(p) for p in pts], [rod], True

@@ -4,29 +4,42 @@ The known difference of the rod lengths fixes the scale, so no length has to be 
 """
 from __future__ import annotations
 
-from ..errors import InputError
-from .base import Setup, parse_vector
-from .fixed_point import NOTES_POINT, PointContact
+from dataclasses import dataclass
 
-NOTES_RODS = (0.1, 0.07)  # the notes' two rods, metres
+import numpy as np
+
+from ..errors import InputError
+from .contact import NOTES_POINT, PointContact
+from .options import Options, lengths, option, vector
+
+NOTES_RODS = (0.1, 0.07)  # the reference tables' two rods, metres
+
+
+@dataclass(frozen=True)
+class MultiRodOptions(Options):
+    point: tuple | None = option(help="the touched point x,y,z in metres (default: the robot's, else "
+                                 "0.6,-0.4,0.3)", parse=vector(3), metavar="X,Y,Z")
+    rods: tuple | None = option(help="known rod lengths, comma-separated, m (default 0.1,0.07)", parse=lengths,
+                                metavar="L1,L2,...")
+
+    def check(self) -> None:
+        if self.rods is not None and (len(self.rods) < 2 or len(set(self.rods)) != len(self.rods)):
+            raise InputError("give at least two different rod lengths", "--rods")
 
 
 class MultiRod(PointContact):
     name = "multi-rod"
+    Options = MultiRodOptions
     min_poses = 2
-    needs_columns = ("rod",)
-    default_poses = 64  # the notes' 32 angle sets per rod
+    pose_columns = ("rod",)
+    default_poses = 64  # the reference tables' 32 angle sets per rod
 
-    def add_options(self, parser) -> None:
-        parser.add_argument("--point", help="the touched point x,y,z in metres (default 0.6,-0.4,0.3)")
-        parser.add_argument("--rods", help="known rod lengths, comma-separated, m (default 0.1,0.07)")
+    def contacts(self, robot, options):
+        point = options.point or robot.defaults.get("point") or NOTES_POINT
+        return [tuple(point)], list(options.rods or NOTES_RODS), False
 
-    def prepare(self, robot, options: dict) -> Setup:
-        point = parse_vector(options["point"], "--point") if options.get("point") else NOTES_POINT
-        rods = NOTES_RODS
-        if options.get("rods"):
-            text = str(options["rods"])
-            rods = parse_vector(text, "--rods", n=len(text.split(",")))
-        if len(rods) < 2 or len(set(rods)) != len(rods) or min(rods) < 0:
-            raise InputError("give at least two different, non-negative rod lengths", "--rods")
-        return self._build(robot, [point], list(rods), fix_rod=False)
+    def labels(self, exp, group, rod, at=lambda k: f"row {k + 1}"):
+        if rod is not None and np.unique(np.asarray(rod, dtype=float)).size < 2:
+            raise InputError("the rod column holds one length only; multi-rod needs at least two different "
+                             "rod lengths", "rod")
+        return super().labels(exp, group, rod, at)

@@ -1,61 +1,68 @@
-"""`pose`: the full tool pose is measured, 6 rows per pose (position, then a small rotation
-vector in the base frame)."""
+"""`pose`: the full tool pose is measured, 6 rows per pose: the position error, then the
+rotation error log(R·R_measuredᵀ) as a rotation vector in the base frame."""
 from __future__ import annotations
+
+from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .base import Method, Setup, empty_setup, tool_points, tool_pose
+from ..kinematics import fk, random_configurations, tool_points
+from ..model import Family, Unit
+from ..model.rotations import left_jacobian_inverse, rotation_log
+from .base import Method, MethodJacobian, MethodModel
+from .observations import Poses
+from .options import Options, choice, option
+
+FRAME = choice("known", "free")
 
 
-def random_poses(robot, count: int, rng) -> np.ndarray:
+@dataclass(frozen=True)
+class PoseOptions(Options):
+    base: str | None = option(help="base (measuring) frame known (default) or free: 6 unknowns", parse=FRAME,
+                              metavar="known|free")
+
+
+def free_poses(exp, count: int, rng):
     """Uniform random joint values within the limits (free-space methods need nothing else)."""
-    from ..poses.ik import random_configurations
-
-    return random_configurations(robot, count, rng)
+    return random_configurations(exp.model, count, rng), np.zeros(count, dtype=int), np.zeros(count)
 
 
 class Pose(Method):
     name = "pose"
     measures = "the tool frame's full pose (position and orientation)"
-    rows_per_pose = 6
+    observes = Poses
+    Options = PoseOptions
     min_poses = 1
     default_poses = 32
 
-    def add_options(self, parser) -> None:
-        parser.add_argument("--base", choices=["known", "free"], help="base frame known (default) or free")
-
-    def prepare(self, robot, options: dict) -> Setup:
+    def model(self, robot, options) -> MethodModel:
         if robot.tool_rpy is None:  # a pose needs a tool frame, not just a point
-            from dataclasses import replace
-
             robot = replace(robot, tool_rpy=(0.0, 0.0, 0.0))
-        if options.get("base") == "free":
-            robot = robot.with_families("base")
-        return empty_setup(self, robot)
+        notes = ()
+        if options.base == "free":
+            robot = robot.with_families(Family.BASE)
+            notes = ("The base frame is free: 6 base parameters join the unknowns.",)
+        return MethodModel(robot, settings={"base": options.base or "known"}, notes=notes)
 
-    def make_poses(self, setup: Setup, count: int, rng) -> Setup:
-        return self.with_poses(setup, random_poses(setup.robot, count, rng))
+    def row_units(self, exp):
+        return (Unit.LENGTH,) * 3 + (Unit.ANGLE,) * 3
 
-    def _frames(self, setup, values):
-        p, Jp, Jr, w = tool_points(setup.robot, setup.Q, values, setup.rod, rotation=True)
-        return p, np.stack(w.axes, axis=2), Jp, Jr
+    def make_poses(self, exp, count: int, rng):
+        return free_poses(exp, count, rng)
 
-    def residual(self, setup: Setup, values, nuisance):
-        p, axes = tool_pose(setup.robot, setup.Q, values, setup.rod)
-        R = np.stack(axes, axis=2)
-        if setup.target is None:
-            p0, axes0 = tool_pose(setup.robot, setup.Q, setup.robot.values, setup.rod)
-            R0 = np.stack(axes0, axis=2)
-        else:
-            p0, R0 = setup.target[:, :3, 3], setup.target[:, :3, :3]
-        from ..kinematics import rotation_log
+    def simulate(self, exp, values, unknowns):
+        return Poses(fk(exp.model, exp.Q, values))
 
-        rot = rotation_log(R @ np.swapaxes(R0, 1, 2))
-        return np.concatenate([p - p0, rot], axis=1).reshape(-1)
+    def residual(self, exp, obs, values, unknowns):
+        T = fk(exp.model, exp.Q, values)
+        rot = rotation_log(T[:, :3, :3] @ np.swapaxes(obs.T[:, :3, :3], 1, 2))
+        return np.concatenate([T[:, :3, 3] - obs.T[:, :3, 3], rot], axis=1).reshape(-1)
 
-    def jacobian(self, setup: Setup, values, nuisance):
-        _, _, Jp, Jr = self._frames(setup, values)
-        J = np.concatenate([Jp, Jr], axis=1)
-        N = setup.n_poses
-        rows_len = np.tile(np.array([True] * 3 + [False] * 3), N)
-        return J.reshape(6 * N, -1), np.zeros((6 * N, 0)), rows_len
+    def jacobian(self, exp, obs, values, unknowns, names):
+        _, Jp, Jr, w = tool_points(exp.model, exp.Q, values, exp.rod, rotation=True, names=names)
+        # d log(R·R0ᵀ) = J_l⁻¹(log(R·R0ᵀ))·ω: exact also away from zero residual.
+        R = np.stack(w.axes, axis=2)
+        Jl = left_jacobian_inverse(rotation_log(R @ np.swapaxes(obs.T[:, :3, :3], 1, 2)))
+        J = np.concatenate([Jp, Jl @ Jr], axis=1)
+        N = exp.Q.shape[0]
+        return MethodJacobian(J.reshape(6 * N, -1), np.zeros((6 * N, 0)), self.row_units(exp))

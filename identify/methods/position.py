@@ -1,68 +1,86 @@
 """`position`: a 3-D point is measured (laser tracker, CMM, theodolites), 3 rows per pose.
 
-`--measure x,y,z` keeps a subset of the coordinates (partial pose information). The base frame
-is known by default; `--base free` adds its 6 parameters, as a tracker in its own frame needs.
+`--measure x,y` keeps a subset of the coordinates (partial pose information). The base frame
+is known by default; `--base free` adds its 6 parameters, as a tracker in its own frame needs;
+`--tool free` adds the target's 3 coordinates on the flange.
 """
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..errors import InputError
-from .base import Method, Setup, empty_setup, tool_points, tool_pose
-from .pose import random_poses
+from ..kinematics import tool_points, tool_pose
+from ..model import Family, Unit
+from .base import Method, MethodJacobian, MethodModel
+from .contact import with_rod
+from .observations import Points
+from .options import Options, length, option
+from .pose import FRAME, free_poses
 
 AXES = "xyz"
+
+
+def _axes(value, where: str) -> tuple[str, ...]:
+    items = value.split(",") if isinstance(value, str) else list(value)
+    coords = tuple(str(c).strip() for c in items)
+    if not coords or any(c not in AXES for c in coords) or len(set(coords)) != len(coords):
+        raise InputError(f"expected a subset of x,y,z, got {value!r}", where)
+    return coords
+
+
+@dataclass(frozen=True)
+class PositionOptions(Options):
+    measure: tuple | None = option(help="measured coordinates, a subset of x,y,z (default x,y,z)", parse=_axes,
+                                   metavar="x,y,z")
+    base: str | None = option(help="base (tracker) frame known (default) or free: 6 unknowns", parse=FRAME,
+                              metavar="known|free")
+    tool: str | None = option(help="tool point known (default) or free: 3 unknowns, the target on the flange",
+                              parse=FRAME, metavar="known|free")
+    rod: float | None = option(help="target offset along the last z axis, m (added to d_n, which stays free)",
+                               parse=length, metavar="M")
 
 
 class Position(Method):
     name = "position"
     measures = "the tool point's position in the base (or tracker) frame"
-    rows_per_pose = 3
+    observes = Points
+    Options = PositionOptions
     min_poses = 1
     default_poses = 32
 
-    def add_options(self, parser) -> None:
-        parser.add_argument("--measure", help="measured coordinates, a subset of x,y,z (default x,y,z)")
-        parser.add_argument("--base", choices=["known", "free"], help="base frame known (default) or free "
-                            "(6 unknowns, for a tracker in its own frame)")
-        parser.add_argument("--rod", type=float, help="probe rod / target offset along the last z axis, m")
-        parser.add_argument("--tool", choices=["known", "free"], help="tool point known (default) or free "
-                            "(3 unknowns: the target's position on the flange)")
+    def model(self, robot, options) -> MethodModel:
+        notes = []
+        if options.base == "free":
+            robot = robot.with_families(Family.BASE)
+            notes.append("The base frame is free: 6 base parameters join the unknowns.")
+        if options.rod:
+            robot = with_rod(robot, options.rod)
+        if options.tool == "free":
+            robot = robot.with_families(Family.TOOL)
+        settings = {"measure": list(options.measure or AXES), "base": options.base or "known",
+                    "tool": options.tool or "known", "rod": options.rod or 0.0}
+        return MethodModel(robot, settings=settings, notes=tuple(notes))
 
-    def prepare(self, robot, options: dict) -> Setup:
-        text = options.get("measure") or "x,y,z"
-        coords = [c.strip() for c in str(text).split(",")]
-        if not coords or any(c not in AXES for c in coords) or len(set(coords)) != len(coords):
-            raise InputError(f"expected a subset of x,y,z, got {text!r}", "--measure")
-        if options.get("base") == "free":
-            robot = robot.with_families("base")
-        if options.get("rod"):
-            from .fixed_point import with_rod
+    def _rows(self, exp) -> list[int]:
+        return [AXES.index(c) for c in exp.settings["measure"]]
 
-            robot = with_rod(robot, float(options["rod"]))
-        if options.get("tool") == "free":
-            robot = robot.with_families("tool")
-        rows = tuple(AXES.index(c) for c in coords)
-        setup = empty_setup(self, robot, options={"rows": rows})
-        if options.get("base") == "free":
-            setup.notes.append("The base frame is free: 6 base parameters join the unknowns.")
-        return setup
+    def row_units(self, exp):
+        return (Unit.LENGTH,) * len(exp.settings["measure"])
 
-    def make_poses(self, setup: Setup, count: int, rng) -> Setup:
-        return self.with_poses(setup, random_poses(setup.robot, count, rng))
+    def make_poses(self, exp, count: int, rng):
+        return free_poses(exp, count, rng)
 
-    def residual(self, setup: Setup, values, nuisance):
-        p, _ = tool_pose(setup.robot, setup.Q, values, setup.rod)
-        ref = p_nominal(setup) if setup.target is None else setup.target
-        return (p - ref)[:, list(setup.options["rows"])].reshape(-1)
+    def simulate(self, exp, values, unknowns):
+        return Points(tool_pose(exp.model, exp.Q, values, exp.rod)[0])
 
-    def jacobian(self, setup: Setup, values, nuisance):
-        _, Jp, _, _ = tool_points(setup.robot, setup.Q, values, setup.rod)
-        J = Jp[:, list(setup.options["rows"]), :]
-        return J.reshape(-1, J.shape[2]), np.zeros((J.shape[0] * J.shape[1], 0)), np.ones(J.shape[0] * J.shape[1], bool)
+    def residual(self, exp, obs, values, unknowns):
+        p, _ = tool_pose(exp.model, exp.Q, values, exp.rod)
+        return (p - obs.xyz)[:, self._rows(exp)].reshape(-1)
 
-
-def p_nominal(setup: Setup) -> np.ndarray:
-    """Simulated data: the nominal model's tool points (what a perfect robot would measure)."""
-    p, _ = tool_pose(setup.robot, setup.Q, setup.robot.values, setup.rod)
-    return p
+    def jacobian(self, exp, obs, values, unknowns, names):
+        _, Jp, _, _ = tool_points(exp.model, exp.Q, values, exp.rod, names=names)
+        J = Jp[:, self._rows(exp), :]
+        M = J.shape[0] * J.shape[1]
+        return MethodJacobian(J.reshape(M, -1), np.zeros((M, 0)), self.row_units(exp))

@@ -1,14 +1,33 @@
-"""The analysis report in Markdown (the notes' table), CSV or JSON."""
+"""The analysis report in Markdown (the reference tables' layout), CSV or JSON."""
 from __future__ import annotations
 
-import csv
-import io
 import json
 
-from ..analysis.api import Analysis
+from ..analysis import Analysis, Status
+from ..analysis.rank import RTOL
+from .tables import csv_text, markdown_table
 
 
-def _note(p) -> str:
+def _value(p) -> str:
+    return f"{p.known_value:g} {p.parameter.unit.si}".rstrip()
+
+
+def status_text(p) -> str:
+    """'○ identifiable', or for a known parameter '= known (if unknown: ◎ combination)'."""
+    text = f"{p.mark} {p.status.value}"
+    if p.status is Status.KNOWN and p.if_free is not None:
+        text += f" (if unknown: {p.if_free.mark} {p.if_free.status.value})"
+    return text
+
+
+def note_text(p) -> str:
+    if p.status is Status.KNOWN:
+        note = f"known: {_value(p)}"
+        if p.if_free is not None and p.if_free.note:
+            note += f"; if unknown: {p.if_free.note}"
+        return note
+    if p.status is Status.COMPUTED:
+        return "computed from the loop: a passive joint's variable"
     note = p.note
     if p.profile_flat:
         note = (note + "; " if note else "") + "profile flat: not identifiable for finite moves"
@@ -20,47 +39,45 @@ def to_json(a: Analysis) -> str:
 
 
 def to_csv(a: Analysis) -> str:
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(["name", "symbol", "status", "mark", "rank", "relation", "cause", "profile_flat", "note"])
-    for p in a.parameters:
-        w.writerow([p.name, p.symbol, p.status, p.mark, p.rank, p.relation.text if p.relation else "",
-                    p.cause or "", str(bool(p.profile_flat)).lower(), _note(p)])
-    return buf.getvalue()
+    rows = [[p.name, p.symbol, p.status.value, p.mark, p.rank, p.relation.text if p.relation else "",
+             p.cause.value if p.cause else "", str(bool(p.profile_flat)).lower(), note_text(p)] for p in a.parameters]
+    return csv_text(["name", "symbol", "status", "mark", "rank", "relation", "cause", "profile_flat", "note"], rows)
 
 
 def to_markdown(a: Analysis) -> str:
-    from ..analysis.rank import RTOL
-
-    s = a.setup
+    e = a.experiment
     lines = [f"# {a.robot}: {a.method}", ""]
-    if s is not None:
-        lines += [f"Measures: {s.method.measures}. Poses: {a.poses}. Unknowns: {len(s.names)} robot parameters"
-                  + (f" + {len(s.nuisance_names)} of the method ({', '.join(s.nuisance_names)})" if s.nuisance_names else "")
-                  + ".", ""]
-    lines += ["| Parameter | Status | Rank | Note |", "|---|---|---|---|"]
-    for p in a.parameters:
-        lines.append(f"| {p.symbol} | {p.mark} {p.status} | {p.rank} | {_note(p)} |")
+    if e is not None:
+        unknowns = f" + {len(e.unknowns)} of the method ({', '.join(p.name for p in e.unknowns)})" if e.unknowns else ""
+        known = f"; {len(e.known)} known" if e.known else ""
+        lines += [f"Measures: {e.method.measures}. Poses: {a.poses}. Unknowns: {len(e.free)} robot parameters"
+                  f"{unknowns}{known}.", ""]
+    lines.append(markdown_table(["Parameter", "Status", "Rank", "Note"],
+                                [[p.symbol, status_text(p), p.rank, note_text(p)] for p in a.parameters]))
     # Below the rank tolerance a singular value is rounding noise; print it as ≈0 so that the
     # report does not depend on the BLAS build.
     smax = a.singular_values[0] if len(a.singular_values) else 0.0
     sv = ", ".join(f"{v:.4g}" if v > RTOL * smax else "≈0" for v in a.singular_values)
     cond = f"{a.condition_number:.4g}" if a.condition_number != float("inf") else "∞"
-    lines += ["", f"- Rank: **{a.rank}** of {len(a.parameters)} (first order; σ counts if σ > {RTOL:g}·σ_max)",
-              f"- Condition number (σ_max / σ_rank): {cond}", f"- Singular values (scaled): {sv}",
-              "- Scaling: length rows and columns by the robot's reach L = "
-              f"{s.robot.reach:.4g} m, so lengths are in units of L and angles in radians." if s else ""]
-    counts = {}
+    n_free = sum(p.status not in (Status.KNOWN, Status.COMPUTED) for p in a.parameters)
+    lines += ["", f"- Rank: **{a.rank}** of {n_free} (first order; σ counts if σ > {RTOL:g}·σ_max)",
+              f"- Condition number (σ_max / σ_rank): {cond}", f"- Singular values (scaled): {sv}"]
+    if e is not None:
+        lines.append("- Scaling: length rows and columns by the robot's reach L = "
+                     f"{e.model.reach:.4g} m, so lengths are in units of L and angles in radians.")
+    counts: dict[str, int] = {}
     for p in a.parameters:
         counts[p.mark] = counts.get(p.mark, 0) + 1
-    lines.append("- Marks: " + ", ".join(f"{m} {counts[m]}" for m in "○●◎×#" if m in counts))
+    lines.append("- Marks: " + ", ".join(f"{s.mark} {counts[s.mark]}" for s in Status if s.mark in counts))
     for n in a.notes:
         lines.append(f"- {n}")
     for w in a.warnings:
         lines.append(f"- **Warning:** {w}")
     lines += ["", "○ identifiable · ● weak (first-order dependent, not exactly) · ◎ combination · "
-              "× unidentifiable · # computed", ""]
+              "× unidentifiable · # computed · = known", ""]
     return "\n".join(lines)
 
 
 FORMATS = {"md": to_markdown, "csv": to_csv, "json": to_json}
+
+__all__ = ["FORMATS", "note_text", "status_text", "to_csv", "to_json", "to_markdown"]

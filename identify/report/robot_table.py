@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import math
 
-from ..robot import Robot
+from ..model import Robot
 
 
 def _fmt(x: float, deg: bool = False) -> str:

@@ -1,0 +1,70 @@
+"""Arguments shared by the commands that build an experiment (analyze, poses).
+
+The method options are generated from each method's options dataclass: an option is added
+once, its help says which methods use it, and its value goes to the front door as given, so
+that the CLI and the Python API accept and reject the same things.
+"""
+from __future__ import annotations
+
+import argparse
+from dataclasses import fields
+
+from ..methods import METHODS, cli_name
+from ..model import CONVENTIONS
+
+
+def _option_fields() -> dict:
+    """Option name -> (field of the first method that has it, [methods that use it])."""
+    seen: dict = {}
+    for m in METHODS.values():
+        for f in fields(m.Options):
+            seen.setdefault(f.name, (f, []))[1].append(m.name)
+    return seen
+
+
+OPTION_FIELDS = _option_fields()
+
+
+def add_robot_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("robot", metavar="ROBOT", help="a built-in robot name or a robot YAML file")
+    p.add_argument("--convention", choices=CONVENTIONS, help="convert the robot first "
+                   "(hayati replaces d by a rotation beta about y at parallel axes)")
+
+
+def add_experiment_arguments(p: argparse.ArgumentParser, poses: bool = True) -> None:
+    add_robot_arguments(p)
+    p.add_argument("--method", choices=list(METHODS), help="measurement method (default pose; closed-loop for a "
+                   "robot file with loop: closed)")
+    p.add_argument("--seed", type=int, default=0, help="random seed for poses (default 0)")
+    p.add_argument("--fix", action="append", default=None, metavar="NAME=VALUE",
+                   help="a known parameter, e.g. D6=0.1 or d6=0.1 (SI: m, rad); repeatable")
+    p.add_argument("--gains", action="store_true", help="add joint gains k_i (θ = k·q + offset)")
+    if poses:
+        g = p.add_mutually_exclusive_group()
+        g.add_argument("--poses", type=int, help="number of random valid poses (default: the method's)")
+        g.add_argument("--poses-file", metavar="CSV", help="CSV with q1..qn (rad or m), plus group/rod where "
+                       "the method needs them")
+    opts = p.add_argument_group("method options (each is used by the methods in brackets)")
+    for name, (f, users) in OPTION_FIELDS.items():
+        help_text = f"{f.metadata['help']} [{', '.join(users)}]"
+        if f.metadata["flag"]:
+            opts.add_argument(cli_name(name), dest=name, action="store_true", default=argparse.SUPPRESS,
+                              help=help_text)
+        else:
+            opts.add_argument(cli_name(name), dest=name, metavar=f.metadata["metavar"], default=argparse.SUPPRESS,
+                              help=help_text)
+
+
+def method_options(args) -> dict:
+    """The method options the user gave (only those)."""
+    return {name: getattr(args, name) for name in OPTION_FIELDS if hasattr(args, name)}
+
+
+def experiment_kwargs(args) -> dict:
+    """The front door's arguments from parsed command-line arguments."""
+    return dict(method=args.method, options=method_options(args), fix=args.fix, seed=args.seed,
+                convention=args.convention, gains=args.gains)
+
+
+__all__ = ["OPTION_FIELDS", "add_experiment_arguments", "add_robot_arguments", "experiment_kwargs",
+           "method_options"]

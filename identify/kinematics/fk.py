@@ -1,0 +1,96 @@
+"""Batched forward kinematics by walking a robot's elementary-transform sequence.
+
+The frame is carried as its three axis columns and its origin, each an (N, 3) array (or (1, 3)
+while no joint variable has been met, which keeps the base part free). A rotation about a local
+axis mixes two columns; a translation adds a multiple of one column to the origin. There is no
+Python loop over poses: the loop is over the ~30 steps, each a handful of vector operations.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..model import Robot
+
+_PAIRS = {0: (1, 2), 1: (2, 0), 2: (0, 1)}  # rotation about k turns column u towards column v
+
+
+@dataclass
+class Walk:
+    """What a walk leaves behind: the tip frame and, per step, the world axis and origin
+    *before* that step (all a Jacobian needs)."""
+
+    axes: list  # the tip frame's x, y, z columns, each (N, 3)
+    origin: np.ndarray  # (N, 3)
+    step_axis: list  # per step: world direction of its axis, (N|1, 3)
+    step_origin: list  # per step: world origin of the frame it acts in, (N|1, 3)
+    joint_values: np.ndarray  # (N, n) the joint inputs used
+
+
+def as_poses(robot: Robot, Q) -> np.ndarray:
+    Q = np.asarray(Q, dtype=float)
+    if Q.ndim == 1:
+        Q = Q[None, :]
+    if Q.ndim != 2 or Q.shape[1] != robot.n:
+        raise ValueError(f"{robot.name}: expected joint values of shape (N, {robot.n}), got {Q.shape}")
+    return Q
+
+
+def walk(robot: Robot, Q, values: np.ndarray | None = None, record: bool = False) -> Walk:
+    """Walk the chain for all poses at once. `values` overrides the nominal parameter vector
+    (`robot.all_parameter_names` order): one vector (P,) for every pose, or one per pose
+    (N, P), which lets many parameter sets be walked in one pass (stacked refits, trials)."""
+    Q = as_poses(robot, Q)
+    vals = robot.values if values is None else np.asarray(values, dtype=float)
+    if vals.ndim == 2:
+        if vals.shape[0] != Q.shape[0]:
+            raise ValueError(f"values of shape {vals.shape} for {Q.shape[0]} poses")
+        vals = vals.T  # rows of vals[param] are then per-pose amounts
+    cols = [np.eye(3)[k][None, :] for k in range(3)]
+    origin = np.zeros((1, 3))
+    s_axis, s_origin = [], []
+    for s in robot.steps:
+        amount = vals[s.param]
+        if s.joint >= 0:
+            qj = Q[:, s.joint]
+            amount = amount + (qj if s.gain < 0 else vals[s.gain] * qj)
+        if record:
+            s_axis.append(cols[s.axis])
+            s_origin.append(origin)
+        if np.ndim(amount) == 0 and amount == 0.0 or np.ndim(amount) and not amount.any():
+            continue  # identity step: nothing to move, but it was recorded for the Jacobian
+        if s.kind == "P":
+            origin = origin + (amount[:, None] if np.ndim(amount) else amount) * cols[s.axis]
+        else:
+            u, v = _PAIRS[s.axis]
+            c, sn = np.cos(amount), np.sin(amount)
+            if np.ndim(amount):
+                c, sn = c[:, None], sn[:, None]
+            cu, cv = cols[u], cols[v]
+            cols = list(cols)
+            cols[u] = c * cu + sn * cv
+            cols[v] = c * cv - sn * cu
+    n = Q.shape[0]
+    cols = [np.broadcast_to(c, (n, 3)) for c in cols]
+    origin = np.broadcast_to(origin, (n, 3))
+    return Walk(cols, origin, s_axis, s_origin, Q)
+
+
+def fk(robot: Robot, Q, values: np.ndarray | None = None) -> np.ndarray:
+    """Base-to-tool transforms, (N, 4, 4)."""
+    w = walk(robot, Q, values)
+    return frames_to_matrix(w.axes, w.origin)
+
+
+def frames_to_matrix(axes, origin) -> np.ndarray:
+    n = origin.shape[0]
+    T = np.zeros((n, 4, 4))
+    for k in range(3):
+        T[:, :3, k] = axes[k]
+    T[:, :3, 3] = origin
+    T[:, 3, 3] = 1.0
+    return T
+
+
+__all__ = ["Walk", "as_poses", "fk", "frames_to_matrix", "walk"]

@@ -1,0 +1,122 @@
+"""What the point-contact methods share (fixed-point, multi-point, multi-rod): tips that touch
+unknown points, with probe rods along the last z axis.
+
+Residual per pose: tip(q, rod) − point[group], 3 rows in metres. The unknowns are the points'
+coordinates. A pose's `group` says which point it touches, its `rod` how much longer its rod
+is than the first one (the model's d_n already holds the first rod).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import InputError
+from ..kinematics import solve_ik, tool_points, tool_pose
+from ..model import Family, Unit
+from ..model.parameters import method_parameter
+from .base import Method, MethodJacobian, MethodModel
+
+NOTES_POINT = (0.6, -0.4, 0.3)  # the reference tables' point, metres (docs/reference-tables.md)
+NOTES_ROD = 0.1  # the reference tables' probe rod, d6 = 0.1 m along the last z axis
+
+
+def last_d(robot):
+    """The record of d_n, the offset along the last joint axis (None for a Hayati last row)."""
+    return next((p for p in robot.parameters if p.family is Family.D and p.joint == robot.n), None)
+
+
+def with_rod(robot, rod: float):
+    """The robot with a probe rod of length `rod` added along its last z axis (to d_n)."""
+    dn = last_d(robot)
+    if dn is None or robot.joints[-1].type != "R":
+        raise InputError("the last joint must be a revolute DH/MDH row to carry a rod along its z axis", "--rod")
+    return robot.with_values({dn.name: robot.joints[-1].d + rod})
+
+
+def split(count: int, parts: int) -> list[int]:
+    base, extra = divmod(count, parts)
+    return [base + (k < extra) for k in range(parts)]
+
+
+class PointContact(Method):
+    """Base of the point-contact methods. Subclasses say which points and rods (`contacts`)."""
+
+    measures = "joint readings while the tip touches unknown fixed points"
+    default_poses = 32  # in all; the reference tables' 32 angle sets
+
+    def contacts(self, robot, options) -> tuple[list, list, bool]:
+        """(points, rods, rod known) for these options on this robot."""
+        raise NotImplementedError
+
+    def model(self, robot, options) -> MethodModel:
+        points, rods, rod_known = self.contacts(robot, options)
+        model = with_rod(robot, rods[0])
+        unknowns = tuple(method_parameter(f"point{g + 1}_{c}", Unit.LENGTH)
+                         for g in range(len(points)) for c in "xyz")
+        dn = last_d(model)
+        known, notes = {}, ()
+        if rod_known:
+            known = {dn.name: model.joints[-1].d}
+            notes = (f"{dn.symbol} (the rod, {model.joints[-1].d:g} m) is known: it is the length reference "
+                     "(docs/reference-tables.md).",)
+        settings = {"points": [list(p) for p in points], "rods": list(rods)}
+        return MethodModel(model, unknowns, np.array(points, dtype=float).reshape(-1), known, (), settings, notes)
+
+    def row_units(self, exp):
+        return (Unit.LENGTH,) * 3
+
+    def make_poses(self, exp, count: int, rng: np.random.Generator):
+        points, rods = exp.settings["points"], exp.settings["rods"]
+        groups = [(g, r) for g in range(len(points)) for r in range(len(rods))]
+        Qs, gs, rs = [], [], []
+        for (g, r), k in zip(groups, split(count, len(groups))):
+            P = np.array(points[g], dtype=float)
+            delta = rods[r] - rods[0]
+            Q = solve_ik(exp.model, k, rng, lambda m, P=P: (np.tile(P, (m, 1)), None), rod=delta,
+                         what=f"point ({', '.join(f'{v:g}' for v in P)}) m with rod {rods[r]:g} m")
+            Qs.append(Q)
+            gs.append(np.full(k, g))
+            rs.append(np.full(k, delta))
+        return np.concatenate(Qs), np.concatenate(gs), np.concatenate(rs)
+
+    def labels(self, exp, group, rod, at=lambda k: f"row {k + 1}"):
+        N = exp.Q.shape[0]
+        n_points = len(exp.settings["points"])
+        g = np.zeros(N, dtype=int)
+        if group is not None:
+            gf = np.asarray(group, dtype=float)
+            bad = np.flatnonzero((gf != np.round(gf)) | (gf < 0) | (gf > n_points - 1))
+            if bad.size:
+                raise InputError(f"group {gf[bad[0]]:g} is not a point number 0..{n_points - 1} "
+                                 f"({n_points} point{'s' if n_points > 1 else ''})", at(bad[0]))
+            g = gf.astype(int)
+        empty = sorted(set(range(n_points)) - set(g.tolist()))
+        if N and empty:
+            raise InputError(f"no pose touches point {empty[0] + 1} (group {empty[0]}): every point given "
+                             "must be touched", "group")
+        r = np.zeros(N)
+        if rod is not None:  # poses files hold absolute rod lengths; the model's d_n has the first
+            r = np.asarray(rod, dtype=float) - exp.settings["rods"][0]
+        return g, r
+
+    def file_labels(self, exp):
+        out = {}
+        if "group" in self.pose_columns:
+            out["group"] = exp.group
+        if "rod" in self.pose_columns:
+            out["rod"] = exp.rod + exp.settings["rods"][0]
+        return out
+
+    def residual(self, exp, obs, values, unknowns):
+        p, _ = tool_pose(exp.model, exp.Q, values, exp.rod)
+        return (p - unknowns.reshape(-1, 3)[exp.group]).reshape(-1)
+
+    def jacobian(self, exp, obs, values, unknowns, names):
+        _, Jp, _, _ = tool_points(exp.model, exp.Q, values, exp.rod, names=names)
+        N, m = exp.Q.shape[0], unknowns.size
+        Jn = np.zeros((N, 3, m))
+        for c in range(3):  # d(tip − point)/d point = −I in the pose's own group
+            Jn[np.arange(N), c, 3 * exp.group + c] = -1.0
+        return MethodJacobian(Jp.reshape(3 * N, -1), Jn.reshape(3 * N, m), self.row_units(exp))
+
+
+__all__ = ["NOTES_POINT", "NOTES_ROD", "PointContact", "last_d", "split", "with_rod"]

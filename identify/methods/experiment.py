@@ -1,0 +1,256 @@
+"""The front door: one call builds and validates an experiment — a robot, a measurement method
+with its options, the known parameters and the poses — for the analysis, the pose selection
+and the calibration alike. The CLI calls it too, so both accept and reject the same things.
+"""
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+from functools import cached_property
+
+import numpy as np
+
+from ..errors import InputError
+from ..io import load_robot, read_poses
+from ..model import Family, Parameter, Robot, Unit, convert, lookup
+from ..model.robot import CONVENTIONS
+from .base import Method, MethodJacobian
+from .options import MAX_LENGTH, Options
+from .registry import build_options, get_method
+
+MAX_POSES = 10_000_000  # beyond this a count is a typo; the analysis streams, but the poses are held
+LIMIT_SLACK = 1e-9  # rad or m: readings this far outside a limit are rounding, not a mistake
+
+
+@dataclass(frozen=True, eq=False)
+class Experiment:
+    """A method applied to a robot at a set of poses: what every later step works on."""
+
+    method: Method
+    options: Options
+    robot: Robot  # the user's robot (after --convention and --gains)
+    model: Robot  # the method's model, with the known values applied
+    unknowns: tuple[Parameter, ...]  # the method's own unknowns (points, plane)
+    unknown_values: np.ndarray
+    known: dict  # name -> SI value: the method's known parameters and the user's --fix
+    fixed: dict  # the user's --fix only (name -> SI value)
+    computed: tuple[str, ...]
+    settings: dict  # the method's resolved settings (point, rods, plane, ...), SI
+    Q: np.ndarray  # (N, n) joint readings, SI
+    group: np.ndarray  # (N,) which point / plane each pose belongs to
+    rod: np.ndarray  # (N,) rod extension beyond the model's d_n, per pose
+    seed: int = 0
+    source: str = ""  # where the poses came from
+    notes: tuple[str, ...] = ()
+    warnings: tuple[str, ...] = field(default=())
+
+    # -- what is unknown --------------------------------------------------------------------
+    @cached_property
+    def free(self) -> tuple[Parameter, ...]:
+        """The robot parameters the analysis and calibration treat as unknown: the model's
+        active parameters that are neither known nor computed, in table order."""
+        return tuple(p for p in self.model.active_parameters if p.name not in self.known and p.name not in self.computed)
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(p.name for p in self.free)
+
+    @property
+    def n_poses(self) -> int:
+        return self.Q.shape[0]
+
+    @cached_property
+    def row_units(self) -> tuple[Unit, ...]:
+        return self.method.row_units(self)
+
+    @property
+    def rows_per_pose(self) -> int:
+        return len(self.row_units)
+
+    # -- the method's equations -------------------------------------------------------------
+    def _vals(self, values, unknowns):
+        return (self.model.values if values is None else values,
+                self.unknown_values if unknowns is None else unknowns)
+
+    def simulate(self, values=None, unknowns=None):
+        """The data a robot with these values (default nominal) gives at these poses."""
+        v, u = self._vals(values, unknowns)
+        return self.method.simulate(self, v, u)
+
+    def residual(self, obs, values=None, unknowns=None) -> np.ndarray:
+        v, u = self._vals(values, unknowns)
+        return self.method.residual(self, obs, v, u)
+
+    def jacobian(self, obs, values=None, unknowns=None, names=None) -> MethodJacobian:
+        v, u = self._vals(values, unknowns)
+        return self.method.jacobian(self, obs, v, u, self.names if names is None else tuple(names))
+
+    # -- other poses ------------------------------------------------------------------------
+    def subset(self, rows) -> "Experiment":
+        """The same experiment on a subset (or reordering) of the poses."""
+        rows = np.asarray(rows, dtype=int)
+        return replace(self, Q=self.Q[rows], group=self.group[rows], rod=self.rod[rows])
+
+    def with_poses(self, Q, group=None, rod=None, source: str = "poses") -> "Experiment":
+        """The same experiment at other poses (validated as the front door validates them)."""
+        return _attach(self, Q, group, rod, source, lambda k: f"{source}[{k}]")
+
+    def make_poses(self, count: int, rng: np.random.Generator) -> "Experiment":
+        Q, g, r = self.method.make_poses(self, count, rng)
+        return replace(self, Q=Q, group=g, rod=r)
+
+    def file_columns(self) -> dict[str, np.ndarray]:
+        """The poses as a poses file holds them: q1..qn of the sensed joints, plus group/rod."""
+        cols = {f"q{i + 1}": self.Q[:, i] for i, j in enumerate(self.model.joints) if not j.passive}
+        cols.update(self.method.file_labels(self))
+        return cols
+
+
+def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=None, rod=None,
+               poses_file=None, seed: int = 0, convention: str | None = None, gains: bool = False) -> Experiment:
+    """Build and validate an experiment.
+
+    `robot`: a `Robot`, a built-in name or a YAML path. `method`: a method name (default
+    "pose", or "closed-loop" for a `loop: closed` robot). `options`: the method's options, a
+    mapping (text or numbers) or its Options instance. `fix`: known parameters, a mapping
+    {name or symbol: SI value} or "NAME=VALUE" strings. `poses`: a count of random valid poses
+    (default: the method's) or an (N, n) array with optional `group`/`rod`; or `poses_file`.
+    """
+    robot = prepare_robot(robot, convention, gains)
+    if method is None:
+        method = "closed-loop" if robot.closed else "pose"
+    m = get_method(method)
+    if robot.closed and m.name != "closed-loop":
+        raise InputError(f"{robot.name} is a closed loop (loop: closed): only --method closed-loop applies to it",
+                         "--method")
+    opts = build_options(m, options)
+    seed = _seed(seed)
+    mm = m.model(robot, opts)
+    fixed = parse_fix(fix, mm.robot, mm.computed)
+    notes = list(mm.notes)
+    for name, value in fixed.items():
+        p, old = mm.robot.parameter(name), mm.robot.nominal()[name]
+        if value != old:
+            notes.append(f"--fix changes the nominal {p.symbol} from {_si(old, p)} to {_si(value, p)}.")
+    model = mm.robot.with_values(fixed) if fixed else mm.robot
+    known = {**mm.known, **fixed}
+    exp = Experiment(m, opts, robot, model, mm.unknowns, np.asarray(mm.unknown_values, dtype=float), known, fixed,
+                     tuple(mm.computed), dict(mm.settings), np.zeros((0, model.n)), np.zeros(0, dtype=int),
+                     np.zeros(0), seed, notes=tuple(notes))
+    if poses_file is not None:
+        if poses is not None:
+            raise InputError("give either a pose count/array or a poses file, not both", "--poses-file")
+        return attach_poses_file(exp, poses_file)
+    if poses is None or isinstance(poses, (int, np.integer)) and not isinstance(poses, bool):
+        count = m.default_poses if poses is None else int(poses)
+        _check_count(m, count, "--poses")
+        rng = np.random.default_rng(seed)
+        return replace(exp.make_poses(count, rng), source=f"{count} random valid poses (seed {seed})")
+    if isinstance(poses, (bool, float, str)):
+        raise InputError(f"expected a pose count or an (N, {model.n}) array, got {poses!r}", "--poses")
+    return exp.with_poses(poses, group, rod, source="poses")
+
+
+def prepare_robot(robot, convention: str | None = None, gains: bool = False) -> Robot:
+    """A robot by name, path or `Robot`, converted to `convention`, with gains switched on."""
+    robot = robot if isinstance(robot, Robot) else load_robot(robot)
+    if convention is not None:
+        if convention not in CONVENTIONS:
+            raise InputError(f"unknown convention {convention!r} (use {', '.join(CONVENTIONS)})", "--convention")
+        robot = convert(robot, convention)
+    if gains:
+        robot = robot.with_families(Family.GAIN)
+    return robot
+
+
+def attach_poses_file(exp: Experiment, path) -> Experiment:
+    """The experiment at the poses of a poses file (q1..qn, plus the method's group/rod)."""
+    path = str(path)
+    optional = tuple(i for i, j in enumerate(exp.model.joints) if j.passive)
+    Q, cols = read_poses(path, exp.model.n, exp.method.pose_columns, optional)
+    return _attach(exp, Q, cols.get("group"), cols.get("rod"), path, lambda k: f"{path}: row {k + 2}")
+
+
+def _attach(exp: Experiment, Q, group, rod, source: str, at) -> Experiment:
+    try:
+        Q = np.array(Q, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError("joint values must be numbers", source) from None
+    if Q.ndim == 1 and Q.size == exp.model.n:
+        Q = Q[None, :]
+    if Q.ndim != 2 or Q.shape[1] != exp.model.n:
+        raise InputError(f"expected joint values of shape (N, {exp.model.n}), got {Q.shape}", source)
+    bad = np.argwhere(~np.isfinite(Q))
+    if bad.size:
+        raise InputError(f"q{bad[0][1] + 1} is not finite", at(int(bad[0][0])))
+    _check_count(exp.method, Q.shape[0], source)
+    lim = exp.model.limits
+    sensed = np.array([not j.passive for j in exp.model.joints])
+    out = ((Q < lim[:, 0] - LIMIT_SLACK) | (Q > lim[:, 1] + LIMIT_SLACK)) & sensed
+    if out.any():
+        r, c = (int(v) for v in np.argwhere(out)[0])
+        raise InputError(f"q{c + 1} = {Q[r, c]:g} is outside the joint limits [{lim[c, 0]:g}, {lim[c, 1]:g}] "
+                         "(radians or metres)", at(r))
+    for name, col in (("group", group), ("rod", rod)):
+        if col is not None and np.shape(col) != (Q.shape[0],):
+            raise InputError(f"expected {Q.shape[0]} values, one per pose", f"{source}: {name}")
+    staged = replace(exp, Q=Q, group=np.zeros(Q.shape[0], dtype=int), rod=np.zeros(Q.shape[0]))
+    g, r = exp.method.labels(staged, group, rod, at)
+    return replace(staged, group=g, rod=r, source=source)
+
+
+def parse_fix(fix, robot: Robot, computed=()) -> dict[str, float]:
+    """Known parameters as {code name: SI value}, from a mapping or "NAME=VALUE" strings
+    (code names or table symbols: d6, D6, alpha5, α5)."""
+    if fix is None:
+        return {}
+    items = list(fix.items()) if isinstance(fix, Mapping) else []
+    if not isinstance(fix, Mapping):
+        for text in ([fix] if isinstance(fix, str) else list(fix)):
+            if not isinstance(text, str) or "=" not in text:
+                raise InputError("expected NAME=VALUE", f"--fix {text}")
+            key, value = (t.strip() for t in text.split("=", 1))
+            items.append((key, value))
+    out: dict[str, float] = {}
+    for key, value in items:
+        where = f"--fix {key}={value}"
+        p = lookup(robot.parameters, str(key))
+        if p is None:
+            raise InputError(f"unknown parameter {key!r}", where)
+        if p.name in computed:
+            raise InputError(f"{p.symbol} is computed by the method, it cannot be known", where)
+        if p.name not in robot.parameter_names:
+            raise InputError(f"{p.symbol} is not a parameter of this experiment (its family is off)", where)
+        try:
+            v = float(value)
+        except (TypeError, ValueError):
+            raise InputError("value must be a number (SI: m, rad)", where) from None
+        bound = MAX_LENGTH if p.unit is Unit.LENGTH else 1e3
+        if not np.isfinite(v) or abs(v) > bound:
+            raise InputError(f"value must be finite and within ±{bound:g} (SI)", where)
+        if p.name in out and out[p.name] != v:
+            raise InputError(f"{p.symbol} is given twice with different values", where)
+        out[p.name] = v
+    return out
+
+
+def _si(value: float, p: Parameter) -> str:
+    return f"{value:g} {p.unit.si}".rstrip()
+
+
+def _seed(seed) -> int:
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+        raise InputError(f"must be a whole number, got {seed!r}", "--seed")
+    if not 0 <= int(seed) < 2 ** 63:
+        raise InputError(f"must be between 0 and 2^63 − 1, got {seed}", "--seed")
+    return int(seed)
+
+
+def _check_count(method: Method, count: int, where: str) -> None:
+    if count < method.min_poses:
+        raise InputError(f"too few poses: {count}; the {method.name} method needs at least {method.min_poses}", where)
+    if count > MAX_POSES:
+        raise InputError(f"{count} poses is more than the {MAX_POSES:,} this tool takes", where)
+
+
+__all__ = ["Experiment", "attach_poses_file", "experiment", "parse_fix", "prepare_robot"]

@@ -1,0 +1,169 @@
+"""The robot model: joints in DH, modified DH (Craig) or Hayati form, plus base and tool.
+
+Everything here is SI (metres, radians). A robot is compiled (`compile.py`) into a flat
+sequence of elementary transforms ("steps"), each a rotation or translation about one local
+axis and each owning one parameter record; kinematics and Jacobians walk that sequence, so
+every convention and every parameter family is handled by the same code.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from functools import cached_property
+
+import numpy as np
+
+from .compile import Layout, Step, compile_robot
+from .parameters import OPTIONAL_FAMILIES, Family, Parameter
+
+CONVENTIONS = ("dh", "mdh", "hayati")
+
+
+@dataclass(frozen=True)
+class Joint:
+    """One link/joint row. For MDH/Hayati `a`, `alpha` (and `beta`) are a_{i-1}, alpha_{i-1}.
+
+    `beta` is not None only for a Hayati row, which then has no `d` parameter.
+    `passive` marks an unsensed joint (a hinge closing a loop): its angle is computed.
+    """
+
+    type: str = "R"
+    a: float = 0.0
+    d: float = 0.0
+    alpha: float = 0.0
+    theta: float = 0.0
+    beta: float | None = None
+    limits: tuple[float, float] | None = None
+    passive: bool = False
+    gain: float = 1.0  # joint transducer gain k_i: θ_i = k_i·q_i + offset (a parameter when on)
+
+
+@dataclass(frozen=True)
+class Robot:
+    """A serial robot. `families` switches on parameter families beyond the link parameters:
+    any of Family.GAIN (θ = k·q + offset), Family.BASE (6) and Family.TOOL (3 for a point, 6
+    for a frame)."""
+
+    name: str
+    convention: str
+    joints: tuple[Joint, ...]
+    base_xyz: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    base_rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    tool_xyz: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    tool_rpy: tuple[float, float, float] | None = None  # None: the tool is a point
+    families: frozenset = frozenset()
+    closed: bool = False  # the tool frame closes a loop on the base frame (e.g. a four-bar)
+    source: str = ""
+    configurations: dict = field(default_factory=dict, compare=False, hash=False)
+    defaults: dict = field(default_factory=dict, compare=False, hash=False)  # method option defaults
+
+    def __post_init__(self) -> None:
+        if self.convention not in CONVENTIONS:
+            raise ValueError(f"unknown convention {self.convention!r}")
+        bad = set(self.families) - set(OPTIONAL_FAMILIES)
+        if bad:
+            raise ValueError(f"not an optional parameter family: {sorted(f.value for f in bad)}")
+
+    # -- sizes and parameters ------------------------------------------------------------
+    @property
+    def n(self) -> int:
+        """Number of joints (passive ones included)."""
+        return len(self.joints)
+
+    @cached_property
+    def _layout(self) -> Layout:
+        return compile_robot(self)
+
+    @property
+    def parameters(self) -> tuple[Parameter, ...]:
+        """Every parameter the model has, active or not, in table order."""
+        return self._layout.parameters
+
+    @property
+    def all_parameter_names(self) -> tuple[str, ...]:
+        return self._layout.names
+
+    @property
+    def values(self) -> np.ndarray:
+        """Nominal values of `parameters` (SI), a fresh copy."""
+        return self._layout.values.copy()
+
+    @property
+    def steps(self) -> tuple[Step, ...]:
+        return self._layout.steps
+
+    @cached_property
+    def active_parameters(self) -> tuple[Parameter, ...]:
+        """The parameters of the link families plus the switched-on families, in the notes'
+        table order: a, d, alpha, theta, beta, gains, base, tool."""
+        on = {Family.A, Family.D, Family.ALPHA, Family.THETA, Family.BETA} | set(self.families)
+        return tuple(p for p in self.parameters if p.family in on)
+
+    @cached_property
+    def parameter_names(self) -> tuple[str, ...]:
+        return tuple(p.name for p in self.active_parameters)
+
+    @cached_property
+    def parameter_index(self) -> np.ndarray:
+        """Positions of `parameter_names` inside `all_parameter_names`."""
+        return np.array([self._layout.index[nm] for nm in self.parameter_names], dtype=int)
+
+    def index(self, name: str) -> int:
+        """Position of parameter `name` in `all_parameter_names`."""
+        return self._layout.index[name]
+
+    def parameter(self, name: str) -> Parameter:
+        return self._layout.parameters[self._layout.index[name]]
+
+    def nominal(self) -> dict[str, float]:
+        return dict(zip(self.all_parameter_names, self._layout.values.tolist()))
+
+    def joint_variable(self, i: int) -> Parameter:
+        """The parameter whose step carries joint variable q_{i+1} (0-based i): θ offset of a
+        revolute joint, d of a prismatic one. Its Jacobian column is the joint's."""
+        return self.parameters[self._layout.joint_param[i]]
+
+    @property
+    def limits(self) -> np.ndarray:
+        """(n, 2) joint limits in SI; ±π (revolute) or ±reach (prismatic) where none given."""
+        out = np.empty((self.n, 2))
+        for i, j in enumerate(self.joints):
+            if j.limits is not None:
+                out[i] = j.limits
+            elif j.type == "R":
+                out[i] = (-np.pi, np.pi)
+            else:
+                out[i] = (-self.reach, self.reach)
+        return out
+
+    @cached_property
+    def reach(self) -> float:
+        """Characteristic length L: the sum of |a| and |d| over rows and tool (an upper bound on
+        the distance from the first axis to the tip). Used to scale angles against lengths."""
+        total = sum(abs(j.a) + abs(j.d) for j in self.joints) + float(np.linalg.norm(self.tool_xyz))
+        return total if total > 0 else 1.0
+
+    # -- derived robots --------------------------------------------------------------------
+    def with_families(self, *families: Family) -> "Robot":
+        """A copy with these optional families switched on (in addition to those already on)."""
+        return replace(self, families=self.families | frozenset(families))
+
+    def with_values(self, values: dict[str, float]) -> "Robot":
+        """A copy with some parameters changed (by name, SI)."""
+        unknown = sorted(set(values) - set(self.all_parameter_names))
+        if unknown:
+            raise ValueError(f"unknown parameter(s) {unknown}")
+        joints = list(self.joints)
+        frames = {Family.BASE: [*self.base_xyz, *self.base_rpy],
+                  Family.TOOL: [*self.tool_xyz, *(self.tool_rpy or (0.0, 0.0, 0.0))]}
+        for name, value in values.items():
+            p = self.parameter(name)
+            if p.family in frames:
+                frames[p.family][self._layout.frame_slot[name]] = float(value)
+            else:
+                joints[p.joint - 1] = replace(joints[p.joint - 1], **{p.family.value: float(value)})
+        b, t = frames[Family.BASE], frames[Family.TOOL]
+        return replace(self, joints=tuple(joints), base_xyz=tuple(b[:3]), base_rpy=tuple(b[3:]),
+                       tool_xyz=tuple(t[:3]), tool_rpy=None if self.tool_rpy is None else tuple(t[3:]))
+
+
+__all__ = ["CONVENTIONS", "Joint", "Robot", "Step"]

@@ -1,1 +1,0 @@
-"""Poses: batched IK for constrained methods, poses files, and (select.py) optimal selection."""

@@ -1,0 +1,27 @@
+"""One registry of output formats per result type: every `--format` choice comes from here."""
+from __future__ import annotations
+
+from ..analysis import Analysis
+from ..design import Selection
+from . import analysis_report, selection_report
+
+REGISTRY: dict[type, dict] = {
+    Analysis: analysis_report.FORMATS,
+    Selection: selection_report.FORMATS,
+}
+
+
+def formats(kind: type) -> tuple[str, ...]:
+    """The format names a result type can be written in (the first is the default)."""
+    return tuple(REGISTRY[kind])
+
+
+def render(result, fmt: str) -> str:
+    """`result` as text in format `fmt`."""
+    table = REGISTRY[type(result)]
+    if fmt not in table:
+        raise ValueError(f"{type(result).__name__} has no format {fmt!r}; choose from {', '.join(table)}")
+    return table[fmt](result)
+
+
+__all__ = ["REGISTRY", "formats", "render"]

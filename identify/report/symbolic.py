@@ -1,0 +1,55 @@
+"""The symbolic position-Jacobian report (`identify jacobian ROBOT --symbolic`)."""
+from __future__ import annotations
+
+from ..kinematics.symbolic import exact_value, is_angle, latex_names, symbolic_jacobian
+from ..model import Robot
+
+
+def symbolic_report(robot: Robot, fmt: str = "md", names=None) -> str:
+    """The symbolic position-Jacobian columns ∂p/∂(parameter), one block per active parameter.
+
+    Nominal parameter values are substituted (exactly, see `exact_value`) and the joint
+    variables q1..qn kept symbolic: each column is the derivative at the nominal geometry, as a
+    function of the pose. Keeping all parameters symbolic makes the PUMA 560 columns pages long
+    (and their simplification slow). `fmt`: "md" (Markdown with LaTeX displays) or "text"
+    (sympy's str()). `names`: the columns (default `robot.parameter_names`).
+    """
+    import sympy
+
+    if fmt not in ("md", "text"):
+        raise ValueError(f"unknown format {fmt!r}; choose md or text")
+    names = robot.parameter_names if names is None else tuple(names)
+    J = symbolic_jacobian(robot, names, "position", nominal=True)
+    qs = ", ".join(f"q{i}" for i in range(1, robot.n + 1))
+    angles = [v for nm, v in zip(robot.all_parameter_names, robot.values) if is_angle(robot, nm)]
+    round_angles = all(exact_value(v, True).is_zero or exact_value(v, True).has(sympy.pi) for v in angles)
+    how = "exactly: lengths as fractions, angles as multiples of π" if round_angles else (
+        "lengths as exact fractions, angles that are multiples of 15° as multiples of π, the sines "
+        "and cosines of other constant angles as decimals, shown to 6 significant digits")
+    J = J.applyfunc(lambda e: e.xreplace({f: sympy.Float(f, 6) for f in e.atoms(sympy.Float)}))
+    lines: list[str] = []
+    if fmt == "md":
+        ln = latex_names(robot)
+        lines += [f"# Symbolic position Jacobian: {robot.name}", "",
+                  f"Substitution: the nominal parameter values of `{robot.name}` are substituted "
+                  f"({how}); the joint variables {qs} stay symbolic (radians, or metres for "
+                  "prismatic joints). Each column is ∂p/∂(parameter) at the nominal geometry, "
+                  f"p the tool point in the base frame ({robot.convention}, SI units).", ""]
+        for c, nm in enumerate(names):
+            col = J[:, c]
+            body = r" \\ ".join(sympy.latex(e, symbol_names=ln) for e in col)
+            lines += [f"## {robot.parameter(nm).symbol}", "",
+                      f"$$ \\frac{{\\partial p}}{{\\partial {robot.parameter(nm).latex}}} = "
+                      f"\\begin{{bmatrix}} {body} \\end{{bmatrix}} $$", ""]
+    else:
+        lines += [f"Symbolic position Jacobian: {robot.name}",
+                  f"Substitution: nominal parameter values substituted ({how}); joint variables "
+                  f"{qs} symbolic. Columns dp/d(parameter) at the nominal geometry, rows x, y, z "
+                  f"({robot.convention}, SI units).", ""]
+        for c, nm in enumerate(names):
+            col = J[:, c]
+            lines.append(f"{robot.parameter(nm).symbol} ({nm}):")
+            lines += [f"  {axis}: {sympy.sstr(e)}" for axis, e in zip("xyz", col)]
+            lines.append("")
+    return "\n".join(lines).rstrip() + "\n"
+
