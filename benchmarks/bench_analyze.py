@@ -7,8 +7,8 @@
 (a) `python cli.py analyze puma560 --method fixed-point` as a subprocess from the repository
     root (stdout to /dev/null): wall time from interpreter start to the printed table, `--runs`
     runs, median and min. Target: median <= 1.0 s.
-(b) in-process `analyze(puma560, "position", setup)` with profiles=False and with profiles, for
-    poses made by `build_setup(count)`; prints the time per pose, which should stay roughly
+(b) in-process `analyze(experiment)` with profiles=False and with profiles, for poses made by
+    `identify.experiment("puma560", "position", poses=count)`; prints the time per pose, which should stay roughly
     constant once the fixed costs (the 200-pose reference analysis, imports) are amortised.
     Without profiles: best of `--repeat`; with profiles: one run (it is the slow part).
 
@@ -52,20 +52,20 @@ def bench_cli(runs: int) -> None:
 def bench_poses(counts: list[int], repeat: int) -> None:
     import numpy as np
 
-    from identify.analysis.api import analyze, build_setup
+    from identify import analyze, experiment
 
     print(f"\n(b) analyze(puma560, 'position') against the number of poses "
           f"(no profiles: best of {repeat}; profiles: one run)")
     print(f"    {'poses':>6} {'no profiles':>12} {'per pose':>10} {'profiles':>10} {'per pose':>10}  rank")
     analyze("puma560", "position", poses=10, profiles=True)  # warm up imports and caches
     for n in counts:
-        setup = build_setup("puma560", "position", n, seed=0)
+        exp = experiment("puma560", "position", poses=n, seed=0)
         row = []
         for profiles in (False, True):
             best = np.inf
             for _ in range(1 if profiles else repeat):
                 t0 = time.perf_counter()
-                a = analyze(None, setup=setup, profiles=profiles)
+                a = analyze(exp, profiles=profiles)
                 best = min(best, time.perf_counter() - t0)
             row.append(best)
         print(f"    {n:>6} {row[0] * 1e3:10.1f} ms {row[0] / n * 1e6:7.1f} µs {row[1] * 1e3:8.1f} ms "

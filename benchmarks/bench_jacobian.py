@@ -26,7 +26,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from identify import jacobian, load_robot, numeric_jacobian  # noqa: E402
+from identify import fk, jacobian, load_robot, numeric_jacobian  # noqa: E402
 
 TARGET_JAC_OVER_FK = 3.0
 TARGET_FD_OVER_JAC = 15.0
@@ -54,7 +54,7 @@ def main(argv=None) -> None:
           f"median of {args.repeat} repeats")
     print(f"python {platform.python_version()}, numpy {np.__version__}, {platform.machine()}")
 
-    t_fk = median_time(lambda: robot.fk(Q), args.repeat)
+    t_fk = median_time(lambda: fk(robot, Q), args.repeat)
     print(f"\nFK                       {t_fk * 1e3:8.2f} ms")
     for measure in ("position", "pose"):
         t_j = median_time(lambda: jacobian(robot, Q, measure), args.repeat)

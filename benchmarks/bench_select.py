@@ -33,33 +33,25 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from identify import load_robot  # noqa: E402
-from identify.methods import get_method  # noqa: E402
-from identify.methods.base import tool_points  # noqa: E402
-from identify.poses import select as sel  # noqa: E402
+from identify import experiment  # noqa: E402
+from identify.blas import single_thread_blas  # noqa: E402
+from identify.cli import main as main_cli  # noqa: E402
+from identify.design import select as sel  # noqa: E402
+from identify.kinematics import tool_points  # noqa: E402
 
 TARGET_EFF = 0.97
 TARGET_SECONDS = 2.0
 TARGET_POINT = 1e-9
 
-CLI = ("import sys; sys.path.insert(0, {root!r}); import identify.cli.commands as c; "
-       "from identify.cli.poses_cmd import add_poses; "
-       "c.REGISTRY = c.REGISTRY if add_poses in c.REGISTRY else [*c.REGISTRY, add_poses]; "
-       "from identify.cli import main; sys.exit(main(sys.argv[1:]))")
+CLI = "import sys; sys.path.insert(0, {root!r}); from identify.cli import main; sys.exit(main(sys.argv[1:]))"
 
 
 def cands(method: str, n: int, seed: int):
-    m = get_method(method)
-    return m.make_poses(m.prepare(load_robot("puma560"), {}), n, np.random.default_rng(seed))
+    return experiment("puma560", method, poses=n, seed=seed)
 
 
 def run_cli(argv) -> int:
-    from identify.cli import commands, main
-    from identify.cli.poses_cmd import add_poses
-
-    if add_poses not in commands.REGISTRY:
-        commands.REGISTRY = [*commands.REGISTRY, add_poses]
-    return main(argv)
+    return main_cli(argv)
 
 
 def main(argv=None) -> None:
@@ -76,7 +68,7 @@ def main(argv=None) -> None:
     for method in ("pose", "position"):
         c = cands(method, 1000, args.seed)
         t = time.perf_counter()
-        s = sel.select_poses(c, 30, "O1", seed=args.seed)
+        s = sel.choose(c, 30, "O1", seed=args.seed)
         dt = time.perf_counter() - t
         print(f"{method:10s} {len(s.base_names):6d} {s.indices_chosen['O1']:10.5f} {s.random_median['O1']:9.5f} "
               f"{s.random_best['O1']:9.5f} {s.d_efficiency:7.4f} {s.d_efficiency_certified:9.4f} "
@@ -104,11 +96,8 @@ def main(argv=None) -> None:
         print(f"\nfixed-point, 32 poses from 1,000 candidates (target <= {TARGET_POINT:g} m)")
         run_cli(["poses", "puma560", "--method", "fixed-point", "--count", "32", "--seed", str(args.seed),
                  "--output", f"{tmp}/fp.csv", "--summary", f"{tmp}/fp.md"])
-        from identify.cli.method_args import attach_poses_file
-
-        m = get_method("fixed-point")
-        setup = attach_poses_file(m.prepare(load_robot("puma560"), {}), f"{tmp}/fp.csv")
-        p, *_ = tool_points(setup.robot, setup.Q, setup.robot.values, setup.rod)
+        setup = experiment("puma560", "fixed-point", poses_file=f"{tmp}/fp.csv")
+        p, *_ = tool_points(setup.model, setup.Q, setup.model.values, setup.rod)
         print(f"{setup.n_poses} poses; largest tip distance from their mean {np.abs(p - p.mean(0)).max():.2e} m, "
               f"from the nominal point {np.abs(p - np.array([0.6, -0.4, 0.3])).max():.2e} m")
 
@@ -121,8 +110,8 @@ def main(argv=None) -> None:
         clock[0] = now
 
     c = cands("pose", 5000, args.seed)
-    lap("candidates (method.make_poses)")
-    with sel.single_thread_blas():
+    lap("candidates (experiment(..., poses=5000))")
+    with single_thread_blas():
         cand = sel.prepare_candidates(c)
         lap("Jacobian, scaling, base set")
         des = sel.continuous_design(cand)

@@ -2,11 +2,15 @@
 """Regenerate the committed example reports: `python reports/generate.py` (from anywhere).
 
 `tests/test_reports.py` runs the same list into a temporary folder and fails if a committed
-report differs, so a change in the analysis cannot leave these stale.
+report differs, so a change in the analysis cannot leave these stale. Reports made from real
+measurement data read it from `../shared/data` (or $IDENTIFY_DATA); without it they are left
+out, and the test skips them.
 """
 from __future__ import annotations
 
+import os
 import sys
+import tempfile
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
@@ -25,33 +29,51 @@ REPORTS = {
     "ur5-position.md": ["ur5", "--method", "position", "--rod", "0.1"],
     "ur5-position-hayati.md": ["ur5", "--method", "position", "--rod", "0.1", "--convention", "hayati"],
     "fourbar-closed-loop.md": ["fourbar", "--method", "closed-loop"],
-    # Real poses: the 1,000 grid poses of the UR5 laser-tracker data set (identify/data), with
-    # the tracker's frame (base) and the reflector's position on the flange (tool) free.
-    "ur5-lasertracker-grid.md": ["ur5", "--method", "position", "--base", "free", "--tool", "free",
-                                 "--poses-file", "{folder}/ur5-lasertracker-grid-poses.csv"],
 }
-UR5_POSES = "ur5-lasertracker-grid-poses.csv"
+
+# Reports on real poses: name -> (data set file inside the data folder, analyze arguments). The
+# 1,000 grid poses of the UR5 laser-tracker set, with the tracker's frame (base) and the
+# reflector's position on the flange (tool) free, as the set's notes ask.
+DATA_REPORTS = {
+    "ur5-lasertracker-grid.md": ("ur5-lasertracker/3D_UR5_uncalibrated_grid_cleaned.csv",
+                                 ["ur5", "--method", "position", "--base", "free", "--tool", "free"]),
+}
+
+
+def data_folder() -> Path:
+    """Where the shared measurement data lives: $IDENTIFY_DATA, else ../shared/data."""
+    return Path(os.environ.get("IDENTIFY_DATA", HERE.parent.parent / "shared" / "data"))
 
 
 def generate(folder: Path) -> list[Path]:
+    """Write every report into `folder`; return their paths (data reports only where the data is)."""
     from identify.cli import main
+    from identify.io import poses_csv, ur5_lasertracker
 
-    from identify.data import ur5_lasertracker
-    from identify.poses.files import poses_csv
-
-    poses = folder / UR5_POSES
-    poses.write_text(poses_csv(ur5_lasertracker("grid")["Q"]))
-    out = [poses]
+    out = []
     for name, args in REPORTS.items():
-        path = folder / name
-        args = [a.replace("{folder}", str(folder)) for a in args]
-        code = main(["analyze", *args, "--output", str(path)])
-        if code != 0:
-            raise SystemExit(f"identify analyze {' '.join(args)} failed with exit {code}")
-        out.append(path)
+        out.append(_run(main, folder / name, args))
+    for name, (data_file, args) in DATA_REPORTS.items():
+        source = data_folder() / data_file
+        if not source.is_file():
+            continue
+        with tempfile.TemporaryDirectory() as tmp:
+            poses = Path(tmp) / "poses.csv"
+            poses.write_text(poses_csv(ur5_lasertracker(source)["Q"]))
+            out.append(_run(main, folder / name, [*args, "--poses-file", str(poses)]))
     return out
+
+
+def _run(main, path: Path, args: list[str]) -> Path:
+    code = main(["analyze", *args, "--output", str(path)])
+    if code != 0:
+        raise SystemExit(f"identify analyze {' '.join(args)} failed with exit {code}")
+    return path
 
 
 if __name__ == "__main__":
     for p in generate(HERE):
         print(p.relative_to(HERE.parent))
+    missing = [n for n, (f, _) in DATA_REPORTS.items() if not (data_folder() / f).is_file()]
+    if missing:
+        print(f"left out (no data in {data_folder()}): {', '.join(missing)}")

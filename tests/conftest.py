@@ -1,7 +1,21 @@
-"""Shared test setup: make the repository importable without installing it."""
+"""Shared test setup: make the repository importable without installing it, and find the data
+sets that no longer ship with the package."""
 import sys
 from pathlib import Path
+
+import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
+
+# The UR5 laser-tracker set (Jacobi 2025) lives beside the repository, not inside it.
+UR5_DATA_DIR = Path(__file__).resolve().parents[2] / "shared" / "data" / "ur5-lasertracker"
+
+
+@pytest.fixture(scope="session")
+def ur5_data_dir() -> Path:
+    """The folder of the UR5 laser-tracker data; the test is skipped when it is absent."""
+    if not UR5_DATA_DIR.is_dir():
+        pytest.skip(f"UR5 laser-tracker data not found at {UR5_DATA_DIR}")
+    return UR5_DATA_DIR

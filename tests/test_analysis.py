@@ -11,10 +11,11 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from identify.analysis.api import analyze, build_setup
+from identify import Family, experiment, fk
+from identify.analysis import Cause, Status, analyze
 from identify.cli import main
-from identify.methods.fixed_point import with_rod
-from identify.robot_file import MODELS_DIR, load_robot
+from identify.io.robot_file import MODELS_DIR, load_robot
+from identify.methods.contact import with_rod
 
 FAST = settings(max_examples=3, deadline=None, derandomize=True, database=None,
                 suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
@@ -24,7 +25,7 @@ PUMA_NAMES = [f"{f}{i}" for f, r in (("a", range(6)), ("d", range(1, 7)), ("alph
 PUMA_X = {"a0", "d1", "alpha0", "theta1", "theta6"}
 
 
-def statuses(a) -> dict[str, str]:
+def statuses(a) -> dict[str, Status]:
     return {p.name: p.status for p in a.parameters}
 
 
@@ -64,10 +65,10 @@ def closed_loop():
     return analyze("puma560", "closed-loop", seed=0, profiles=False)
 
 
-def expected_fixed_point() -> dict[str, str]:
-    exp = {nm: "identifiable" for nm in PUMA_NAMES}
-    exp.update({nm: "unidentifiable" for nm in PUMA_X})
-    exp.update(d3="combination", d6="combination", alpha5="weak", theta5="weak")
+def expected_fixed_point() -> dict[str, Status]:
+    exp = {nm: Status.IDENTIFIABLE for nm in PUMA_NAMES}
+    exp.update({nm: Status.UNIDENTIFIABLE for nm in PUMA_X})
+    exp.update(d3=Status.COMBINATION, d6=Status.KNOWN, alpha5=Status.WEAK, theta5=Status.WEAK)
     return exp
 
 
@@ -75,19 +76,25 @@ def test_fixed_point_statuses(fixed_point):
     a = fixed_point
     assert [p.name for p in a.parameters] == PUMA_NAMES
     assert statuses(a) == expected_fixed_point()
-    assert sum(s == "identifiable" for s in statuses(a).values()) == 15
+    assert sum(s is Status.IDENTIFIABLE for s in statuses(a).values()) == 15
     assert a.rank == 15
     marks = {p.name: p.mark for p in a.parameters}
     assert {nm for nm, m in marks.items() if m == "×"} == PUMA_X
-    assert {nm for nm, m in marks.items() if m == "◎"} == {"d3", "d6"}
+    assert {nm for nm, m in marks.items() if m == "◎"} == {"d3"}
     assert {nm for nm, m in marks.items() if m == "●"} == {"alpha5", "theta5"}
+    assert {nm for nm, m in marks.items() if m == "="} == {"d6"}
+    # The rod d6 is the method's known length; were it unknown it would be ◎ (the scale).
+    d6 = param(a, "d6")
+    assert d6.known_value == pytest.approx(0.1, rel=1e-12)
+    assert d6.if_free is not None and d6.if_free.status is Status.COMBINATION and d6.if_free.mark == "◎"
 
 
 def test_fixed_point_relations(fixed_point):
     a = fixed_point
     d3 = param(a, "d3").relation
     assert set(d3.partners) == {"d2"} and d3.partners["d2"] == pytest.approx(1.0, rel=1e-9)
-    assert param(a, "d6").relation.kind == "scale"
+    assert param(a, "d6").relation is None  # known: no relation of its own
+    assert param(a, "d6").if_free.relation.kind == "scale"
     # Hand-derived: in frame 5 the tip is Rx(α5)·(a5, 0, d6) = (a5, −d6 sin α5, d6 cos α5), so
     # with α5 = −90°, a5 = 0: ∂p/∂α5 = (0, 0, d6) = d6·∂p/∂d5 and ∂p/∂θ5 = ẑ × p = (−d6, 0, 0)
     # = −d6·∂p/∂a5, with d6 = 0.1 m (the probe rod).
@@ -103,9 +110,9 @@ def test_fixed_point_scale_relation_is_the_scale(fixed_point):
     """d6's relation ties each length in proportion to its nominal value: b_j = −φ_j/φ_d6.
     The column of d3 equals that of d2 (parallel axes), so the base column d2 carries d2 + d3."""
     a = fixed_point
-    nominal = a.setup.robot.nominal()
+    nominal = a.experiment.model.nominal()
     nominal["d2"] += nominal.pop("d3")
-    rel = param(a, "d6").relation
+    rel = param(a, "d6").if_free.relation
     assert set(rel.partners) == {"a2", "a3", "d2", "d4"}  # the nonzero lengths of the base set
     for nm, b in rel.partners.items():
         assert b == pytest.approx(-nominal[nm] / nominal["d6"], rel=1e-9), nm
@@ -122,7 +129,7 @@ def test_incremental_rank_column(fixed_point):
     ranks = [p.rank for p in fixed_point.parameters]
     assert ranks == sorted(ranks) and ranks[-1] == fixed_point.rank
     for prev, p in zip([0] + ranks, fixed_point.parameters):  # only ○ raise the rank
-        assert (p.rank == prev + 1) == (p.status == "identifiable")
+        assert (p.rank == prev + 1) == (p.status is Status.IDENTIFIABLE)
 
 
 def test_order_swaps_which_twin_is_dependent():
@@ -130,21 +137,23 @@ def test_order_swaps_which_twin_is_dependent():
     order = list(PUMA_NAMES)
     i, j = order.index("d2"), order.index("d3")
     order[i], order[j] = "d3", "d2"
-    a = analyze("puma560", "fixed-point", seed=0, order=order, profiles=False)
-    assert [p.name for p in a.parameters] == order
-    assert a.status("d3") == "identifiable" and a.status("d2") == "combination"
+    free = [nm for nm in order if nm != "d6"]  # d6 (the rod) is known: not in the order
+    a = analyze("puma560", "fixed-point", seed=0, order=free, profiles=False)
+    assert [p.name for p in a.parameters] == order  # the known d6 stays at its table position
+    assert a.status("d3") is Status.IDENTIFIABLE and a.status("d2") is Status.COMBINATION
     assert set(param(a, "d2").relation.partners) == {"d3"}
     assert a.rank == 15
     with pytest.raises(Exception, match="once"):
-        analyze("puma560", "fixed-point", seed=0, order=order[:-1], profiles=False)
+        analyze("puma560", "fixed-point", seed=0, order=free[:-1], profiles=False)
 
 
 def test_order_does_not_change_the_cause():
     order = list(PUMA_NAMES)
     i, j = order.index("d2"), order.index("d3")
     order[i], order[j] = "d3", "d2"
+    order.remove("d6")  # known: not in the order
     a = analyze("puma560", "fixed-point", seed=0, order=order, profiles=False)
-    assert param(a, "d2").cause == "parallel-axis"
+    assert param(a, "d2").cause is Cause.PARALLEL_AXIS
 
 
 def test_multi_point_same_as_fixed_point(multi_point, fixed_point):
@@ -156,21 +165,23 @@ def test_multi_rod(multi_rod):
     a = multi_rod
     assert a.rank == 18
     st_ = statuses(a)
-    assert {nm for nm, s in st_.items() if s == "combination"} == {"d3"}
-    assert {nm for nm, s in st_.items() if s == "unidentifiable"} == PUMA_X
-    assert st_["d6"] == st_["alpha5"] == st_["theta5"] == "identifiable"
+    assert {nm for nm, s in st_.items() if s is Status.COMBINATION} == {"d3"}
+    assert {nm for nm, s in st_.items() if s is Status.UNIDENTIFIABLE} == PUMA_X
+    assert st_["d6"] is st_["alpha5"] is st_["theta5"] is Status.IDENTIFIABLE
     assert not any(p.profile_flat for p in a.parameters)
-    assert sum(s == "identifiable" for s in st_.values()) == 18
+    assert sum(s is Status.IDENTIFIABLE for s in st_.values()) == 18
 
 
 def test_closed_loop(closed_loop):
     a = closed_loop
     st_ = statuses(a)
     assert len(st_) == 28
-    assert st_.pop("theta7") == "computed"
+    assert st_.pop("theta7") is Status.COMPUTED
     assert param(a, "theta7").mark == "#"
-    assert {nm for nm, s in st_.items() if s == "combination"} == {"d3", "d6", "d7"}
-    assert all(s == "identifiable" for nm, s in st_.items() if nm not in ("d3", "d6", "d7"))
+    assert st_.pop("d6") is Status.KNOWN  # the rod: the known length
+    assert param(a, "d6").if_free.status is Status.COMBINATION
+    assert {nm for nm, s in st_.items() if s is Status.COMBINATION} == {"d3", "d7"}
+    assert all(s is Status.IDENTIFIABLE for nm, s in st_.items() if nm not in ("d3", "d7"))
     assert a.rank == 24
 
 
@@ -178,8 +189,8 @@ def test_closed_loop_handle_on_hinge_axis():
     """a6 = 0: the handle sits on the hinge axis, so a rotation θ6 of the last arm joint is the
     same motion as the (computed) hinge angle."""
     a = analyze("puma560", "closed-loop", seed=0, options={"handle": 0.0}, profiles=False)
-    assert a.status("theta6") != "identifiable"
-    assert a.status("theta7") == "computed"
+    assert a.status("theta6") is not Status.IDENTIFIABLE
+    assert a.status("theta7") is Status.COMPUTED
 
 
 # -- the planar 3R arm, derived by hand --------------------------------------------------------
@@ -195,11 +206,11 @@ def test_planar_in_plane_position():
     st_ = statuses(a)
     assert a.rank == 6
     for nm in ("a0", "a1", "a2", "theta1", "theta2", "theta3"):
-        assert st_[nm] == "identifiable", nm
+        assert st_[nm] is Status.IDENTIFIABLE, nm
     for nm in ("d1", "d2", "d3"):
-        assert st_[nm] == "unidentifiable", nm
+        assert st_[nm] is Status.UNIDENTIFIABLE, nm
     for nm in ("alpha0", "alpha1", "alpha2"):
-        assert st_[nm] == "weak", nm
+        assert st_[nm] is Status.WEAK, nm
         assert param(a, nm).relation is None and param(a, nm).order == 2
 
 
@@ -215,15 +226,17 @@ def test_planar_fixed_point_tool_length_known():
     a = analyze("planar3r", "fixed-point", seed=0, **PLANAR_FP)
     st_ = statuses(a)
     ident = {"a1", "a2", "alpha1", "alpha2", "theta2", "theta3"}
-    assert {nm for nm, s in st_.items() if s == "identifiable"} == ident
-    assert {nm for nm, s in st_.items() if s == "unidentifiable"} == set(st_) - ident
+    assert {nm for nm, s in st_.items() if s is Status.IDENTIFIABLE} == ident
+    # d3 carries the (zero) rod: known, the method's length reference; free it would be × too.
+    assert st_["d3"] is Status.KNOWN and param(a, "d3").if_free.status is Status.UNIDENTIFIABLE
+    assert {nm for nm, s in st_.items() if s is Status.UNIDENTIFIABLE} == set(st_) - ident - {"d3"}
     assert a.rank == 6
     assert not any(p.relation is not None and p.relation.kind == "scale" for p in a.parameters)
 
 
 @pytest.fixture(scope="module")
 def planar_fp_tool():
-    robot = load_robot("planar3r").with_families("tool")  # l3 = tool_x becomes a parameter
+    robot = load_robot("planar3r").with_families(Family.TOOL)  # l3 = tool_x becomes a parameter
     return analyze(robot, "fixed-point", seed=0, profiles=False, **PLANAR_FP)
 
 
@@ -231,7 +244,7 @@ def test_planar_fixed_point_scale_coefficients(planar_fp_tool):
     """Scaling every length by (1 + ε) scales every tip, and P with it: a1·c_a1 + a2·c_a2 +
     l3·c_l3 = 0 modulo the point, i.e. c_l3 = −(a1/l3)·c_a1 − (a2/l3)·c_a2 = −2·c_a1 − 1.6·c_a2."""
     p = param(planar_fp_tool, "tool_x")
-    assert p.status == "combination"
+    assert p.status is Status.COMBINATION
     assert set(p.relation.partners) == {"a1", "a2"}
     assert p.relation.partners["a1"] == pytest.approx(-1.0 / 0.5, rel=1e-9)
     assert p.relation.partners["a2"] == pytest.approx(-0.8 / 0.5, rel=1e-9)
@@ -240,21 +253,24 @@ def test_planar_fixed_point_scale_coefficients(planar_fp_tool):
 def test_planar_fixed_point_scale_relation_kind(planar_fp_tool):
     p = param(planar_fp_tool, "tool_x")
     assert p.relation.kind == "scale"
-    assert p.cause == "linear-entry"
+    assert p.cause is Cause.LINEAR_ENTRY
 
 
 def test_scale_relations_are_proportional_to_nominal():
     # Well-spread poses: the only other dependency is d3 = d2, so the scale relation of d6 must
     # read b_j = -l_j / l_d6 over the base lengths, with d2 carrying d2 + d3 (hand-derived:
     # sum_j l_j dr/dl_j = r, absorbed by the unknown point).
+    # d6 (the rod) is known; its relation is the one it would have were it unknown (if_free).
     a = analyze("puma560", "multi-point", seed=0, profiles=False)
-    nominal = a.setup.robot.nominal()
-    for p in a.parameters:  # a duplicate column (d3 = d2) carries its twin's length too
+    assert a.status("d6") is Status.KNOWN
+    rows = [p.if_free if p.status is Status.KNOWN else p for p in a.parameters]
+    nominal = a.experiment.model.nominal()
+    for p in rows:  # a duplicate column (d3 = d2) carries its twin's length too
         if p.relation is not None and len(p.relation.partners) == 1:
             (twin, c), = p.relation.partners.items()
             if abs(c - 1) < 1e-9:
                 nominal[twin] += nominal[p.name]
-    scales = [p for p in a.parameters if p.relation is not None and p.relation.kind == "scale"]
+    scales = [p for p in rows if p.relation is not None and p.relation.kind == "scale"]
     assert [p.name for p in scales] == ["d6"]
     for p in scales:
         for nm, b in p.relation.partners.items():
@@ -277,7 +293,7 @@ _SETUPS: dict = {}
 
 def _setup(method):
     if method not in _SETUPS:
-        _SETUPS[method] = build_setup("puma560", method, seed=0)
+        _SETUPS[method] = experiment("puma560", method, seed=0)
     return _SETUPS[method]
 
 
@@ -286,8 +302,8 @@ def _setup(method):
 def test_pose_order_does_not_matter(method, data):
     s = _setup(method)
     perm = np.array(data.draw(st.permutations(range(s.n_poses))))
-    rods = s.rod + s.options["rods"][0]  # with_poses takes absolute rod lengths
-    a = analyze(None, setup=s, profiles=False)
+    rods = s.rod + s.settings["rods"][0]  # the front door takes absolute rod lengths
+    a = analyze(s, profiles=False)
     b = analyze("puma560", method, poses=s.Q[perm], group=s.group[perm], rod=rods[perm], profiles=False)
     assert statuses(a) == statuses(b)
     assert [p.cause for p in a.parameters] == [p.cause for p in b.parameters]
@@ -324,7 +340,7 @@ def test_mm_file_is_the_same_robot(unit_files):
 def test_units_do_not_matter(unit_files, method, seed):
     f_m, f_mm = unit_files
     opts = {"point": "0.6,-0.4,0.3"} if method == "fixed-point" else {}  # metres for both files
-    Q = build_setup(f_m, method, seed=seed, options=opts).Q
+    Q = experiment(f_m, method, seed=seed, options=opts).Q
     a = analyze(f_m, method, poses=Q, options=opts, profiles=False)
     b = analyze(f_mm, method, poses=Q, options=opts, profiles=False)
     assert statuses(a) == statuses(b)
@@ -341,7 +357,7 @@ def test_base_transform_does_not_matter(method, xyz, rpy):
     Q = _setup(method).Q
     opts = {}
     if method == "fixed-point":  # the touched point moves rigidly with the base
-        tips = with_rod(moved, 0.1).fk(Q)[:, :3, 3]
+        tips = fk(with_rod(moved, 0.1), Q)[:, :3, 3]
         assert np.ptp(tips, axis=0).max() < 1e-9
         opts = {"point": ",".join(repr(float(v)) for v in tips[0])}
     a = analyze(robot, method, poses=Q, profiles=False)
@@ -358,8 +374,12 @@ def test_table(fixed_point):
 
     t = fixed_point.table
     assert isinstance(t, pd.DataFrame)
+    # The JSON row's columns plus the note; the known rod d6 adds its value and its if-free row.
     assert list(t.columns) == ["name", "symbol", "status", "mark", "rank", "relation", "cause",
-                               "profile_flat", "note"]
+                               "profile_flat", "note", "known_value", "if_free"]
+    assert t.set_index("name").loc["d6", "status"] == "known"
+    assert t.set_index("name").loc["d6", "if_free"] == "combination"
+    assert t.set_index("name").loc["d3", "note"] == param(fixed_point, "d3").note != ""
     assert list(t["name"]) == PUMA_NAMES
     assert t.set_index("name").loc["d3", "relation"] == "d2 + d3"
     assert (t["status"] == "identifiable").sum() == fixed_point.rank
@@ -370,9 +390,20 @@ def test_to_dict_schema(fixture, request):
     a = request.getfixturevalue(fixture)
     d = a.to_dict()
     assert set(d) == {"robot", "method", "poses", "rank", "condition_number", "singular_values", "parameters"}
+    keys = {"name", "symbol", "status", "mark", "rank", "relation", "cause", "profile_flat"}
     for p in d["parameters"]:
-        assert set(p) == {"name", "symbol", "status", "mark", "rank", "relation", "cause", "profile_flat"}
+        if p["status"] == "known":  # the known value, and the row it would have were it unknown
+            assert set(p) == keys | {"known_value", "if_free"}
+            assert isinstance(p["known_value"], float)
+            assert p["if_free"] is None or set(p["if_free"]) == keys
+        else:
+            assert set(p) == keys
         assert isinstance(p["profile_flat"], bool)
+    known = {p["name"]: p for p in d["parameters"] if p["status"] == "known"}
+    if fixture in ("fixed_point", "closed_loop"):  # the rod d6 is the known length
+        assert set(known) == {"d6"} and known["d6"]["if_free"]["status"] == "combination"
+    else:
+        assert not known
     assert d["rank"] == sum(p["status"] == "identifiable" for p in d["parameters"])
     assert (d["robot"], d["method"], d["poses"]) == (a.robot, a.method, a.poses)
     json.dumps(d, allow_nan=False)  # plain JSON types only

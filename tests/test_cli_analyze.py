@@ -103,11 +103,25 @@ def reports(tmp_path_factory):
     return out
 
 
+def markdown_rows(md: str) -> dict[str, list[str]]:
+    """The table rows of a Markdown report by their first cell, each row's cells stripped
+    (tabulate pads the cells, so rows are compared by content, not as strings)."""
+    rows = {}
+    for line in md.splitlines():
+        if line.startswith("|") and not set(line) <= set("|-: "):
+            cells = [c.strip() for c in line.strip().strip("|").split("|")]
+            rows[cells[0]] = cells[1:]
+    return rows
+
+
 def test_markdown(reports):
     md = reports["md"]
-    assert "| A0 |" in md
-    assert "× unidentifiable" in md
-    assert "| D3 | ◎ combination |" in md
+    rows = markdown_rows(md)
+    assert rows["Parameter"] == ["Status", "Rank", "Note"]
+    assert "A0" in rows
+    assert rows["A0"][0] == "× unidentifiable"
+    assert rows["D3"][0] == "◎ combination"
+    assert rows["D6"][0] == "= known (if unknown: ◎ combination)"  # the rod is the known length
     assert "Rank: **15**" in md
 
 

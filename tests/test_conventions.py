@@ -11,10 +11,10 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from identify import load_robot
-from identify.conventions import (PARALLEL_TOL, convert, dh_to_mdh, frame_matrix, hayati_to_mdh, mdh_to_dh,
-                                  mdh_to_hayati, rpy_from_rotation)
-from identify.robot import Joint, Robot
+from identify import Family, fk, load_robot
+from identify.model import Joint, Robot
+from identify.model.conventions import (PARALLEL_TOL, convert, dh_to_mdh, hayati_to_mdh, mdh_to_dh, mdh_to_hayati)
+from identify.model.rotations import frame_matrix, rpy_from_rotation
 
 TOL = 1e-12
 FIXTURES = Path(__file__).parent / "fixtures"
@@ -62,7 +62,7 @@ def robots(draw, convention, joint_strategy=None, n=st.integers(1, 6)):
     js = tuple(draw(joint_strategy(k) if joint_strategy else joint()) for k in range(count))
     base_xyz, base_rpy = draw(frames(point_ok=True))
     tool_xyz, tool_rpy = draw(frames(point_ok=True))
-    fams = frozenset(draw(st.sets(st.sampled_from(["gains", "base", "tool"]))))
+    fams = frozenset(draw(st.sets(st.sampled_from([Family.GAIN, Family.BASE, Family.TOOL]))))
     return Robot(name="random", convention=convention, joints=js, base_xyz=base_xyz,
                  base_rpy=base_rpy or (0.0, 0.0, 0.0), tool_xyz=tool_xyz, tool_rpy=tool_rpy, families=fams,
                  closed=draw(st.booleans()), configurations={"zero": (0.0,) * count})
@@ -94,12 +94,13 @@ def assert_same_robot(original: Robot, converted: Robot, seed: int = 0, target: 
     assert [j.type for j in converted.joints] == [j.type for j in original.joints]
     assert [j.limits for j in converted.joints] == [j.limits for j in original.joints]
     assert [j.passive for j in converted.joints] == [j.passive for j in original.joints]
+    assert [j.gain for j in converted.joints] == [j.gain for j in original.joints]
     assert converted.families == original.families
     assert converted.closed == original.closed
     assert converted.name == original.name
     assert converted.configurations == original.configurations
     Q = poses(original, seed)
-    np.testing.assert_allclose(converted.fk(Q), original.fk(Q), rtol=0, atol=TOL)
+    np.testing.assert_allclose(fk(converted, Q), fk(original, Q), rtol=0, atol=TOL)
 
 
 def geometry_names(robot: Robot) -> set[str]:
@@ -293,11 +294,11 @@ def test_puma560_dh_to_mdh_same_fk():
     assert mdh.convention == "mdh"
     assert "a0" in mdh.parameter_names and "alpha0" in mdh.parameter_names and "a6" not in mdh.parameter_names
     Q = np.vstack([poses(dh, 7), np.array(list(dh.configurations.values()))])
-    np.testing.assert_allclose(mdh.fk(Q), dh.fk(Q), rtol=0, atol=TOL)
+    np.testing.assert_allclose(fk(mdh, Q), fk(dh, Q), rtol=0, atol=TOL)
     # and the converted model still reproduces Corke's toolbox
     fixture = json.loads((FIXTURES / "rtb_puma560_dh.json").read_text())
     for pose in fixture["poses"]:
-        np.testing.assert_allclose(mdh.fk(pose["q"])[0], pose["T"], rtol=0, atol=TOL)
+        np.testing.assert_allclose(fk(mdh, pose["q"])[0], pose["T"], rtol=0, atol=TOL)
 
 
 def test_ur5_to_hayati():
@@ -311,8 +312,8 @@ def test_ur5_to_hayati():
     assert hay.nominal()["d2"] == pytest.approx(0.10915, abs=1e-15)  # d4 pushed back to axis 2
     assert hay.nominal()["beta2"] == 0.0 and hay.nominal()["beta3"] == 0.0
     Q = np.vstack([poses(ur5, 11), np.array(list(ur5.configurations.values()))])
-    np.testing.assert_allclose(hay.fk(Q), ur5.fk(Q), rtol=0, atol=TOL)
-    np.testing.assert_allclose(convert(hay, "dh").fk(Q), ur5.fk(Q), rtol=0, atol=TOL)
+    np.testing.assert_allclose(fk(hay, Q), fk(ur5, Q), rtol=0, atol=TOL)
+    np.testing.assert_allclose(fk(convert(hay, "dh"), Q), fk(ur5, Q), rtol=0, atol=TOL)
 
 
 @pytest.mark.parametrize("name", ["puma560", "puma560-dh", "ur5", "ur10", "stanford", "scara", "fourbar",

@@ -1,4 +1,4 @@
-"""The identification Jacobian (identify/jacobian.py) and batched FK (identify/kinematics.py).
+"""The identification Jacobian (identify/kinematics/jacobian.py) and batched FK (identify/kinematics/fk.py).
 
 Random robots (1..7 joints, DH / MDH / Hayati, mixed R/P, random base and tool, every parameter
 family on) are checked against central differences, against an independent matrix-product FK,
@@ -15,10 +15,10 @@ import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from identify import Joint, Robot, jacobian, load_robot, numeric_jacobian
-from identify.robot import CONVENTIONS
+from identify import Family, Joint, Robot, fk, jacobian, load_robot, numeric_jacobian
+from identify.model import CONVENTIONS
 
-FAMILIES = ("gains", "base", "tool")
+FAMILIES = (Family.GAIN, Family.BASE, Family.TOOL)
 MEASURES = {"position": 3, "pose": 6}  # rows per pose
 
 # Central differences with h = 1e-6 (numeric_jacobian's default) are good to ~1e-9 relative:
@@ -125,7 +125,7 @@ def test_analytic_matches_central_differences(rq, measure):
 @given(robot_and_poses())
 def test_fk_matches_independent_matrix_product(rq):
     robot, Q = rq
-    T = robot.fk(Q)
+    T = fk(robot, Q)
     for i, q in enumerate(Q):
         np.testing.assert_allclose(T[i], reference_fk(robot, q), rtol=0, atol=1e-12)
 
@@ -139,7 +139,7 @@ def test_shape_and_pose_major_layout(rq, measure):
     J = jacobian(robot, Q, measure)
     assert J.shape == (Q.shape[0] * k, p)
     bx, by, bz, yaw = (col(robot, nm) for nm in ("base_x", "base_y", "base_z", "base_yaw"))
-    tip = robot.fk(Q)[:, :3, 3]
+    tip = fk(robot, Q)[:, :3, 3]
     for i in range(Q.shape[0]):
         block = J[k * i:k * (i + 1)]
         # the block of pose i is the Jacobian of pose i alone
@@ -157,18 +157,18 @@ def test_shape_and_pose_major_layout(rq, measure):
 def _fd_by_name(robot: Robot, Q, name: str, h: float = 1e-6):
     """d(tool pose)/d(name) by differencing robots rebuilt with `with_values` (by name, not by
     index) — gains via the values vector. Rotation as a world-frame vector from (R+ - R-)/2h·Rᵀ."""
-    if name.startswith("k"):
+    if robot.parameter(name).family is Family.GAIN:
         v = robot.values
         i = robot.all_parameter_names.index(name)
         vp, vm = v.copy(), v.copy()
         vp[i] += h
         vm[i] -= h
-        Tp, Tm = robot.fk(Q, vp), robot.fk(Q, vm)
+        Tp, Tm = fk(robot, Q, vp), fk(robot, Q, vm)
     else:
         x = robot.nominal()[name]
-        Tp, Tm = robot.with_values({name: x + h}).fk(Q), robot.with_values({name: x - h}).fk(Q)
+        Tp, Tm = fk(robot.with_values({name: x + h}), Q), fk(robot.with_values({name: x - h}), Q)
     dp = (Tp[:, :3, 3] - Tm[:, :3, 3]) / (2 * h)
-    W = (Tp[:, :3, :3] - Tm[:, :3, :3]) / (2 * h) @ np.swapaxes(robot.fk(Q)[:, :3, :3], 1, 2)
+    W = (Tp[:, :3, :3] - Tm[:, :3, :3]) / (2 * h) @ np.swapaxes(fk(robot, Q)[:, :3, :3], 1, 2)
     dr = np.stack([W[:, 2, 1], W[:, 0, 2], W[:, 1, 0]], axis=1)
     return np.concatenate([dp, dr], axis=1).reshape(-1)
 
@@ -226,7 +226,7 @@ def check_scaling(robot: Robot, big: Robot, Q, Qbig, s: float, measure: str) -> 
     # rounding: ~eps·|p|, |p| <= ~17·max(s, 1) m
     atol = 1e-12 * max(s, 1.0)
     for c, name in enumerate(robot.parameter_names):
-        factor = 1.0 if robot.is_length(name) else s
+        factor = 1.0 if robot.parameter(name).is_length else s
         np.testing.assert_allclose(Jb[:, :3, c], factor * J[:, :3, c], rtol=0, atol=atol, err_msg=name)
         if k == 6:
             np.testing.assert_allclose(Jb[:, 3:, c], J[:, 3:, c], rtol=0, atol=1e-12, err_msg=name)
@@ -318,13 +318,13 @@ def test_stanford_prismatic_joint(measure):
     assert_matches_fd(J, numeric_jacobian(robot, Q, measure))
     J = J.reshape(len(Q), k, -1)
     # frame 2 (before joint 3): its z axis is the slide direction, its origin the pivot of θ3
-    T02 = replace(robot, joints=robot.joints[:2], tool_xyz=(0.0, 0.0, 0.0)).fk(Q[:, :2])
+    T02 = fk(replace(robot, joints=robot.joints[:2], tool_xyz=(0.0, 0.0, 0.0)), Q[:, :2])
     z2, o2 = T02[:, :3, 2], T02[:, :3, 3]
-    tip = robot.fk(Q)[:, :3, 3]
+    tip = fk(robot, Q)[:, :3, 3]
     np.testing.assert_allclose(J[:, :3, col(robot, "d3")], z2, atol=1e-14)
     # d3 carries q3: the column is the derivative with respect to the joint variable itself
     h, e3 = 1e-6, np.eye(6)[2]
-    dq = (robot.fk(Q + h * e3)[:, :3, 3] - robot.fk(Q - h * e3)[:, :3, 3]) / (2 * h)
+    dq = (fk(robot, Q + h * e3)[:, :3, 3] - fk(robot, Q - h * e3)[:, :3, 3]) / (2 * h)
     np.testing.assert_allclose(J[:, :3, col(robot, "d3")], dq, atol=1e-8)
     # the fixed θ3 (-90°) is still a parameter: a rotation about z2 through o2
     np.testing.assert_allclose(J[:, :3, col(robot, "theta3")], np.cross(z2, tip - o2), atol=1e-13)
@@ -341,7 +341,7 @@ def test_hayati_rows_must_be_revolute_and_have_no_d():
     # d of a beta row is ignored
     other = Robot("h", "hayati", (rows[0], replace(rows[1], d=-5.0), rows[2]))
     Q = np.random.default_rng(1).uniform(-1, 1, (4, 3))
-    np.testing.assert_array_equal(robot.fk(Q), other.fk(Q))
+    np.testing.assert_array_equal(fk(robot, Q), fk(other, Q))
     with pytest.raises(ValueError):
         Robot("h", "hayati", (Joint("P", beta=0.1),)).parameter_names
 
@@ -351,12 +351,12 @@ def test_hayati_rows_must_be_revolute_and_have_no_d():
 @given(robot_and_poses())
 def test_fk_batching(rq):
     robot, Q = rq
-    T = robot.fk(Q)
+    T = fk(robot, Q)
     assert T.shape == (Q.shape[0], 4, 4)
-    single = [robot.fk(q) for q in Q]
+    single = [fk(robot, q) for q in Q]
     assert all(t.shape == (1, 4, 4) for t in single)
     np.testing.assert_allclose(T, np.concatenate(single), rtol=0, atol=1e-13)
-    np.testing.assert_allclose(robot.fk(Q.tolist()), T, rtol=0, atol=0)
+    np.testing.assert_allclose(fk(robot, Q.tolist()), T, rtol=0, atol=0)
     np.testing.assert_array_equal(T[:, 3], np.tile([0.0, 0.0, 0.0, 1.0], (Q.shape[0], 1)))
     R = T[:, :3, :3]
     np.testing.assert_allclose(R @ np.swapaxes(R, 1, 2), np.broadcast_to(np.eye(3), R.shape), atol=1e-12)
@@ -365,6 +365,6 @@ def test_fk_batching(rq):
 def test_fk_rejects_wrong_shape():
     robot = load_robot("puma560-dh")
     with pytest.raises(ValueError):
-        robot.fk(np.zeros(5))
+        fk(robot, np.zeros(5))
     with pytest.raises(ValueError):
-        robot.fk(np.zeros((2, 3, 6)))
+        fk(robot, np.zeros((2, 3, 6)))

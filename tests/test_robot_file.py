@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from identify import load_robot
+from identify import fk, load_robot
 from identify.cli import main
-from identify.robot_file import builtin_names
+from identify.io import builtin_names
 
 GOOD_ROW = "{type: R, alpha: 0, a: 0.1, d: 0, theta: 0}"
 
@@ -43,7 +43,7 @@ BAD_FILES = [
     ("tool-xyz-length", doc(tail="tool: {xyz: [0, 0]}\n"), ["tool.xyz"]),
     ("beta-outside-hayati", doc(joints="  - {type: R, alpha: 0, a: 0, beta: 0, theta: 0}\n"), ["joints[0].beta"]),
     ("not-a-mapping", "- 1\n- 2\n", ["expected a mapping"]),
-    # Known failures (bugs in identify/robot_file.py, which this test file may not fix):
+    # Once known failures in identify/robot_file.py, fixed since: kept as regression tests.
     pytest.param("unknown-top-level-field", doc(head="name: t\nconvension: dh\n"), ["convension", "unknown field"],
                  id="unknown-top-level-field"),
     pytest.param("configurations-not-a-mapping", doc(tail="configurations: [0, 0]\n"), ["configurations"],
@@ -124,7 +124,7 @@ configurations:
     np.testing.assert_allclose(a.configurations["home"], b.configurations["home"], rtol=0, atol=1e-15)
     rng = np.random.default_rng(5)
     Q = np.vstack([np.array(a.configurations["home"]), rng.uniform(a.limits[:, 0], a.limits[:, 1], (20, 3))])
-    np.testing.assert_allclose(a.fk(Q), b.fk(Q), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(fk(a, Q), fk(b, Q), rtol=0, atol=1e-12)
     assert a.all_parameter_names == b.all_parameter_names
 
 

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from identify import Joint, Robot, load_robot
+from identify import Joint, Robot, fk, load_robot
 
 FIXTURES = Path(__file__).parent / "fixtures"
 FILES = {"puma560-dh": "rtb_puma560_dh.json", "ur5": "rtb_ur5.json", "ur10": "rtb_ur10.json",
@@ -69,7 +69,7 @@ def link_differences(ours: list[dict], rtb: list[dict]) -> list[tuple[int, str, 
 def max_fk_error(robot: Robot, data: dict) -> float:
     Q = np.array([p["q"] for p in data["poses"]])
     T = np.array([p["T"] for p in data["poses"]])
-    return float(np.abs(robot.fk(Q) - T).max())
+    return float(np.abs(fk(robot, Q) - T).max())
 
 
 @pytest.mark.parametrize("model", sorted(FILES))
@@ -102,14 +102,14 @@ def test_dh_kinematics_on_rtb_link_tables(model):
     robot = robot_from_links(model, data["links"])
     assert max_fk_error(robot, data) <= ATOL
     for p in data["poses"]:  # pose by pose too (the (n,) input path)
-        np.testing.assert_allclose(robot.fk(p["q"])[0], p["T"], rtol=0, atol=ATOL, err_msg=p["name"])
+        np.testing.assert_allclose(fk(robot, p["q"])[0], p["T"], rtol=0, atol=ATOL, err_msg=p["name"])
 
 
 def test_puma560_dh_yaml_matches_rtb():
     data = fixture("puma560-dh")
     robot = load_robot("puma560-dh")
     for p in data["poses"]:
-        np.testing.assert_allclose(robot.fk(p["q"])[0], p["T"], rtol=0, atol=ATOL, err_msg=p["name"])
+        np.testing.assert_allclose(fk(robot, p["q"])[0], p["T"], rtol=0, atol=ATOL, err_msg=p["name"])
     assert link_differences(link_table(robot), data["links"]) == []
     # the YAML's named configurations are RTB's, up to whole turns (see the xfail below for qn)
     assert {"qz", "qr", "qs", "qn"} <= set(robot.configurations)
@@ -148,9 +148,9 @@ def test_ur5_yaml_differs_from_rtb_only_in_d1():
     assert max_fk_error(robot.with_values({"d1": UR5_D1_RTB}), data) <= ATOL
     Q = np.array([p["q"] for p in data["poses"]])
     T = np.array([p["T"] for p in data["poses"]])
-    shift = robot.fk(Q)[:, :3, 3] - T[:, :3, 3]
+    shift = fk(robot, Q)[:, :3, 3] - T[:, :3, 3]
     np.testing.assert_allclose(shift, np.tile([0.0, 0.0, UR5_D1_UR - UR5_D1_RTB], (len(Q), 1)), atol=ATOL)
-    np.testing.assert_allclose(robot.fk(Q)[:, :3, :3], T[:, :3, :3], atol=ATOL)
+    np.testing.assert_allclose(fk(robot, Q)[:, :3, :3], T[:, :3, :3], atol=ATOL)
     for name in ("qz", "qr"):
         q = next(p["q"] for p in data["poses"] if p["name"] == name)
         np.testing.assert_allclose(robot.configurations[name], q, rtol=0, atol=ATOL)

@@ -6,24 +6,29 @@ import json
 import numpy as np
 import pytest
 
-from identify import load_robot
-from identify.analysis import rank
+from identify import experiment
+from identify.analysis import Status, rank
 from identify.analysis.classify import classify
-from identify.cli import commands, main
-from identify.cli.method_args import attach_poses_file
-from identify.cli.poses_cmd import add_poses
+from identify.cli import main
+from identify.design import exchange as ex
+from identify.design import select as sel
+from identify.design.indices import criterion_from_eigenvalues, logdet_pd, observability
 from identify.errors import InputError
-from identify.methods import get_method
-from identify.methods.base import tool_points
-from identify.poses import select as sel
-from identify.poses import exchange as ex
-from identify.poses.indices import (criterion_from_eigenvalues, observability, rank1_logdet_update,
-                                    rankk_logdet_update)
+from identify.kinematics import tool_points
 
 
 def candidates(method: str, n: int, robot: str = "puma560", seed: int = 0, **options):
-    m = get_method(method)
-    return m.make_poses(m.prepare(load_robot(robot), options), n, np.random.default_rng(seed))
+    return experiment(robot, method, options=options, poses=n, seed=seed)
+
+
+def markdown_rows(md: str) -> dict[str, list[str]]:
+    """The table rows of a Markdown text by their first cell, cells stripped (tabulate pads)."""
+    rows = {}
+    for line in md.splitlines():
+        if line.startswith("|") and not set(line) <= set("|-: "):
+            cells = [c.strip() for c in line.strip().strip("|").split("|")]
+            rows[cells[0]] = cells[1:]
+    return rows
 
 
 @pytest.fixture(scope="module")
@@ -37,10 +42,8 @@ def fixed300():
 
 
 @pytest.fixture
-def cli(monkeypatch):
-    """`identify ...` with the poses command registered (whether or not commands.py has it)."""
-    if add_poses not in commands.REGISTRY:
-        monkeypatch.setattr(commands, "REGISTRY", [*commands.REGISTRY, add_poses])
+def cli():
+    """`identify ...` (exit code)."""
     return main
 
 
@@ -73,15 +76,23 @@ def test_rank_deficient_set_has_zero_indices():
 
 
 def test_rank1_and_rankk_determinant_updates_equal_direct_determinants():
+    # The determinant lemma the selection's gains rest on, through the Cholesky log det it uses
+    # (the rank-1/rank-k update helpers were test-only and are gone):
+    # log det(M + AᵀA) − log det M = log det(I_k + A M⁻¹ Aᵀ).
     rng = np.random.default_rng(2)
     B = rng.normal(size=(9, 5))
     M = B.T @ B + 0.1 * np.eye(5)
     x = rng.normal(size=5)
     direct = np.linalg.slogdet(M + np.outer(x, x))[1] - np.linalg.slogdet(M)[1]
-    assert rank1_logdet_update(M, x) == pytest.approx(direct, rel=1e-12)
+    assert logdet_pd(M + np.outer(x, x)) - logdet_pd(M) == pytest.approx(direct, rel=1e-12)
+    assert float(np.log1p(x @ np.linalg.solve(M, x))) == pytest.approx(direct, rel=1e-12)
     A = rng.normal(size=(3, 5))
     direct_k = np.linalg.slogdet(M + A.T @ A)[1] - np.linalg.slogdet(M)[1]
-    assert rankk_logdet_update(M, A) == pytest.approx(direct_k, rel=1e-12)
+    assert logdet_pd(np.eye(3) + A @ np.linalg.solve(M, A.T)) == pytest.approx(direct_k, rel=1e-12)
+    # a stack, and a matrix that is not positive definite
+    stack = np.stack([M, M + A.T @ A])
+    assert logdet_pd(stack) == pytest.approx([np.linalg.slogdet(m)[1] for m in stack], rel=1e-12)
+    assert logdet_pd(-M) == -np.inf
 
 
 def test_candidate_gains_equal_direct_schur_determinants(fixed300):
@@ -104,14 +115,14 @@ def test_candidate_gains_equal_direct_schur_determinants(fixed300):
 def test_base_set_is_the_analysis_identifiable_set(fixed300):
     c = sel.prepare_candidates(fixed300)
     statuses = classify(fixed300, profiles=False)
-    assert set(c.base_names) == {p.name for p in statuses.parameters if p.status == "identifiable"}
+    assert set(c.base_names) == {p.name for p in statuses.parameters if p.status is Status.IDENTIFIABLE}
 
 
 # --- selection -----------------------------------------------------------------------------
 
 
 def test_selection_beats_random_sets_and_is_near_the_continuous_bound(position300):
-    s = sel.select_poses(position300, 20, "O1", seed=0)
+    s = sel.choose(position300, 20, "O1", seed=0)
     assert s.rank == len(s.base_names)
     assert s.indices_chosen["O1"] > s.random_median["O1"]
     assert s.indices_chosen["O1"] >= s.random_best["O1"]
@@ -120,25 +131,25 @@ def test_selection_beats_random_sets_and_is_near_the_continuous_bound(position30
     # O1 of any m-pose set is at most the continuous bound
     assert s.indices_chosen["O1"] <= s.bound_O1 * (1 + 1e-12)
     # the reported σ are the analysis' own: scale_and_reduce on the chosen poses, base columns
-    S = rank.scale_and_reduce(s.setup)
-    base = [s.setup.names.index(nm) for nm in s.base_names]
+    S = rank.scale_and_reduce(s.experiment)
+    base = [s.experiment.names.index(nm) for nm in s.base_names]
     sigma = np.linalg.svd(S.J[:, base], compute_uv=False)
     assert sigma == pytest.approx(s.sigma, rel=1e-9)
 
 
 def test_chosen_poses_are_candidates_and_same_seed_same_selection(position300):
-    a = sel.select_poses(position300, 12, "O1", seed=5)
-    b = sel.select_poses(position300, 12, "O1", seed=5)
+    a = sel.choose(position300, 12, "O1", seed=5)
+    b = sel.choose(position300, 12, "O1", seed=5)
     assert np.array_equal(a.indices, b.indices)
     assert a.random_median == b.random_median and a.bound_logdet == b.bound_logdet
     assert len(set(a.indices.tolist())) == 12
     rows = {tuple(q) for q in position300.Q}
-    assert all(tuple(q) in rows for q in a.setup.Q)
+    assert all(tuple(q) in rows for q in a.experiment.Q)
 
 
 @pytest.mark.parametrize("criterion", ["O2", "O3", "O4", "O5"])
 def test_other_criteria_improve_their_own_index(position300, criterion):
-    s = sel.select_poses(position300, 12, criterion, seed=0, design=False)
+    s = sel.choose(position300, 12, criterion, seed=0, design=False)
     assert s.indices_chosen[criterion] > s.random_best[criterion]
 
 
@@ -154,8 +165,8 @@ def test_nuisance_coupling_two_points_both_used():
     # One pose on a new unknown point adds nothing until a second joins it: the selection must
     # still open the second point when it pays (the continuous design gives it weight).
     cands = candidates("multi-point", 200)
-    s = sel.select_poses(cands, 24, "O1", seed=0)
-    per_point = np.bincount(s.setup.group, minlength=2)
+    s = sel.choose(cands, 24, "O1", seed=0)
+    per_point = np.bincount(s.experiment.group, minlength=2)
     assert per_point.min() >= 2
     assert s.d_efficiency >= 0.9
 
@@ -164,7 +175,7 @@ def test_minimum_number_of_poses_for_full_rank(fixed300):
     mr = sel.min_full_rank(fixed300)
     assert mr.count == mr.lower == 6  # (15 base parameters + 3 point coordinates) / 3 rows
     assert sel.exact_sigma(sel.prepare_candidates(fixed300), mr.indices)[1] == mr.n_base
-    s = sel.select_poses(fixed300, 4, "O1", design=False, n_random=5)
+    s = sel.choose(fixed300, 4, "O1", design=False, n_random=5)
     assert s.min_poses == 6
     assert s.warnings and "at least 6" in s.warnings[0]
     assert s.indices_chosen["O1"] == 0.0
@@ -173,9 +184,13 @@ def test_minimum_number_of_poses_for_full_rank(fixed300):
 def test_count_errors(position300):
     for count in (0, -3, 301):
         with pytest.raises(InputError):
-            sel.select_poses(position300, count)
+            sel.choose(position300, count)
+        with pytest.raises(InputError):  # the front door, with the candidates as an experiment
+            sel.select_poses(position300, count=count)
     with pytest.raises(InputError):
-        sel.select_poses(position300, 5, criterion="O9")
+        sel.choose(position300, 5, criterion="O9")
+    with pytest.raises(InputError):
+        sel.select_poses(position300, count=5, criterion="O9")
 
 
 # --- command line ---------------------------------------------------------------------------
@@ -184,14 +199,13 @@ def test_count_errors(position300):
 def test_cli_fixed_point_poses_reach_the_same_point(cli, tmp_path, capsys):
     out = tmp_path / "poses.csv"
     assert cli(["poses", "puma560", "--method", "fixed-point", "--count", "32", "--output", str(out)]) == 0
-    m = get_method("fixed-point")
-    setup = attach_poses_file(m.prepare(load_robot("puma560"), {}), str(out))
-    assert setup.n_poses == 32
-    p, *_ = tool_points(setup.robot, setup.Q, setup.robot.values, setup.rod)
+    exp = experiment("puma560", "fixed-point", poses_file=str(out))
+    assert exp.n_poses == 32
+    p, *_ = tool_points(exp.model, exp.Q, exp.model.values, exp.rod)
     assert np.abs(p - p[0]).max() < 1e-9
     assert np.abs(p - np.array([0.6, -0.4, 0.3])).max() < 1e-9
     text = capsys.readouterr().out
-    assert "D-efficiency" in text and "| O5 |" in text
+    assert "D-efficiency" in text and "O5" in markdown_rows(text)
 
 
 def test_cli_output_is_byte_identical_for_a_seed_and_rod_column_absolute(cli, tmp_path, capsys):
@@ -244,6 +258,9 @@ def test_selected_fixed_point_poses_give_the_notes_table(tmp_path):
                  "--format", "json", "--output", str(report)]) == 0
     marks = {p["name"]: p["mark"] for p in json.loads(report.read_text())["parameters"]}
     assert {n for n, m in marks.items() if m == "×"} == {"a0", "d1", "alpha0", "theta1", "theta6"}
-    assert {n for n, m in marks.items() if m == "◎"} == {"d3", "d6"}
+    assert {n for n, m in marks.items() if m == "◎"} == {"d3"}
     assert {n for n, m in marks.items() if m == "●"} == {"alpha5", "theta5"}
     assert sum(m == "○" for m in marks.values()) == 15
+    # the rod d6 is the known length; were it unknown it would be ◎ (the scale)
+    d6 = next(p for p in json.loads(report.read_text())["parameters"] if p["name"] == "d6")
+    assert d6["mark"] == "=" and d6["if_free"]["mark"] == "◎"

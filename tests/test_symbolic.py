@@ -14,7 +14,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import identify
-from identify import symbolic as S
+from identify import Family
+from identify.kinematics import symbolic as S
+from identify.model import convert
+from identify.report.symbolic import symbolic_report
 
 sympy = pytest.importorskip("sympy")
 
@@ -28,7 +31,7 @@ def _families_robot() -> identify.Robot:
     r = dataclasses.replace(base, name="puma560+families", base_xyz=(0.1, -0.2, 0.3),
                             base_rpy=(0.05, -0.1, 0.2), tool_xyz=(0.02, -0.03, 0.12),
                             tool_rpy=(0.3, -0.2, 0.5))
-    return r.with_families("gains", "base", "tool")
+    return r.with_families(Family.GAIN, Family.BASE, Family.TOOL)
 
 
 def _calibrated_scara() -> identify.Robot:
@@ -146,7 +149,7 @@ def test_nominal_fk_matches_numeric(key):
         f = sympy.lambdify([q], list(R.row_join(p)), "numpy")
         for qv in _poses(r, 11, N=3):
             got = np.array([float(v) for v in f(qv)]).reshape(3, 4)
-            _close(got, r.fk(qv)[0][:3, :])
+            _close(got, identify.fk(r, qv)[0][:3, :])
 
 
 def test_nominal_keep_leaves_those_symbolic():
@@ -169,7 +172,7 @@ def test_symbolic_fk_matches_numeric(key, seed, perturb):
     r = robot(key)
     Q = _poses(r, seed)
     values = _perturbed(r, seed) if perturb else None
-    _close(fk_fn(key)(Q, values), r.fk(Q, values))
+    _close(fk_fn(key)(Q, values), identify.fk(r, Q, values))
 
 
 def test_symbolic_fk_shapes_and_symbols():
@@ -182,7 +185,7 @@ def test_symbolic_fk_shapes_and_symbols():
     Rn, pn = S.symbolic_fk(r, nominal=True)
     q = S.joint_symbols(r)
     assert (Rn.free_symbols | pn.free_symbols) <= set(q)
-    T = r.fk(np.zeros(r.n))[0]
+    T = identify.fk(r, np.zeros(r.n))[0]
     at0 = {s: 0 for s in q}
     _close(np.array(Rn.xreplace(at0), dtype=float), T[:3, :3])
     _close(np.array(pn.xreplace(at0), dtype=float).ravel(), T[:3, 3])
@@ -197,16 +200,26 @@ def test_exact_values():
 
 
 def test_latex_names():
-    assert S.latex_name("alpha2") == r"\alpha_{2}"
-    assert S.latex_name("a2") == "a_{2}"
-    assert S.latex_name("d3") == "d_{3}"
-    assert S.latex_name("theta1") == r"\theta_{1}"
-    assert S.latex_name("beta2") == r"\beta_{2}"
-    assert S.latex_name("k1") == "k_{1}"
-    assert S.latex_name("base_x") == r"\mathrm{base}_{x}"
+    # latex_names(robot): symbol -> LaTeX, from the parameter records (and q_{i} for joints)
+    puma = identify.load_robot("puma560").with_families(Family.GAIN, Family.BASE)
+    hay = convert(identify.load_robot("ur5"), "hayati")  # has beta2
+    ln = {s.name: tex for s, tex in S.latex_names(puma).items()}
+    ln.update({s.name: tex for s, tex in S.latex_names(hay).items() if s.name == "beta2"})
+    assert ln["alpha2"] == r"\alpha_{2}"
+    assert ln["a2"] == "a_{2}"
+    assert ln["d3"] == "d_{3}"
+    assert ln["theta1"] == r"\theta_{1}"
+    assert ln["beta2"] == r"\beta_{2}"
+    assert ln["k1"] == "k_{1}"
+    assert ln["base_x"] == r"\mathrm{base}_{x}"
+    assert ln["q1"] == "q_{1}" and ln["q6"] == "q_{6}"
+    # one entry per parameter and joint variable, keyed by the symbols the Jacobian uses
+    assert set(S.latex_names(puma)) == set(S.parameter_symbols(puma)) | set(S.joint_symbols(puma))
+    # and the records agree with the dict
+    assert all(ln[p.name] == p.latex for p in puma.parameters)
     # sympy's own printer agrees for the joint-row names
     for nm in ("alpha2", "a2", "theta1", "beta2", "k1"):
-        assert sympy.latex(sympy.Symbol(nm)) == S.latex_name(nm)
+        assert sympy.latex(sympy.Symbol(nm)) == ln[nm]
 
 
 # -- the notes' planar example ---------------------------------------------------------------
@@ -239,46 +252,49 @@ def test_planar3r_hand_derivation():
 
 # -- the report ------------------------------------------------------------------------------
 def test_report_puma560_md():
-    from identify.report.symbols import symbol
-
     r = identify.load_robot("puma560")
-    text = S.symbolic_report(r)
+    text = symbolic_report(r)
     assert text.startswith("# Symbolic position Jacobian: puma560")
     assert "substituted" in text.splitlines()[2]
+    ln = {s.name: tex for s, tex in S.latex_names(r).items()}
     for nm in r.parameter_names:
-        assert f"## {symbol(nm)}\n" in text
-        assert f"\\frac{{\\partial p}}{{\\partial {S.latex_name(nm)}}}" in text
+        assert f"## {r.parameter(nm).symbol}\n" in text
+        assert f"\\frac{{\\partial p}}{{\\partial {ln[nm]}}}" in text
     for s in ("A0", "D1", "α0", "θ1", "θ6"):
         assert s in text
+    # the headings are the notes' table names, in table order (independent of the records)
+    notes = [f"{s}{i}" for s, rows in (("A", range(6)), ("D", range(1, 7)), ("α", range(6)), ("θ", range(1, 7)))
+             for i in rows]
+    assert [line[3:] for line in text.splitlines() if line.startswith("## ")] == notes
     assert r"\frac{\partial p}{\partial a_{2}} = \begin{bmatrix}" in text
     assert text.count("$$") == 2 * len(r.parameter_names)
 
 
 def test_report_text_and_errors():
     r = identify.load_robot("planar3r")
-    text = S.symbolic_report(r, fmt="text")
+    text = symbolic_report(r, fmt="text")
     assert "A1 (a1):\n  x: cos(q1)\n  y: sin(q1)\n  z: 0" in text
     assert "A2 (a2):\n  x: cos(q1 + q2)" in text
     assert "$$" not in text
     with pytest.raises(ValueError):
-        S.symbolic_report(r, fmt="html")
+        symbolic_report(r, fmt="html")
 
 
 def test_report_families_robot():
     r = robot("families")
-    text = S.symbolic_report(r, fmt="md")
+    text = symbolic_report(r, fmt="md")
     assert "## tool_roll" in text and r"\mathrm{tool}_{\mathrm{roll}}" in text and "## K1" in text
     assert "shown to 6 significant digits" in text  # its base/tool angles are not multiples of 15°
 
 
 def test_report_hayati_floats_are_rounded():
-    text = S.symbolic_report(robot("hayati"), fmt="text")
+    text = symbolic_report(robot("hayati"), fmt="text")
     assert "β1 (beta1):" in text
     assert "0.999950000416665" not in text and "0.99995*cos(q1)" in text  # cos(0.01), 6 digits
 
 
 def test_import_does_not_load_sympy():
-    code = ("import sys, identify; before = 'sympy' in sys.modules; import identify.symbolic; "
+    code = ("import sys, identify; before = 'sympy' in sys.modules; import identify.kinematics.symbolic; "
             "print(before, 'sympy' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True)
     before, after = out.stdout.split()

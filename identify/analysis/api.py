@@ -7,9 +7,9 @@ import numpy as np
 
 from ..blas import single_thread_blas
 from ..errors import InputError
-from ..methods import Experiment, experiment
+from ..methods import Experiment, experiment, only_experiment
 from ..model import lookup
-from .causes import assign_causes, reference_statuses
+from .causes import assign_causes, reference_poses, reference_statuses
 from .classify import ParameterStatus, classify
 from .rank import RTOL
 from .status import Status
@@ -38,7 +38,13 @@ class Analysis:
         """The parameter table as a pandas DataFrame (pandas is imported only here)."""
         import pandas as pd
 
-        return pd.DataFrame([_row(p) for p in self.parameters])
+        rows = []
+        for p in self.parameters:
+            row = {**_row(p), "note": p.note}
+            if p.status is Status.KNOWN:  # one cell per column: the status it would have
+                row["if_free"] = p.if_free.status.value if p.if_free is not None else None
+            rows.append(row)
+        return pd.DataFrame(rows)
 
     def status(self, name: str) -> Status:
         return self.parameter(name).status
@@ -80,16 +86,20 @@ def analyze(robot, method=None, options=None, *, poses=None, poses_file=None, gr
     arguments (see `identify.experiment`), or an `Experiment` itself. `order` changes the
     incremental order (code names or table symbols, each free parameter once).
     """
-    exp = robot if isinstance(robot, Experiment) else experiment(
-        robot, method, options, fix=fix, poses=poses, poses_file=poses_file, group=group, rod=rod, seed=seed,
-        convention=convention, gains=gains)
+    if isinstance(robot, Experiment):
+        only_experiment(method=method, options=options, poses=poses, poses_file=poses_file, group=group, rod=rod,
+                         fix=fix, convention=convention, gains=gains or None, seed=seed or None)
+        exp = robot
+    else:
+        exp = experiment(robot, method, options, fix=fix, poses=poses, poses_file=poses_file, group=group, rod=rod,
+                         seed=seed, convention=convention, gains=gains)
     order = parse_order(order, exp) if order is not None else None
     with single_thread_blas():
         result = classify(exp, order=order, profiles=profiles)
-        needs_ref = any(p.status is not Status.IDENTIFIABLE for p in result.parameters)
-        ref = reference_statuses(exp, max(REFERENCE_POSES, exp.n_poses), result.order) if needs_ref else None
-        assign_causes(exp, result, ref)
-        rows = _all_rows(exp, result)
+        needs_ref = any(p.status is not Status.IDENTIFIABLE for p in result.parameters) or exp.known
+        reference = reference_poses(exp, max(REFERENCE_POSES, exp.n_poses)) if needs_ref else None
+        assign_causes(exp, result, reference_statuses(reference, result.order))
+        rows = _all_rows(exp, result, reference)
     warnings = list(exp.warnings) + list(result.warnings)
     scale = any(r.relation is not None and r.relation.kind == "scale" for p in rows for r in (p, p.if_free) if r)
     if scale and any(p.profile_flat for p in result.parameters):
@@ -100,7 +110,7 @@ def analyze(robot, method=None, options=None, *, poses=None, poses_file=None, gr
                     parameters=rows, warnings=warnings, notes=list(exp.notes), experiment=exp)
 
 
-def _all_rows(exp: Experiment, result) -> list[ParameterStatus]:
+def _all_rows(exp: Experiment, result, reference) -> list[ParameterStatus]:
     """The table: the classified free parameters, the known ones (with the status each would
     have were it unknown) and the computed ones, in the incremental order."""
     by_name = {p.name: p for p in result.parameters}
@@ -108,15 +118,22 @@ def _all_rows(exp: Experiment, result) -> list[ParameterStatus]:
     if exp.known:
         freed = replace(exp, known={})
         loose = classify(freed, order=_order_with(freed, result.order), profiles=False)
-        ref = reference_statuses(freed, max(REFERENCE_POSES, freed.n_poses), loose.order)
+        ref = reference_statuses(replace(reference, known={}) if reference is not None else None, loose.order)
         assign_causes(freed, loose, ref)
         if_free = {p.name: p for p in loose.parameters if p.name in exp.known}
     rows, rank = [], 0
     for p in exp.model.active_parameters:
         if p.name in by_name:
             continue
-        st = Status.KNOWN if p.name in exp.known else Status.COMPUTED
-        by_name[p.name] = ParameterStatus(p, st, 0, known_value=exp.known.get(p.name), if_free=if_free.get(p.name))
+        if p.name in exp.known:
+            free = if_free.get(p.name)
+            note = f"known: {exp.known[p.name]:g} {p.unit.si}".rstrip()
+            if free is not None and free.note:
+                note += f"; if unknown: {free.note}"
+            row = ParameterStatus(p, Status.KNOWN, 0, note=note, known_value=exp.known[p.name], if_free=free)
+        else:
+            row = ParameterStatus(p, Status.COMPUTED, 0, note="computed from the loop: a passive joint's variable")
+        by_name[p.name] = row
     for name in _order_with(exp, result.order, computed=True):
         row = by_name[name]
         if row.status in (Status.KNOWN, Status.COMPUTED):

@@ -108,13 +108,18 @@ def assign_causes(setup, result, reference: dict | None) -> None:
                       "duplicates other parameters")
 
 
-def reference_statuses(setup, count: int, order: list[str] | None = None) -> dict | None:
-    """First-order independence (name -> bool) with `count` fresh, well-spread poses."""
+def reference_poses(setup, count: int):
+    """`count` fresh, well-spread valid poses of the experiment (None if the method cannot make
+    them, e.g. an unreachable target)."""
     try:
-        ref = setup.make_poses(count, np.random.default_rng(12345))
-    except InputError:  # a method or target that cannot make poses: no reference, no excitation cause
+        return setup.make_poses(count, np.random.default_rng(12345))
+    except InputError:  # no reference, so no excitation cause
         return None
-    return first_order_statuses(ref, order)
 
 
-__all__ = ["assign_causes", "reference_statuses", "immobile_joints", "fused_parameters"]
+def reference_statuses(reference, order: list[str] | None = None) -> dict | None:
+    """First-order independence (name -> bool) at the reference poses (None: no reference)."""
+    return None if reference is None else first_order_statuses(reference, order)
+
+
+__all__ = ["assign_causes", "fused_parameters", "immobile_joints", "reference_poses", "reference_statuses"]

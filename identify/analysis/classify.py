@@ -25,6 +25,7 @@ class ParameterStatus:
     profile_flat: bool = False
     note: str = ""
     profile_ratio: float | None = None
+    profile_converged: bool = True  # False: the profile refit stopped at its iteration limit
     moved: tuple = ()
     order: int | None = None  # order of the higher-order effect for ● (2 = ε²)
     known_value: float | None = None  # SI, for a known parameter
@@ -165,8 +166,13 @@ def run_profiles(setup, obs, result: Classification) -> None:
             continue
         pr = nonlinear.profile(setup, obs, p.name, [nm for nm in free_all if nm != p.name])
         p.profile_flat, p.profile_ratio, p.moved = pr.flat, pr.ratio, pr.moved
+        p.profile_converged = pr.converged
         if pr.flat:
             flat.append(p)
+    stopped = [p.symbol for p in result.parameters if not p.profile_converged]
+    if stopped:
+        result.warnings.append(f"the profile refits of {', '.join(stopped)} stopped at their iteration limit "
+                               f"({nonlinear.MAX_ITER}): their flat/not-flat verdict is provisional")
     if flat:
         movers = sorted({m for p in flat for m, _ in p.moved[:3]})
         result.warnings.append(

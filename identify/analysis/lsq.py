@@ -14,6 +14,14 @@ from dataclasses import dataclass
 import numpy as np
 
 
+# Termination statuses, as scipy.optimize's OptimizeResult names them.
+MAX_ITERATIONS, REACHED_FLOOR, SMALL_STEP, NO_DESCENT = 0, 1, 2, 3
+MESSAGES = {MAX_ITERATIONS: "stopped at the iteration limit",
+            REACHED_FLOOR: "the cost fell to rounding level",
+            SMALL_STEP: "an accepted step lowered the cost by less than ftol",
+            NO_DESCENT: "no step lowered the cost (damping exhausted)"}
+
+
 @dataclass
 class LSQResult:
     x: np.ndarray
@@ -21,6 +29,15 @@ class LSQResult:
     cost: float  # ½‖fun‖²
     nfev: int
     iterations: int
+    status: int = MAX_ITERATIONS
+
+    @property
+    def message(self) -> str:
+        return MESSAGES[self.status]
+
+    @property
+    def converged(self) -> bool:
+        return self.status != MAX_ITERATIONS
 
 
 def bounded_lm(fun, jac, x0: np.ndarray, lower: np.ndarray, upper: np.ndarray, max_iter: int = 50,
@@ -34,9 +51,10 @@ def bounded_lm(fun, jac, x0: np.ndarray, lower: np.ndarray, upper: np.ndarray, m
     r = fun(x)
     cost = 0.5 * float(r @ r)
     cost0 = cost
-    nfev, lam, it = 1, 1e-3, 0
+    nfev, lam, it, status = 1, 1e-3, 0, MAX_ITERATIONS
     for it in range(1, max_iter + 1):
         if cost <= 1e-28 * cost0:
+            status = REACHED_FLOOR
             break
         J = jac(x)
         g = J.T @ r
@@ -61,5 +79,9 @@ def bounded_lm(fun, jac, x0: np.ndarray, lower: np.ndarray, upper: np.ndarray, m
                 break
             lam *= 10.0
         if not accepted or small:
+            status = SMALL_STEP if accepted else NO_DESCENT
             break
-    return LSQResult(x, r, cost, nfev, it)
+    else:
+        if cost <= 1e-28 * cost0:
+            status = REACHED_FLOOR
+    return LSQResult(x, r, cost, nfev, it, status)

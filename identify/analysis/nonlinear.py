@@ -31,6 +31,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .lsq import bounded_lm
+from .rank import orthonormal_basis
+
 EPS = (1e-3, 1e-2)
 FLOOR = 1e-10
 FLAT_RTOL = 1e-5
@@ -61,8 +64,6 @@ def free_index(setup) -> np.ndarray:
 def higher_order(setup, obs, scaled, v_scaled: np.ndarray) -> HigherOrder:
     """Leftover of the residual along the relation `v_scaled` after first-order absorption by
     the relation's own parameters and the method's unknowns."""
-    from .rank import orthonormal_basis
-
     p = len(setup.names)
     involved = np.flatnonzero(v_scaled)
     U = orthonormal_basis(scaled.J_full[:, np.r_[involved, np.arange(p, scaled.J_full.shape[1])]])
@@ -85,12 +86,13 @@ class Profile:
     flat: bool
     ratio: float  # residual after refit / before
     moved: tuple[tuple[str, float], ...]  # the parameters that moved most, (name, fraction of bound)
+    converged: bool = True  # False: the refit stopped at its iteration limit
+    iterations: int = 0
+    message: str = ""
 
 
 def profile(setup, obs, name: str, free: list[str]) -> Profile:
     """Fix `name` at nominal + δ and refit the `free` robot parameters and all method unknowns."""
-    from .lsq import bounded_lm
-
     robot = setup.model
     L = robot.reach
     act = {nm: k for k, nm in enumerate(setup.names)}
@@ -123,10 +125,10 @@ def profile(setup, obs, name: str, free: list[str]) -> Profile:
 
     r0 = float(np.linalg.norm(fun(np.zeros(m + len(nu0)))))
     if r0 == 0.0:
-        return Profile(True, 0.0, ())
+        return Profile(True, 0.0, (), True, 0, "no effect to refit")
     sol = bounded_lm(fun, jac, np.zeros(m + len(nu0)), -bound, bound, max_iter=MAX_ITER)
     r1 = float(np.linalg.norm(sol.fun))
     frac = np.abs(sol.x[:m]) / bound[:m]
     order = np.argsort(-frac)[:4]
     moved = tuple((free[k], float(frac[k])) for k in order if frac[k] > 1e-3)
-    return Profile(r1 <= FLAT_RTOL * r0, r1 / r0, moved)
+    return Profile(r1 <= FLAT_RTOL * r0, r1 / r0, moved, sol.converged, sol.iterations, sol.message)

@@ -41,7 +41,7 @@ import numpy as np
 
 from ..blas import single_thread_blas
 from ..errors import InputError
-from ..methods import Experiment, experiment
+from ..methods import Experiment, check_seed, experiment, only_experiment
 from .continuous import DESIGN_TOL, Design, continuous_design
 from .exchange import (MAX_PASSES, Candidates, MinRank, _full_rank, _greedy_continue, _greedy_rank, _tol,
                        d_gains, detmax, exact_sigma, exact_sigma_batch, fedorov, lower_bound, min_full_rank,
@@ -144,6 +144,8 @@ def select_poses(robot, method=None, options=None, *, count: int | None = None, 
     if count is not None and minimum:
         raise InputError("give either a count or minimum, not both", "--min")
     if isinstance(robot, Experiment):
+        only_experiment(method=method, options=options, candidates=candidates, candidates_file=candidates_file,
+                        fix=fix, convention=convention, gains=gains or None, seed=seed or None)
         cands = robot
     else:
         if candidates_file is None:
@@ -175,6 +177,9 @@ def choose(setup: Experiment, count, criterion: str = "O1", seed: int = 0, n_ran
     the same size, the continuous D-optimal bound) come with it. Deterministic: the selection
     does not use `seed`; the random sets draw from `np.random.SeedSequence([seed, 1])`.
     """
+    if criterion not in CRITERIA:
+        raise InputError(f"unknown criterion {criterion!r}; choose from {', '.join(CRITERIA)}", "--criterion")
+    seed = check_seed(seed)
     N = setup.n_poses
     if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 1:
         raise InputError(f"must be a whole number of at least 1, got {count!r}", "--count")

@@ -8,6 +8,8 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+import yaml
+
 from ..errors import InputError
 from ..model import CONVENTIONS, Joint, Robot
 
@@ -37,8 +39,6 @@ def load_robot(name_or_path) -> Robot:
 
 
 def _load_file(path: Path, label: str) -> Robot:
-    import yaml
-
     try:
         doc = yaml.safe_load(path.read_text())
     except yaml.YAMLError as exc:

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..kinematics import tool_points
 from ..model import Parameter, Robot, Unit
 from .observations import JointReadings
 from .options import Options
@@ -83,14 +84,33 @@ class Method:
         (`exp.model.all_parameter_names` order) and the method unknowns `unknowns`."""
         raise NotImplementedError
 
+    def readings(self, exp) -> np.ndarray:
+        """The joint values the model is evaluated at (the closed loop zeroes its hinge)."""
+        return exp.Q
+
+    def tool_rows(self, exp, obs, values, unknowns, Jp: np.ndarray, Jr: np.ndarray, walk) -> np.ndarray:
+        """The residual rows (M, q) of any q columns given as derivatives of the measured
+        point, Jp (N, 3, q), and of the tool frame's rotation (world angular velocity),
+        Jr (N, 3, q), at `values`; `walk` is the kinematic walk at those values. This is how
+        every column — a robot parameter, or an error twist of the complete model — enters
+        the method's equations."""
+        raise NotImplementedError
+
+    def unknown_columns(self, exp, obs, values, unknowns, point: np.ndarray) -> np.ndarray:
+        """The residual's derivative (M, m) with respect to the method's own unknowns."""
+        return np.zeros((exp.Q.shape[0] * len(self.row_units(exp)), 0))
+
     def jacobian(self, exp, obs, values: np.ndarray, unknowns: np.ndarray, names) -> MethodJacobian:
         """The exact derivative of `residual` with respect to the robot parameters `names`
         and to the method's unknowns."""
-        raise NotImplementedError
+        p, Jp, Jr, w = tool_points(exp.model, self.readings(exp), values, exp.rod, rotation=True, names=names)
+        rows = self.tool_rows(exp, obs, values, unknowns, Jp, Jr, w)
+        return MethodJacobian(rows, self.unknown_columns(exp, obs, values, unknowns, p), self.row_units(exp))
 
     # -- poses-file labels: the group/rod columns as the file holds them ------------------
-    def labels(self, exp, group, rod) -> tuple[np.ndarray, np.ndarray]:
-        """Internal (group, rod) arrays from the file's or caller's columns (None: absent)."""
+    def labels(self, exp, group, rod, at=lambda k: f"row {k + 1}") -> tuple[np.ndarray, np.ndarray]:
+        """Internal (group, rod) arrays from the file's or caller's columns (None: absent);
+        `at(k)` names pose k in error messages."""
         N = exp.Q.shape[0]
         return (np.zeros(N, dtype=int) if group is None else np.asarray(group, dtype=int),
                 np.zeros(N) if rod is None else np.asarray(rod, dtype=float))

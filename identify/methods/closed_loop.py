@@ -17,10 +17,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..errors import InputError
-from ..kinematics import solve_ik, tool_points, tool_pose
+from ..kinematics import solve_ik, tool_pose
 from ..model import Family, Joint, Unit, convert
 from ..model.rotations import left_jacobian_inverse, rotation_log
-from .base import Method, MethodJacobian, MethodModel
+from .base import Method, MethodModel
 from .contact import NOTES_ROD, last_d, with_rod
 from .options import Options, length, option, vector
 
@@ -92,15 +92,13 @@ class ClosedLoop(Method):
             return np.concatenate([p, rotation_log(np.stack(axes, axis=2))], axis=1).reshape(-1)
         return np.concatenate([p, axes[2][:, :2]], axis=1).reshape(-1)
 
-    def jacobian(self, exp, obs, values, unknowns, names):
-        _, Jp, Jr, w = tool_points(exp.model, self.readings(exp), values, exp.rod, rotation=True, names=names)
-        N = exp.Q.shape[0]
+    def tool_rows(self, exp, obs, values, unknowns, Jp, Jr, walk):
         if self.general(exp):  # d log(R) = J_l⁻¹(log R)·ω
-            Jl = left_jacobian_inverse(rotation_log(np.stack(w.axes, axis=2)))
+            Jl = left_jacobian_inverse(rotation_log(np.stack(walk.axes, axis=2)))
             J = np.concatenate([Jp, Jl @ Jr], axis=1)
         else:  # d(R[0:2, 2]) = (ω × z)[0:2]
-            J = np.concatenate([Jp, np.cross(Jr, w.axes[2][:, :, None], axis=1)[:, :2, :]], axis=1)
-        return MethodJacobian(J.reshape(N * J.shape[1], -1), np.zeros((N * J.shape[1], 0)), self.row_units(exp))
+            J = np.concatenate([Jp, np.cross(Jr, walk.axes[2][:, :, None], axis=1)[:, :2, :]], axis=1)
+        return J.reshape(J.shape[0] * J.shape[1], -1)
 
     def make_poses(self, exp, count: int, rng):
         model = exp.model

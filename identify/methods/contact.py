@@ -10,10 +10,10 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
-from ..kinematics import solve_ik, tool_points, tool_pose
+from ..kinematics import solve_ik, tool_pose
 from ..model import Family, Unit
 from ..model.parameters import method_parameter
-from .base import Method, MethodJacobian, MethodModel
+from .base import Method, MethodModel
 
 NOTES_POINT = (0.6, -0.4, 0.3)  # the reference tables' point, metres (docs/reference-tables.md)
 NOTES_ROD = 0.1  # the reference tables' probe rod, d6 = 0.1 m along the last z axis
@@ -110,13 +110,15 @@ class PointContact(Method):
         p, _ = tool_pose(exp.model, exp.Q, values, exp.rod)
         return (p - unknowns.reshape(-1, 3)[exp.group]).reshape(-1)
 
-    def jacobian(self, exp, obs, values, unknowns, names):
-        _, Jp, _, _ = tool_points(exp.model, exp.Q, values, exp.rod, names=names)
+    def tool_rows(self, exp, obs, values, unknowns, Jp, Jr, walk):
+        return Jp.reshape(3 * Jp.shape[0], -1)
+
+    def unknown_columns(self, exp, obs, values, unknowns, point):
         N, m = exp.Q.shape[0], unknowns.size
         Jn = np.zeros((N, 3, m))
         for c in range(3):  # d(tip − point)/d point = −I in the pose's own group
             Jn[np.arange(N), c, 3 * exp.group + c] = -1.0
-        return MethodJacobian(Jp.reshape(3 * N, -1), Jn.reshape(3 * N, m), self.row_units(exp))
+        return Jn.reshape(3 * N, m)
 
 
 __all__ = ["NOTES_POINT", "NOTES_ROD", "PointContact", "last_d", "split", "with_rod"]

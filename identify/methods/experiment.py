@@ -124,7 +124,7 @@ def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=
         raise InputError(f"{robot.name} is a closed loop (loop: closed): only --method closed-loop applies to it",
                          "--method")
     opts = build_options(m, options)
-    seed = _seed(seed)
+    seed = check_seed(seed)
     mm = m.model(robot, opts)
     fixed = parse_fix(fix, mm.robot, mm.computed)
     notes = list(mm.notes)
@@ -238,7 +238,15 @@ def _si(value: float, p: Parameter) -> str:
     return f"{value:g} {p.unit.si}".rstrip()
 
 
-def _seed(seed) -> int:
+def only_experiment(**given) -> None:
+    """An Experiment already fixes the robot, method, options, poses and known parameters:
+    the same arguments given beside one are an error, not silently dropped."""
+    extra = sorted(k for k, v in given.items() if v is not None)
+    if extra:
+        raise InputError(f"{', '.join(extra)}: given with an Experiment, which already holds them", "experiment")
+
+
+def check_seed(seed) -> int:
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
         raise InputError(f"must be a whole number, got {seed!r}", "--seed")
     if not 0 <= int(seed) < 2 ** 63:
@@ -253,4 +261,5 @@ def _check_count(method: Method, count: int, where: str) -> None:
         raise InputError(f"{count} poses is more than the {MAX_POSES:,} this tool takes", where)
 
 
-__all__ = ["Experiment", "attach_poses_file", "experiment", "parse_fix", "prepare_robot"]
+__all__ = ["Experiment", "attach_poses_file", "check_seed", "experiment", "only_experiment", "parse_fix",
+           "prepare_robot"]

@@ -11,10 +11,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from ..kinematics import solve_ik, tool_points, tool_pose
+from ..kinematics import solve_ik, tool_pose
 from ..model import Unit
 from ..model.parameters import method_parameter
-from .base import Method, MethodJacobian, MethodModel
+from .base import Method, MethodModel
 from .contact import NOTES_ROD, last_d, with_rod
 from .options import MAX_LENGTH, Options, flag, length, option, vector
 
@@ -101,10 +101,13 @@ class Plane(Method):
         n, h, _ = self.normal(exp, unknowns)
         return p @ n - h
 
-    def jacobian(self, exp, obs, values, unknowns, names):
-        p, Jp, _, _ = tool_points(exp.model, exp.Q, values, exp.rod, names=names)
-        n, h, dn = self.normal(exp, unknowns)
-        Jr = np.einsum("i,nip->np", n, Jp)
+    def tool_rows(self, exp, obs, values, unknowns, Jp, Jr, walk):
+        n, _, _ = self.normal(exp, unknowns)
+        return np.einsum("i,nip->np", n, Jp)
+
+    def unknown_columns(self, exp, obs, values, unknowns, point):
+        _, _, dn = self.normal(exp, unknowns)
         N = exp.Q.shape[0]
-        Jn = np.zeros((N, 0)) if dn is None else np.stack([p @ dn[0], p @ dn[1], -np.ones(N)], axis=1)
-        return MethodJacobian(Jr, Jn, self.row_units(exp))
+        if dn is None:
+            return np.zeros((N, 0))
+        return np.stack([point @ dn[0], point @ dn[1], -np.ones(N)], axis=1)

@@ -6,10 +6,10 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..kinematics import fk, random_configurations, tool_points
+from ..kinematics import fk, random_configurations
 from ..model import Family, Unit
 from ..model.rotations import left_jacobian_inverse, rotation_log
-from .base import Method, MethodJacobian, MethodModel
+from .base import Method, MethodModel
 from .observations import Poses
 from .options import Options, choice, option
 
@@ -58,11 +58,9 @@ class Pose(Method):
         rot = rotation_log(T[:, :3, :3] @ np.swapaxes(obs.T[:, :3, :3], 1, 2))
         return np.concatenate([T[:, :3, 3] - obs.T[:, :3, 3], rot], axis=1).reshape(-1)
 
-    def jacobian(self, exp, obs, values, unknowns, names):
-        _, Jp, Jr, w = tool_points(exp.model, exp.Q, values, exp.rod, rotation=True, names=names)
+    def tool_rows(self, exp, obs, values, unknowns, Jp, Jr, walk):
         # d log(R·R0ᵀ) = J_l⁻¹(log(R·R0ᵀ))·ω: exact also away from zero residual.
-        R = np.stack(w.axes, axis=2)
+        R = np.stack(walk.axes, axis=2)
         Jl = left_jacobian_inverse(rotation_log(R @ np.swapaxes(obs.T[:, :3, :3], 1, 2)))
         J = np.concatenate([Jp, Jl @ Jr], axis=1)
-        N = exp.Q.shape[0]
-        return MethodJacobian(J.reshape(6 * N, -1), np.zeros((6 * N, 0)), self.row_units(exp))
+        return J.reshape(6 * J.shape[0], -1)

@@ -11,9 +11,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from ..kinematics import tool_points, tool_pose
+from ..kinematics import tool_pose
 from ..model import Family, Unit
-from .base import Method, MethodJacobian, MethodModel
+from .base import Method, MethodModel
 from .contact import with_rod
 from .observations import Points
 from .options import Options, length, option
@@ -79,8 +79,6 @@ class Position(Method):
         p, _ = tool_pose(exp.model, exp.Q, values, exp.rod)
         return (p - obs.xyz)[:, self._rows(exp)].reshape(-1)
 
-    def jacobian(self, exp, obs, values, unknowns, names):
-        _, Jp, _, _ = tool_points(exp.model, exp.Q, values, exp.rod, names=names)
+    def tool_rows(self, exp, obs, values, unknowns, Jp, Jr, walk):
         J = Jp[:, self._rows(exp), :]
-        M = J.shape[0] * J.shape[1]
-        return MethodJacobian(J.reshape(M, -1), np.zeros((M, 0)), self.row_units(exp))
+        return J.reshape(J.shape[0] * J.shape[1], -1)

@@ -90,14 +90,14 @@ def compile_robot(robot) -> Layout:
         a, al = row[Family.A].name, row[Family.ALPHA].name
         if Family.D in row:
             tz = P(row[Family.D].name, Z, -1 if revolute else q, -1 if revolute else g)
+        elif not revolute:  # checked before tz is needed as the joint's step
+            raise ValueError(f"joint {i}: a Hayati row must be revolute")
         joint_param.append(rot.param if revolute else tz.param)
         if dh:  # Paul: Rz(θ)·Tz(d)·Tx(a)·Rx(α)
             steps += [rot, tz, P(a, X), R(al, X)]
         elif Family.D in row:  # Craig: Rx(α_{i-1})·Tx(a_{i-1})·Rz(θ_i)·Tz(d_i)
             steps += [R(al, X), P(a, X), rot, tz]
         else:  # Hayati row: Rx(α_{i-1})·Ry(β_{i-1})·Tx(a_{i-1})·Rz(θ_i), no d_i
-            if not revolute:
-                raise ValueError(f"joint {i}: a Hayati row must be revolute")
             steps += [R(al, X), R(row[Family.BETA].name, Y), P(a, X), rot]
     steps += [P("tool_x", X), P("tool_y", Y), P("tool_z", Z)]
     if tool_n == 6:

@@ -59,6 +59,8 @@ class Robot:
     def __post_init__(self) -> None:
         if self.convention not in CONVENTIONS:
             raise ValueError(f"unknown convention {self.convention!r}")
+        if self.convention != "hayati" and any(j.beta is not None for j in self.joints):
+            raise ValueError(f"{self.name}: beta is only allowed in a hayati robot")
         bad = set(self.families) - set(OPTIONAL_FAMILIES)
         if bad:
             raise ValueError(f"not an optional parameter family: {sorted(f.value for f in bad)}")

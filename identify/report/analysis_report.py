@@ -8,10 +8,6 @@ from ..analysis.rank import RTOL
 from .tables import csv_text, markdown_table
 
 
-def _value(p) -> str:
-    return f"{p.known_value:g} {p.parameter.unit.si}".rstrip()
-
-
 def status_text(p) -> str:
     """'○ identifiable', or for a known parameter '= known (if unknown: ◎ combination)'."""
     text = f"{p.mark} {p.status.value}"
@@ -21,13 +17,6 @@ def status_text(p) -> str:
 
 
 def note_text(p) -> str:
-    if p.status is Status.KNOWN:
-        note = f"known: {_value(p)}"
-        if p.if_free is not None and p.if_free.note:
-            note += f"; if unknown: {p.if_free.note}"
-        return note
-    if p.status is Status.COMPUTED:
-        return "computed from the loop: a passive joint's variable"
     note = p.note
     if p.profile_flat:
         note = (note + "; " if note else "") + "profile flat: not identifiable for finite moves"
