@@ -67,7 +67,8 @@ def _float(text: Any, where: str) -> float:
 
 
 def _short(value: Any) -> str:
-    text = repr(value)
+    """The value as the user wrote it (text unquoted, so that the CLI and the API say the same)."""
+    text = value if isinstance(value, str) else repr(value)
     return text if len(text) <= 40 else text[:37] + "..."
 
 
