@@ -118,11 +118,28 @@ def test_fixed_point_scale_relation_is_the_scale(fixed_point):
         assert b == pytest.approx(-nominal[nm] / nominal["d6"], rel=1e-9), nm
 
 
-def test_fixed_point_profiles(fixed_point):
-    flat = {p.name for p in fixed_point.parameters if p.profile_flat}
-    assert {"a2", "d4", "a5", "d5", "alpha5", "theta5"} <= flat
-    assert not flat & {"a1", "a4", "alpha1", "alpha2", "alpha3", "alpha4", "theta2", "theta3", "theta4"}
-    assert not flat & (PUMA_X | {"d3", "d6"})  # only ○ and ● get a profile
+def test_fixed_point_estimated_set(fixed_point):
+    """Question 2: the 15 ○ parameters and the point are all identified for finite moves; the
+    wrist's ● α5 and θ5 cannot be added even alone: fixing α5 at −90° + ε is absorbed exactly by
+    D5 and a common scale cos ε of the other lengths and the point (hand-derived: the tip in
+    frame 5 is (a5, −d6·sin α5, d6·cos α5 + d5); with a5 = 0 it becomes c·(0, d6, 0) for
+    α5 = −(90° − ε), d5 = −d6·sin ε, c = cos ε, and every other length and the point scale by c),
+    θ5 likewise by A5 and the scale 1/cos ε. The rod pins the scale at first order only."""
+    a = fixed_point
+    est = a.estimated
+    ident = {nm for nm, s in statuses(a).items() if s is Status.IDENTIFIABLE}
+    assert set(est.names) == ident and not est.left
+    assert all(param(a, nm).estimated and param(a, nm).finite_moves == "identified" for nm in ident)
+    assert all(est.verdicts[u].verdict == "identified" for u in est.unknowns)
+    for w, partner in (("alpha5", "d5"), ("theta5", "a5")):
+        p = param(a, w)
+        assert not p.estimated and p.finite_moves == "absorbed"
+        assert p.absorbed_by[0] == partner
+        assert {"a2", "d4", "point1_x"} <= set(p.absorbed_by)  # the scale moves too
+        assert p.profile_flat  # the old JSON field: absorbed for finite moves
+    assert est.can_add_alone() == [] and est.weak_groups == []
+    for p in a.parameters:  # no row says both "identifiable" and "not identifiable"
+        assert not (p.status is Status.IDENTIFIABLE and p.estimated and p.finite_moves == "absorbed")
 
 
 def test_incremental_rank_column(fixed_point):
@@ -375,8 +392,9 @@ def test_table(fixed_point):
     t = fixed_point.table
     assert isinstance(t, pd.DataFrame)
     # The JSON row's columns plus the note; the known rod d6 adds its value and its if-free row.
-    assert list(t.columns) == ["name", "symbol", "status", "mark", "rank", "relation", "cause",
-                               "profile_flat", "note", "known_value", "if_free"]
+    assert list(t.columns) == ["name", "symbol", "status", "mark", "rank", "relation", "relation_kind", "group",
+                               "cause", "estimated", "finite_moves", "absorbed_by", "profile_flat", "note",
+                               "known_value", "if_free"]
     assert t.set_index("name").loc["d6", "status"] == "known"
     assert t.set_index("name").loc["d6", "if_free"] == "combination"
     assert t.set_index("name").loc["d3", "note"] == param(fixed_point, "d3").note != ""
@@ -385,23 +403,35 @@ def test_table(fixed_point):
     assert (t["status"] == "identifiable").sum() == fixed_point.rank
 
 
+ROW_KEYS = {"name", "symbol", "status", "mark", "rank", "relation", "relation_kind", "group", "cause", "note",
+            "estimated", "finite_moves", "absorbed_by", "profile_flat"}
+TOP_KEYS = {"robot", "method", "poses", "rank", "complete_rank", "missing_directions", "condition_number",
+            "singular_values", "rank_tolerance", "parameters", "conventions", "version", "seed", "reach_L",
+            "convention", "settings", "options", "unknowns", "known", "poses_source", "notes", "warnings"}
+
+
 @pytest.mark.parametrize("fixture", ["fixed_point", "multi_rod", "closed_loop"])
 def test_to_dict_schema(fixture, request):
+    from identify.version import __version__
+
     a = request.getfixturevalue(fixture)
     d = a.to_dict()
-    assert set(d) == {"robot", "method", "poses", "rank", "condition_number", "singular_values", "parameters"}
-    keys = {"name", "symbol", "status", "mark", "rank", "relation", "cause", "profile_flat"}
+    assert TOP_KEYS <= set(d) <= TOP_KEYS | {"estimated_set"}
+    assert ("estimated_set" in d) == (a.estimated is not None)
+    assert d["version"] == __version__ and d["seed"] == 0 and d["reach_L"] == pytest.approx(a.experiment.model.reach)
+    assert d["notes"] == a.notes and d["warnings"] == a.warnings
+    assert d["complete_rank"] >= d["rank"] and isinstance(d["missing_directions"], list)
     for p in d["parameters"]:
+        extra = set(p) - ROW_KEYS
+        assert ROW_KEYS <= set(p) and extra <= {"finite_check", "rounding_note", "known_value", "if_free"}
         if p["status"] == "known":  # the known value, and the row it would have were it unknown
-            assert set(p) == keys | {"known_value", "if_free"}
             assert isinstance(p["known_value"], float)
-            assert p["if_free"] is None or set(p["if_free"]) == keys
-        else:
-            assert set(p) == keys
-        assert isinstance(p["profile_flat"], bool)
+        assert isinstance(p["profile_flat"], bool) and p["finite_moves"] in (None, "identified", "absorbed")
+        assert p["estimated"] == (p["name"] in d.get("estimated_set", {}).get("parameters", []))
     known = {p["name"]: p for p in d["parameters"] if p["status"] == "known"}
     if fixture in ("fixed_point", "closed_loop"):  # the rod d6 is the known length
         assert set(known) == {"d6"} and known["d6"]["if_free"]["status"] == "combination"
+        assert d["known"] == {"d6": pytest.approx(0.1)}
     else:
         assert not known
     assert d["rank"] == sum(p["status"] == "identifiable" for p in d["parameters"])

@@ -117,7 +117,7 @@ def markdown_rows(md: str) -> dict[str, list[str]]:
 def test_markdown(reports):
     md = reports["md"]
     rows = markdown_rows(md)
-    assert rows["Parameter"] == ["Status", "Rank", "Note"]
+    assert rows["Parameter"] == ["Status", "Rank", "Estimated", "Note"]
     assert "A0" in rows
     assert rows["A0"][0] == "× unidentifiable"
     assert rows["D3"][0] == "◎ combination"
@@ -127,10 +127,11 @@ def test_markdown(reports):
 
 def test_csv_parses(reports):
     rows = list(csv.DictReader(io.StringIO(reports["csv"])))
-    assert list(rows[0]) == ["name", "symbol", "status", "mark", "rank", "relation", "cause", "profile_flat", "note"]
+    assert list(rows[0]) == ["name", "symbol", "status", "mark", "rank", "relation", "cause", "profile_flat", "note",
+                             "estimated", "finite_moves", "absorbed_by", "group"]
     assert len(rows) == 24
     by = {r["name"]: r for r in rows}
-    assert by["a0"]["status"] == "unidentifiable" and by["a0"]["cause"] == "no-effect"
+    assert by["a0"]["status"] == "unidentifiable" and by["a0"]["cause"] == "absorbed"  # by the unknown point
     assert by["d3"]["relation"] == "d2 + d3"
     assert {r["profile_flat"] for r in rows} == {"true", "false"}
 

@@ -9,12 +9,22 @@ from ..blas import single_thread_blas
 from ..errors import InputError
 from ..methods import Experiment, experiment, only_experiment
 from ..model import lookup
+from ..version import __version__
 from .causes import assign_causes, reference_poses, reference_statuses
 from .classify import ParameterStatus, classify
+from .complete import Completeness, complement_directions, completeness, other_conventions, twist_columns
+from .estimated import EstimatedSet, estimated_set
+from .factor import accumulate, robot_columns
 from .rank import RTOL
 from .status import Status
+from .wording import apply_estimated, completeness_notes, estimated_notes, finite_warnings
 
-REFERENCE_POSES = 200  # well-spread poses used to tell "excitation" from structural causes
+# Well-spread poses used to tell "excitation" from structural causes: at least 64 (≥ 3 rows
+# per pose against ≤ ~40 columns is generically full rank), at most REFERENCE_MAX.
+REFERENCE_POSES = 64
+TABLE_COLUMNS = ("name", "symbol", "status", "mark", "rank", "relation", "relation_kind", "group", "cause",
+                 "estimated", "finite_moves", "absorbed_by", "profile_flat", "note", "known_value")
+REFERENCE_MAX = 200
 
 
 @dataclass
@@ -32,6 +42,8 @@ class Analysis:
     notes: list[str] = field(default_factory=list)
     rank_tolerance: float = RTOL
     experiment: Experiment | None = field(default=None, repr=False)
+    estimated: EstimatedSet | None = None  # question 2 (None without the finite-move checks)
+    completeness: Completeness | None = None
 
     @property
     def table(self):
@@ -40,11 +52,12 @@ class Analysis:
 
         rows = []
         for p in self.parameters:
-            row = {**_row(p), "note": p.note}
+            row = {k: v for k, v in _row(p).items() if k in TABLE_COLUMNS}
+            row["absorbed_by"] = ", ".join(p.absorbed_by)
             if p.status is Status.KNOWN:  # one cell per column: the status it would have
                 row["if_free"] = p.if_free.status.value if p.if_free is not None else None
             rows.append(row)
-        return pd.DataFrame(rows)
+        return pd.DataFrame(rows, columns=[*TABLE_COLUMNS, "if_free"])
 
     def status(self, name: str) -> Status:
         return self.parameter(name).status
@@ -55,18 +68,70 @@ class Analysis:
                 return p
         raise KeyError(name)
 
+    @property
+    def complete_rank(self) -> int | None:
+        return self.completeness.complete_rank if self.completeness is not None else None
+
+    @property
+    def missing_directions(self) -> list[str]:
+        return [d.name for d in self.completeness.missing] if self.completeness is not None else []
+
     def to_dict(self) -> dict:
-        """Exactly the documented JSON schema."""
-        return {"robot": self.robot, "method": self.method, "poses": self.poses, "rank": self.rank,
-                "condition_number": _finite(self.condition_number),
-                "singular_values": [float(v) for v in self.singular_values],
-                "parameters": [_row(p) for p in self.parameters]}
+        """Everything the Markdown report says (the documented JSON schema)."""
+        e = self.experiment
+        out = {"robot": self.robot, "method": self.method, "poses": self.poses, "rank": self.rank,
+               "complete_rank": self.complete_rank, "missing_directions": self.missing_directions,
+               "condition_number": _finite(self.condition_number),
+               "singular_values": [float(v) for v in self.singular_values],
+               "rank_tolerance": self.rank_tolerance,
+               "parameters": [_row(p) for p in self.parameters]}
+        if self.completeness is not None:
+            out["conventions"] = {"this": self.completeness.convention, **self.completeness.conventions}
+        if self.estimated is not None:
+            est = self.estimated
+            out["estimated_set"] = {
+                "parameters": list(est.names), "unknowns": list(est.unknowns), "left": list(est.left),
+                "weak_alone": est.can_add_alone(), "weak_groups": [list(g) for g in est.weak_groups],
+                "weak_together": list(est.weak_together)}
+        if e is not None:
+            out.update({"version": __version__, "seed": e.seed, "reach_L": e.model.reach, "convention": e.robot.convention,
+                        "settings": _plain(e.settings), "options": _plain(e.options.given()),
+                        "unknowns": [u.name for u in e.unknowns], "known": {k: float(v) for k, v in e.known.items()},
+                        "poses_source": e.source})
+        out["notes"] = list(self.notes)
+        out["warnings"] = list(self.warnings)
+        return out
+
+
+def _plain(x):
+    """Settings and options as plain JSON values."""
+    if isinstance(x, dict):
+        return {str(k): _plain(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_plain(v) for v in x]
+    if isinstance(x, (np.floating, float)):
+        return float(x)
+    if isinstance(x, (np.integer,)):
+        return int(x)
+    if isinstance(x, np.ndarray):
+        return _plain(x.tolist())
+    return x
 
 
 def _row(p: ParameterStatus) -> dict:
     out = {"name": p.name, "symbol": p.symbol, "status": p.status.value, "mark": p.mark, "rank": p.rank,
-           "relation": p.relation.text if p.relation else None, "cause": p.cause.value if p.cause else None,
-           "profile_flat": bool(p.profile_flat)}
+           "relation": p.relation.text if p.relation else None,
+           "relation_kind": p.relation.kind if p.relation else None, "group": p.group,
+           "cause": p.cause.value if p.cause else None, "note": p.note,
+           "estimated": bool(p.estimated), "finite_moves": p.finite_moves if p.finite_moves != "undecided" else None,
+           "absorbed_by": list(p.absorbed_by), "profile_flat": bool(p.profile_flat)}
+    v = p.finite_check
+    if v is not None:
+        out["finite_check"] = {"verdict": v.verdict, "status": v.status, "message": v.message,
+                               "iterations": v.iterations, "converged": v.converged,
+                               "leftover": [{"delta": d, "sign": int(sg), "rms": r} for d, sg, r in v.leftover]}
+    if p.rounding_note:
+        out["rounding_note"] = p.rounding_note
     if p.status is Status.KNOWN:
         out["known_value"] = p.known_value
         out["if_free"] = _row(p.if_free) if p.if_free is not None else None
@@ -79,47 +144,59 @@ def _finite(x: float):
 
 def analyze(robot, method=None, options=None, *, poses=None, poses_file=None, group=None, rod=None, seed: int = 0,
             fix=None, convention: str | None = None, gains: bool = False, order=None,
-            profiles: bool = True) -> Analysis:
+            profiles: bool = True, progress=None) -> Analysis:
     """Which parameters can `method` identify on `robot` with these poses?
 
     `robot` is a robot (name, path or `Robot`) built into an experiment with the other
     arguments (see `identify.experiment`), or an `Experiment` itself. `order` changes the
-    incremental order (code names or table symbols, each free parameter once).
+    incremental order (code names or table symbols, each free parameter once). `profiles`
+    runs the finite-move checks (the estimated set, question 2). `progress`, if given, is called
+    with a short message during every step that can take more than a few seconds.
     """
     if isinstance(robot, Experiment):
         only_experiment(method=method, options=options, poses=poses, poses_file=poses_file, group=group, rod=rod,
-                         fix=fix, convention=convention, gains=gains or None, seed=seed or None)
+                        fix=fix, convention=convention, gains=gains or None, seed=seed or None)
         exp = robot
     else:
         exp = experiment(robot, method, options, fix=fix, poses=poses, poses_file=poses_file, group=group, rod=rod,
                          seed=seed, convention=convention, gains=gains)
     order = parse_order(order, exp) if order is not None else None
+    say = progress if progress is not None else (lambda msg: None)
     with single_thread_blas():
-        result = classify(exp, order=order, profiles=profiles)
+        dirs = complement_directions(exp.model, exp.Q[0]) if exp.n_poses else []
+        say("first-order factor")
+        F = accumulate(exp, robot_columns(exp, twist_columns(exp, dirs)), progress)
+        result = classify(exp, order=order, F=F, progress=progress)
+        comp = completeness(exp, F, dirs)
+        if comp.complete_rank > comp.rank:
+            comp.conventions = other_conventions(exp, comp, progress)
         needs_ref = any(p.status is not Status.IDENTIFIABLE for p in result.parameters) or exp.known
-        reference = reference_poses(exp, max(REFERENCE_POSES, exp.n_poses)) if needs_ref else None
-        assign_causes(exp, result, reference_statuses(reference, result.order))
-        rows = _all_rows(exp, result, reference)
-    warnings = list(exp.warnings) + list(result.warnings)
-    scale = any(r.relation is not None and r.relation.kind == "scale" for p in rows for r in (p, p.if_free) if r)
-    if scale and any(p.profile_flat for p in result.parameters):
-        warnings.append("the fixed length pins the scale only at first order; two rods of known, different "
-                        "lengths (--method multi-rod) fix it for finite moves too")
+        reference = reference_poses(exp, max(REFERENCE_POSES, min(exp.n_poses, REFERENCE_MAX))) if needs_ref else None
+        assign_causes(exp, result, reference_statuses(reference, result.order), comp)
+        est = None
+        if profiles:
+            say("finite-move checks")
+            est = estimated_set(exp, result, progress)
+            apply_estimated(result, est)
+        rows = _all_rows(exp, result, reference, comp)
+    warnings = list(exp.warnings) + list(result.warnings) + finite_warnings(result, est)
+    notes = list(exp.notes) + completeness_notes(exp, comp) + estimated_notes(exp, result, est)
     return Analysis(robot=exp.model.name, method=exp.method.name, poses=exp.n_poses, rank=result.rank,
                     condition_number=result.condition_number, singular_values=result.singular_values,
-                    parameters=rows, warnings=warnings, notes=list(exp.notes), experiment=exp)
+                    parameters=rows, warnings=warnings, notes=notes, experiment=exp, estimated=est,
+                    completeness=comp)
 
 
-def _all_rows(exp: Experiment, result, reference) -> list[ParameterStatus]:
+def _all_rows(exp: Experiment, result, reference, comp=None) -> list[ParameterStatus]:
     """The table: the classified free parameters, the known ones (with the status each would
     have were it unknown) and the computed ones, in the incremental order."""
     by_name = {p.name: p for p in result.parameters}
     if_free = {}
     if exp.known:
         freed = replace(exp, known={})
-        loose = classify(freed, order=_order_with(freed, result.order), profiles=False)
+        loose = classify(freed, order=_order_with(freed, result.order))
         ref = reference_statuses(replace(reference, known={}) if reference is not None else None, loose.order)
-        assign_causes(freed, loose, ref)
+        assign_causes(freed, loose, ref, comp)
         if_free = {p.name: p for p in loose.parameters if p.name in exp.known}
     rows, rank = [], 0
     for p in exp.model.active_parameters:
@@ -128,7 +205,9 @@ def _all_rows(exp: Experiment, result, reference) -> list[ParameterStatus]:
         if p.name in exp.known:
             free = if_free.get(p.name)
             note = f"known: {exp.known[p.name]:g} {p.unit.si}".rstrip()
-            if free is not None and free.note:
+            if free is not None and free.relation is not None and free.relation.kind in ("scale", "partial-scale"):
+                note += "; " + _reference_note(free, result)
+            elif free is not None and free.note:
                 note += f"; if unknown: {free.note}"
             row = ParameterStatus(p, Status.KNOWN, 0, note=note, known_value=exp.known[p.name], if_free=free)
         else:
@@ -141,6 +220,17 @@ def _all_rows(exp: Experiment, result, reference) -> list[ParameterStatus]:
         rank = row.rank
         rows.append(row)
     return rows
+
+
+def _reference_note(free: ParameterStatus, result) -> str:
+    """A known length whose if-unknown relation is a scale: does knowing it pin that scale?"""
+    others = [q.symbol for q in result.parameters
+              if q.relation is not None and q.relation.kind in ("scale", "partial-scale")]
+    what = "all lengths" if free.relation.kind == "scale" else ", ".join(free.relation.scaled_symbols)
+    head = f"the length reference: were it unknown, a change of it would be a common scale of {what}"
+    if others:
+        return head + f"; known, it does not pin that scale: {', '.join(others)} take{'s' * (len(others) == 1)} its place"
+    return head + "; known, it pins that scale (to first order; the Estimated column says what holds for finite moves)"
 
 
 def _order_with(exp: Experiment, order: list[str], computed: bool = False) -> list[str]:

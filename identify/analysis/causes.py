@@ -1,16 +1,20 @@
 """Why a parameter is not identifiable: detectors that look at the mechanism's geometry, the
 poses and the Jacobian — never at the robot's name. Each sets `cause` and a plain note with
-the remedy.
+the remedy. In the order they are tried:
 
-- linear-entry: the relation scales every length (the notes' cause 1).
-- parallel-axis: translations along consecutive parallel joint axes (d_i against d_{i+1}).
-- four-bar: translations along link x axes that stay parallel in every pose of a closed loop.
-- immobility: the parameter sits next to a joint that does not move in these poses.
+- immobility: the parameter sits next to a joint that does not move in these poses (its
+  readings span less than IMMOBILE); the note gives the joint's travel.
 - excitation: a large set of well-spread poses makes it identifiable.
+- absorbed: its column lies in the span of the method's own unknowns (the unknown point takes up
+  d1 and θ1 of a fixed-point experiment; an unknown plane takes up d1): the note names them.
 - no-effect: no effect on the measurement at any order.
 - second-order: the ● case, dependent at first order only.
-- redundant: an exact dependency none of the above explains (e.g. a free base frame that
-  duplicates the first link's parameters).
+- linear-entry: the relation is a common scale of all lengths, or of a subset of them.
+- parallel-axis: the relation group is made of translations along joint axes that are parallel
+  in every pose (a chain D2 + D3 + D4 is one group, and one combination).
+- four-bar: translations along link x axes that stay parallel in every pose of a closed loop.
+- redundant: an exact dependency none of the above explains (a free base frame that duplicates
+  the first link's parameters).
 """
 from __future__ import annotations
 
@@ -20,10 +24,13 @@ from ..errors import InputError
 from ..kinematics import walk
 from ..model import Family
 from .classify import first_order_statuses
+from .rank import RTOL, orthonormal_basis
+from .relations import combination
 from .status import Cause, Status
 
 IMMOBILE = 1e-9  # rad or m: a joint whose readings span less than this does not move
 PARALLEL = 1e-9  # |sin| between two world axes below which they are parallel (exact geometry)
+ABSORBED = 1e-6  # an unknown whose share of the absorbed column is below this is not named
 
 
 def immobile_joints(setup) -> list[int]:
@@ -64,23 +71,85 @@ def _parallel_translations(setup, names: list[str], axis: int | None) -> bool:
     return all(np.all(np.linalg.norm(np.cross(dirs[0], d), axis=1) < PARALLEL) for d in dirs[1:])
 
 
-def assign_causes(setup, result, reference: dict | None) -> None:
+def absorbing_unknowns(setup, F, k: int) -> list[str]:
+    """The method unknowns that take up free parameter k's column entirely (empty if they do
+    not: its raw column is not in their span, or it has no effect at all)."""
+    if F.m == 0:
+        return []
+    raw = F.R[:, F.m + k]
+    smax = float(np.linalg.norm(F.R, 2)) if F.R.size else 0.0
+    if np.linalg.norm(raw) <= RTOL * smax:
+        return []  # no effect at all, with or without the unknowns
+    U = orthonormal_basis(F.R[:, : F.m])
+    if np.linalg.norm(raw - U @ (U.T @ raw)) > RTOL * smax:
+        return []
+    c, *_ = np.linalg.lstsq(F.R[:, : F.m], raw, rcond=None)
+    share = np.abs(c) * np.linalg.norm(F.R[:, : F.m], axis=0)
+    return [setup.unknowns[j].name for j in np.flatnonzero(share > ABSORBED * share.max())]
+
+
+def _group_rows(result, gid):
+    return [p for p in result.parameters if p.group == gid]
+
+
+def _group_combination(result, gid) -> str | None:
+    """The one identifiable combination of a group with a single kept member (D1 + D2 − D3 − D4)."""
+    rows = _group_rows(result, gid)
+    kept = [p for p in rows if p.status is Status.IDENTIFIABLE]
+    dep = [p for p in rows if p.relation is not None]
+    if len(kept) != 1 or any(set(p.relation.partners) != {kept[0].name} for p in dep):
+        return None
+    terms = [(kept[0].symbol, 1.0)] + [(p.symbol, p.relation.partners[kept[0].name]) for p in dep]
+    return combination(terms)
+
+
+def scale_note(setup, p, known_lengths: list[str]) -> str:
+    rel = p.relation
+    what = "all lengths" if rel.kind == "scale" else ", ".join(rel.scaled_symbols)
+    others = [s for s in rel.scaled_symbols if s != p.symbol]
+    head = (f"the lengths enter linearly: a change of {p.symbol} is the same as a common scale of "
+            f"{', '.join(others)}" if others else f"the lengths enter linearly: {p.symbol} scales the geometry")
+    if rel.kind == "scale":
+        head += " (all lengths)"
+    if known_lengths:
+        ref = (f"the known {', '.join(known_lengths)} {'does' if len(known_lengths) == 1 else 'do'} not pin this "
+               f"scale of {what}: ")
+    else:
+        ref = "no length is known: "
+    return (f"{head}; only their ratios are identifiable; {ref}give one of them as known (--fix NAME=VALUE), or "
+            "measure with two known, different lengths (rods of known lengths: --method multi-rod)")
+
+
+def assign_causes(setup, result, reference: dict | None, comp=None) -> None:
     """Fill `cause` and `note` of every parameter of a classification `result`.
-    `reference`: name -> independent (bool) in an analysis with many well-spread poses (or None)."""
+    `reference`: name -> independent (bool) in an analysis with many well-spread poses (or None).
+    `comp`: the completeness analysis (for the convention remedies it can vouch for)."""
     still = immobile_joints(setup)
     fused = {nm: i for i in still for nm in fused_parameters(setup.model, i)}
+    pos = {nm: k for k, nm in enumerate(setup.names)}
+    F = result.factor
+    known_lengths = [setup.model.parameter(nm).symbol for nm in setup.known if setup.model.parameter(nm).is_length]
+    hayati = _hayati_gain(setup, result, comp)
     for p in result.parameters:
         rel = p.relation
         if p.status is Status.IDENTIFIABLE:
             continue
+        absorbed = absorbing_unknowns(setup, F, pos[p.name]) if F is not None and rel is None else []
         if p.name in fused and (reference is None or reference.get(p.name)):
+            i = fused[p.name]
+            travel = float(np.ptp(setup.Q[:, i]))
+            unit = "m" if setup.model.joints[i].type == "P" else "rad"
             p.cause = Cause.IMMOBILITY
-            p.note = (f"joint {fused[p.name] + 1} does not move in these poses: move it, or merge its "
-                      "neighbouring links into one virtual link")
+            p.note = (f"joint {i + 1} does not move in these poses (travel {travel:.2g} {unit}): move it, or merge "
+                      "its neighbouring links into one virtual link")
         elif reference is not None and reference.get(p.name):
             p.cause = Cause.EXCITATION
             p.note = ("these poses do not excite it; it is ○ with a large set of well-spread poses: "
                       "measure more or better-spread poses")
+        elif absorbed:
+            p.cause = Cause.ABSORBED
+            p.note = (f"absorbed by the method's unknowns ({', '.join(absorbed)}): its effect is the same at every "
+                      "pose as a change of them")
         elif p.status is Status.UNIDENTIFIABLE:
             p.cause = Cause.NO_EFFECT
             p.note = "no effect on the measurement, at any order"
@@ -89,16 +158,15 @@ def assign_causes(setup, result, reference: dict | None) -> None:
             rel_txt = f" ({rel.symbols})" if rel else ""
             p.note = (f"dependent at first order{rel_txt} but not exactly: the residual along the relation "
                       f"grows like ε^{p.order}; converges, but not completely calibrated")
-        elif rel is not None and rel.kind == "scale":
+        elif rel is not None and rel.kind in ("scale", "partial-scale"):
             p.cause = Cause.LINEAR_ENTRY
-            p.note = ("the lengths enter linearly, so the whole geometry can be scaled: fix one length "
-                      f"({p.symbol} here) or use two rods of known lengths (multi-rod)")
-        elif rel is not None and _parallel_translations(setup, [p.name, *rel.partners], axis=2) \
-                and all(abs(abs(c) - 1) < 1e-6 for c in rel.partners.values()):
+            p.note = scale_note(setup, p, known_lengths)
+        elif rel is not None and _parallel_translations(setup, [r.name for r in _group_rows(result, p.group)], 2):
             p.cause = Cause.PARALLEL_AXIS
-            p.note = f"parallel consecutive axes: only {rel.symbols} is identifiable"
-            if all(setup.model.parameter(nm).family is Family.D for nm in [p.name, *rel.partners]):
-                p.note += "; Hayati's β (--convention hayati) removes this"
+            combo = _group_combination(result, p.group) or rel.symbols
+            p.note = f"translations along parallel joint axes: only {combo} is identifiable"
+            if hayati:
+                p.note += f"; {hayati}"
         elif rel is not None and setup.model.closed and _parallel_translations(setup, [p.name, *rel.partners], 0):
             p.cause = Cause.FOUR_BAR
             p.note = f"parallelogram loop: links stay parallel, only {rel.symbols} is identifiable"
@@ -106,6 +174,17 @@ def assign_causes(setup, result, reference: dict | None) -> None:
             p.cause = Cause.REDUNDANT
             p.note = (f"duplicates {rel.symbols}: the same motion is described twice" if rel else
                       "duplicates other parameters")
+
+
+def _hayati_gain(setup, result, comp) -> str:
+    """The Hayati remedy, said only when Hayati's parameterisation really has a higher rank at
+    these poses (it cannot replace a prismatic row's d, for one)."""
+    if comp is None or setup.robot.convention == "hayati":
+        return ""
+    h = comp.conventions.get("hayati") or {}
+    if h.get("rank") is None or h["rank"] <= result.rank:
+        return ""
+    return f"Hayati's β (--convention hayati) gives rank {h['rank']} here (this: {result.rank})"
 
 
 def reference_poses(setup, count: int):
@@ -122,4 +201,5 @@ def reference_statuses(reference, order: list[str] | None = None) -> dict | None
     return None if reference is None else first_order_statuses(reference, order)
 
 
-__all__ = ["assign_causes", "fused_parameters", "immobile_joints", "reference_poses", "reference_statuses"]
+__all__ = ["absorbing_unknowns", "assign_causes", "fused_parameters", "immobile_joints", "reference_poses",
+           "reference_statuses", "scale_note"]

@@ -1,11 +1,15 @@
-"""A small bounded Levenberg–Marquardt for the profile refits.
+"""A batched, bounded Levenberg–Marquardt for the finite-move refits.
 
-Why not scipy.optimize.least_squares: its 'trf' method takes an SVD of the full M×p Jacobian
-every iteration (multi-threaded BLAS made that 24× slower on this 2-core machine), and
-importing scipy.optimize alone costs ~0.4 s of the CLI's start-up. Here each iteration forms
-the p×p normal matrix (O(M·p²), linear in the number of poses) and solves a damped system
-(Marquardt's diagonal scaling); steps are clipped to the box. The refits are zero-residual
-problems started next to the solution, where this converges quickly.
+Many small zero-residual problems (every parameter's refit, at two sizes, two signs and several
+starts) are solved together: one evaluation walks the chain once for all of them (problems ×
+poses, see finite.py), and each iteration solves one damped p×p system per problem. Each problem
+has its own damping λ (Marquardt's diagonal scaling), its own box (steps are clipped to it),
+its own mask of free columns, and its own termination, reported as scipy's OptimizeResult
+reports it (status, message, iterations).
+
+Why not scipy.optimize.least_squares: it solves one problem at a time (a Python-level loop of
+small numpy calls per problem was what made the old profile checks slow), takes an SVD of the
+full M×p Jacobian every iteration, and importing scipy.optimize costs ~0.4 s of start-up.
 """
 from __future__ import annotations
 
@@ -13,75 +17,89 @@ from dataclasses import dataclass
 
 import numpy as np
 
-
-# Termination statuses, as scipy.optimize's OptimizeResult names them.
-MAX_ITERATIONS, REACHED_FLOOR, SMALL_STEP, NO_DESCENT = 0, 1, 2, 3
+# Termination statuses, as scipy.optimize's OptimizeResult names them (< 0: still running).
+RUNNING, MAX_ITERATIONS, REACHED_FLOOR, SMALL_STEP, NO_DESCENT = -1, 0, 1, 2, 3
 MESSAGES = {MAX_ITERATIONS: "stopped at the iteration limit",
-            REACHED_FLOOR: "the cost fell to rounding level",
-            SMALL_STEP: "an accepted step lowered the cost by less than ftol",
-            NO_DESCENT: "no step lowered the cost (damping exhausted)"}
+            REACHED_FLOOR: "the residual fell to the rounding floor",
+            SMALL_STEP: "converged: an accepted step lowered the cost by less than ftol",
+            NO_DESCENT: "converged: no step lowers the cost any more (damping exhausted)"}
+LAMBDA0, LAMBDA_MAX = 1e-3, 1e12  # initial damping; beyond LAMBDA_MAX the step is ~0: no descent
 
 
 @dataclass
-class LSQResult:
-    x: np.ndarray
-    fun: np.ndarray
-    cost: float  # ½‖fun‖²
-    nfev: int
-    iterations: int
-    status: int = MAX_ITERATIONS
+class BatchResult:
+    x: np.ndarray  # (B, u) solutions
+    cost: np.ndarray  # (B,) ½‖r‖² at x
+    cost0: np.ndarray  # (B,) ½‖r‖² at the start
+    iterations: np.ndarray  # (B,)
+    status: np.ndarray  # (B,) one of the statuses above
 
-    @property
-    def message(self) -> str:
-        return MESSAGES[self.status]
+    def message(self, b: int) -> str:
+        return MESSAGES[int(self.status[b])]
 
-    @property
-    def converged(self) -> bool:
-        return self.status != MAX_ITERATIONS
+    def converged(self, b: int) -> bool:
+        return int(self.status[b]) != MAX_ITERATIONS
 
 
-def bounded_lm(fun, jac, x0: np.ndarray, lower: np.ndarray, upper: np.ndarray, max_iter: int = 50,
-               ftol: float = 1e-12) -> LSQResult:
-    """Minimise ½‖fun(x)‖² for lower ≤ x ≤ upper, from x0.
+def batched_lm(evaluate, x0: np.ndarray, lower: np.ndarray, upper: np.ndarray, free: np.ndarray,
+               floor_cost: np.ndarray | float, max_iter: int = 60, ftol: float = 1e-8) -> BatchResult:
+    """Minimise ½‖r_b(x_b)‖² for every problem b, lower ≤ x_b ≤ upper, over the columns `free`.
 
-    Stops after `max_iter` iterations, when the cost falls below (1e-14)²·initial (the refit has
-    reached rounding level), or when an accepted step lowers the cost by less than `ftol` of it.
+    `evaluate(x, rows)` returns (cost (k,), H = JᵀJ (k, u, u), g = Jᵀr (k, u)) for the problems
+    `rows` at x (k, u). A problem stops when its cost reaches `floor_cost` (rounding level: an
+    exact solution), when an accepted step lowers the cost (or the damped linear model promises to
+    lower it) by less than `ftol` of it (a minimum above the floor; ftol = 1e-8 knows that
+    minimum to ~1e-8 relative, plenty to tell it from the floor, which is many orders lower),
+    when no damping gives descent, or after `max_iter` iterations.
     """
-    x = np.clip(np.asarray(x0, dtype=float), lower, upper)
-    r = fun(x)
-    cost = 0.5 * float(r @ r)
-    cost0 = cost
-    nfev, lam, it, status = 1, 1e-3, 0, MAX_ITERATIONS
-    for it in range(1, max_iter + 1):
-        if cost <= 1e-28 * cost0:
-            status = REACHED_FLOOR
+    free = np.asarray(free, dtype=bool)
+    x = np.where(free, np.clip(x0, lower, upper), 0.0)
+    B = x.shape[0]
+    rows = np.arange(B)
+    cost, H, g = evaluate(x, rows)
+    cost0 = cost.copy()
+    floor = np.broadcast_to(np.asarray(floor_cost, dtype=float), (B,))
+    lam = np.full(B, LAMBDA0)
+    status = np.full(B, RUNNING)
+    iters = np.zeros(B, dtype=int)
+    pinned = (~free).astype(float)
+    for _ in range(max_iter):
+        status[(status == RUNNING) & (cost <= floor)] = REACHED_FLOOR
+        act = np.flatnonzero(status == RUNNING)
+        if act.size == 0:
             break
-        J = jac(x)
-        g = J.T @ r
-        H = J.T @ J
-        d = np.diag(H).copy()
+        Ha, ga = H[act], g[act] * free[act]
+        d = np.einsum("bii->bi", Ha).copy()
         d[d <= 0] = 1.0
-        accepted = False
-        for _ in range(12):
-            try:
-                step = np.linalg.solve(H + lam * np.diag(d), -g)
-            except np.linalg.LinAlgError:
-                step = np.linalg.lstsq(H + lam * np.diag(d), -g, rcond=None)[0]
-            xn = np.clip(x + step, lower, upper)
-            rn = fun(xn)
-            nfev += 1
-            cn = 0.5 * float(rn @ rn)
-            if cn < cost:
-                accepted = True
-                small = cost - cn <= ftol * cost
-                x, r, cost = xn, rn, cn
-                lam = max(lam / 10.0, 1e-15)
-                break
-            lam *= 10.0
-        if not accepted or small:
-            status = SMALL_STEP if accepted else NO_DESCENT
-            break
-    else:
-        if cost <= 1e-28 * cost0:
-            status = REACHED_FLOOR
-    return LSQResult(x, r, cost, nfev, it, status)
+        A = Ha + (lam[act, None] * d + pinned[act])[:, :, None] * np.eye(Ha.shape[1])[None]
+        try:
+            step = np.linalg.solve(A, -ga[:, :, None])[:, :, 0]
+        except np.linalg.LinAlgError:  # a singular damped system: fall back to least squares
+            step = np.stack([np.linalg.lstsq(A[k], -ga[k], rcond=None)[0] for k in range(act.size)])
+        xt = np.where(free[act], np.clip(x[act] + step, lower[act], upper[act]), 0.0)
+        dx = xt - x[act]
+        pred = -(np.einsum("bi,bi->b", ga, dx) + 0.5 * np.einsum("bi,bij,bj->b", dx, Ha, dx))
+        flat = pred <= ftol * cost[act]  # the model promises nothing more: a minimum
+        status[act[flat & (cost[act] > floor[act])]] = SMALL_STEP
+        keep = ~flat
+        act, xt, ga, Ha = act[keep], xt[keep], ga[keep], Ha[keep]
+        if act.size == 0:
+            continue
+        ct, Ht, gt = evaluate(xt, act)
+        iters[act] += 1
+        better = ct < cost[act]
+        acc = act[better]
+        small = better & (cost[act] - ct <= ftol * cost[act])
+        x[acc], H[acc], g[acc] = xt[better], Ht[better], gt[better]
+        cost[acc] = ct[better]
+        lam[acc] = np.maximum(lam[acc] / 10.0, 1e-15)
+        rej = act[~better]
+        lam[rej] *= 10.0
+        status[rej[lam[rej] > LAMBDA_MAX]] = NO_DESCENT
+        status[act[small]] = SMALL_STEP
+    status[(status == RUNNING) & (cost <= floor)] = REACHED_FLOOR
+    status[status == RUNNING] = MAX_ITERATIONS
+    return BatchResult(x, cost, cost0, iters, status)
+
+
+__all__ = ["BatchResult", "MESSAGES", "batched_lm"]

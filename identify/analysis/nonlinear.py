@@ -1,29 +1,24 @@
-"""Nonlinear checks: does a first-order dependency hold exactly, and is a first-order
-identifiable parameter still identifiable once finite moves are allowed?
+"""Higher-order test: does a first-order dependency hold exactly (◎), or only to first order (●)?
 
-Higher-order test (◎ against ●). Step along the relation v (scaled coordinates) by ε, evaluate
-the residual change Δe(ε), remove what first-order changes of the relation's own parameters
-(the parameter and its partners) and of the method's unknowns (points, plane) can absorb — the
-projection onto their scaled columns — and look at what is left. Other parameters are not
-allowed to absorb it: that is what makes ● differ from ◎. In the notes' case, stepping α5 with
-D5 shortens the probe by D6·(1 − cos ε); that is a change of scale, which a first-order move of
-all the other lengths could absorb, and that is exactly why the profile of the large lengths is
-flat (below), not a reason to call α5 exact. The leftover is compared with an absolute floor of FLOOR·√M in scaled units
-(FLOOR = 1e-10: 1e-10·L per row, i.e. 0.1 nm on a 1 m robot; rounding of residuals of size ~L
-is ~1e-16·L per row, while a genuine second-order term at ε = 1e-2 is ~1e-4·L). Above the floor
-the dependency is only first-order (●); the growth of the leftover between ε = 1e-3 and 1e-2
-gives its order (2 for ε², 3 for ε³). At the floor for every ε, the dependency is exact (◎), or,
-for a parameter with no first-order effect, it has no effect at all (×).
+Step along the relation v (scaled coordinates) by ε, evaluate the residual change Δe(ε), remove
+what first-order changes of the relation's own parameters (the parameter and its partners) and
+of the method's unknowns (points, plane) can absorb — the projection onto their scaled columns —
+and look at what is left. Other parameters are not allowed to absorb it: that is what makes ●
+differ from ◎, as in the reference tables. In the PUMA one-point case, stepping α5 with D5
+shortens the probe by D6·(1 − cos ε); a first-order move of all the other lengths (the scale)
+could absorb that, which is the estimated-set question (finite.py), not this one.
 
-Profile check (flat or not). Fix one parameter at nominal + δ (δ = 1 mm, 1 mrad, or 1e-3 for a
-gain), hold the ◎ and × parameters at nominal, and refit the other ○ and ● parameters and the
-method's own unknowns by bounded nonlinear least squares from nominal, on simulated perfect
-data. The trust region is ±0.1 rad for angles (and gains) and ±5% of the robot's reach for
-lengths. Without it a fixed-point refit can collapse the robot onto the point, a trivial global
-solution. The profile is flat when the refit brings the residual down to FLAT_RTOL = 1e-5 of its
-value before the refit: the data then cannot tell the shifted parameter from nominal. On the
-notes' PUMA cases flat profiles end at ≤ 1e-7 and identifiable ones at ≥ 3e-2 (bounded
-Levenberg–Marquardt, lsq.py, at most 50 iterations), so the threshold sits well inside the gap.
+The leftover is compared with an absolute floor of FLOOR·√M in scaled units (FLOOR = 1e-10:
+1e-10·L per row, i.e. 0.1 nm on a 1 m robot; rounding of residuals of size ~L is ~1e-16·L per
+row, while a genuine second-order term at ε = 1e-2 is ~1e-4·L). Above the floor the dependency
+is only first-order (●); the growth of the leftover between ε = 1e-3 and 1e-2 gives its order
+(2 for ε², 3 for ε³). At the floor for every ε, the dependency is exact (◎), or, for a
+parameter with no first-order effect, it has no effect at all (×).
+
+Memory: the residual changes of every relation at every ε are computed chunk by chunk of poses
+(all relations stacked in one walk, each pose repeated per relation) and folded, with the chunk's
+Jacobian, into one triangular factor (factor.py); the projections are then taken in that small
+space. Nothing of size (rows × columns) is held.
 """
 from __future__ import annotations
 
@@ -31,16 +26,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .lsq import bounded_lm
+from . import factor as fac
 from .rank import orthonormal_basis
 
 EPS = (1e-3, 1e-2)
 FLOOR = 1e-10
-FLAT_RTOL = 1e-5
-ANGLE_BOUND = 0.1
-LENGTH_BOUND = 0.05  # of the robot's reach
-DELTA = 1e-3
-MAX_ITER = 50  # Levenberg–Marquardt iterations per refit (lsq.py)
 
 
 @dataclass
@@ -50,85 +40,58 @@ class HigherOrder:
     leftover: tuple[float, ...]  # per ε, scaled units
 
 
-def _values_along(setup, names_idx, direction_si: np.ndarray, eps: float) -> np.ndarray:
-    v = setup.model.values
-    v[names_idx] += eps * direction_si
-    return v
-
-
 def free_index(setup) -> np.ndarray:
     """Positions of the experiment's free parameters in the model's full value vector."""
     return np.array([setup.model.index(p.name) for p in setup.free], dtype=int)
 
 
-def higher_order(setup, obs, scaled, v_scaled: np.ndarray) -> HigherOrder:
-    """Leftover of the residual along the relation `v_scaled` after first-order absorption by
-    the relation's own parameters and the method's unknowns."""
-    p = len(setup.names)
-    involved = np.flatnonzero(v_scaled)
-    U = orthonormal_basis(scaled.J_full[:, np.r_[involved, np.arange(p, scaled.J_full.shape[1])]])
+def higher_order_all(setup, vectors: list[np.ndarray], progress=None) -> list[HigherOrder]:
+    """The higher-order verdict of every relation vector (scaled coordinates, one per entry)."""
+    if not vectors:
+        return []
+    L, col, ncol = fac.scales(setup)
     idx = free_index(setup)
-    e0 = setup.residual(obs)
-    M = e0.size
-    left = []
-    for eps in EPS:
-        de = (setup.residual(obs, _values_along(setup, idx, v_scaled * scaled.col_scale, eps)) - e0) * scaled.row_scale
-        left.append(float(np.linalg.norm(de - U @ (U.T @ de))))
-    floor = FLOOR * np.sqrt(M)
-    if max(left) <= floor:
-        return HigherOrder(True, None, tuple(left))
-    order = np.log(max(left[1], 1e-300) / max(left[0], 1e-300)) / np.log(EPS[1] / EPS[0])
-    return HigherOrder(False, int(round(order)), tuple(left))
+    nominal = setup.model.values
+    V = np.array([nominal + 0.0 for _ in range(len(vectors) * len(EPS))])
+    for i, v in enumerate(vectors):
+        for j, eps in enumerate(EPS):
+            V[i * len(EPS) + j, idx] += eps * v * col
+    K = V.shape[0]
+
+    def columns(sub, row):
+        obs = sub.simulate()
+        MJ = sub.jacobian(obs)
+        n = sub.n_poses
+        e0 = sub.residual(obs)
+        rows = np.tile(np.arange(n), K)
+        stacked = sub.subset(rows)
+        e = stacked.residual(obs.subset(rows), np.repeat(V, n, axis=0)).reshape(K, -1)
+        DE = ((e - e0[None, :]) * row[None, :]).T
+        return MJ.unknowns * row[:, None] * ncol[None, :], MJ.robot * row[:, None] * col[None, :], DE
+
+    F = _accumulate_small(setup, columns, K, progress)
+    m, p = F.m, F.p
+    floor = FLOOR * np.sqrt(F.rows)
+    out = []
+    for i, v in enumerate(vectors):
+        involved = np.flatnonzero(v)
+        U = orthonormal_basis(F.R[:, np.r_[np.arange(m), m + involved]])
+        left = []
+        for j in range(len(EPS)):
+            c = F.R[:, m + p + i * len(EPS) + j]
+            left.append(float(np.linalg.norm(c - U @ (U.T @ c))))
+        if max(left) <= floor:
+            out.append(HigherOrder(True, None, tuple(left)))
+        else:
+            order = np.log(max(left[1], 1e-300) / max(left[0], 1e-300)) / np.log(EPS[1] / EPS[0])
+            out.append(HigherOrder(False, int(round(order)), tuple(left)))
+    return out
 
 
-@dataclass
-class Profile:
-    flat: bool
-    ratio: float  # residual after refit / before
-    moved: tuple[tuple[str, float], ...]  # the parameters that moved most, (name, fraction of bound)
-    converged: bool = True  # False: the refit stopped at its iteration limit
-    iterations: int = 0
-    message: str = ""
+def _accumulate_small(setup, columns, K: int, progress):
+    """`factor.accumulate` with chunks shrunk so that K stacked copies of a chunk stay small."""
+    rows = max(setup.rows_per_pose, fac.CHUNK_ROWS // max(1, K // 4))
+    return fac.accumulate(setup, columns, progress, "higher-order tests", chunk_rows=rows)
 
 
-def profile(setup, obs, name: str, free: list[str]) -> Profile:
-    """Fix `name` at nominal + δ and refit the `free` robot parameters and all method unknowns."""
-    robot = setup.model
-    L = robot.reach
-    act = {nm: k for k, nm in enumerate(setup.names)}
-    base = robot.values
-    base[robot.index(name)] += DELTA
-    f_idx = np.array([robot.index(nm) for nm in free], dtype=int)
-    f_col = np.array([act[nm] for nm in free], dtype=int)
-    is_len = [robot.parameter(nm).is_length for nm in free] + [p.is_length for p in setup.unknowns]
-    scale = np.array([L if il else 1.0 for il in is_len])
-    bound = np.array([LENGTH_BOUND if il else ANGLE_BOUND for il in is_len])  # scaled units
-    nu0 = setup.unknown_values.copy()
-    x0_si = np.r_[base[f_idx], nu0]
-    m = len(free)
-    row = np.where(setup.jacobian(obs).row_is_length, 1.0 / L, 1.0)
-
-    def unpack(x):
-        si = x0_si + x * scale
-        v = base.copy()
-        v[f_idx] = si[:m]
-        return v, si[m:]
-
-    def fun(x):
-        v, nu = unpack(x)
-        return setup.residual(obs, v, nu) * row
-
-    def jac(x):
-        v, nu = unpack(x)
-        MJ = setup.jacobian(obs, v, nu)
-        return np.hstack([MJ.robot[:, f_col], MJ.unknowns]) * row[:, None] * scale[None, :]
-
-    r0 = float(np.linalg.norm(fun(np.zeros(m + len(nu0)))))
-    if r0 == 0.0:
-        return Profile(True, 0.0, (), True, 0, "no effect to refit")
-    sol = bounded_lm(fun, jac, np.zeros(m + len(nu0)), -bound, bound, max_iter=MAX_ITER)
-    r1 = float(np.linalg.norm(sol.fun))
-    frac = np.abs(sol.x[:m]) / bound[:m]
-    order = np.argsort(-frac)[:4]
-    moved = tuple((free[k], float(frac[k])) for k in order if frac[k] > 1e-3)
-    return Profile(r1 <= FLAT_RTOL * r0, r1 / r0, moved, sol.converged, sol.iterations, sol.message)
+__all__ = ["EPS", "FLOOR", "HigherOrder", "free_index", "higher_order_all"]

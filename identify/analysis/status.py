@@ -37,6 +37,7 @@ class Cause(Enum):
     FOUR_BAR = "four-bar"  # link axes that stay parallel in every pose of a closed loop
     IMMOBILITY = "immobility"  # next to a joint that does not move in these poses
     EXCITATION = "excitation"  # these poses do not excite it; well-spread poses would
+    ABSORBED = "absorbed"  # taken up entirely by the method's own unknowns (the point, the plane)
     NO_EFFECT = "no-effect"  # no effect on the measurement at any order
     SECOND_ORDER = "second-order"  # the ● case: dependent at first order only
     REDUNDANT = "redundant"  # an exact duplicate none of the above explains

@@ -26,6 +26,7 @@ class Walk:
     step_axis: list  # per step: world direction of its axis, (N|1, 3)
     step_origin: list  # per step: world origin of the frame it acts in, (N|1, 3)
     joint_values: np.ndarray  # (N, n) the joint inputs used
+    step_frame: list | None = None  # with frames=True: per step, the frame's three axes before it
 
 
 def as_poses(robot: Robot, Q) -> np.ndarray:
@@ -37,10 +38,12 @@ def as_poses(robot: Robot, Q) -> np.ndarray:
     return Q
 
 
-def walk(robot: Robot, Q, values: np.ndarray | None = None, record: bool = False) -> Walk:
+def walk(robot: Robot, Q, values: np.ndarray | None = None, record: bool = False, frames: bool = False) -> Walk:
     """Walk the chain for all poses at once. `values` overrides the nominal parameter vector
     (`robot.all_parameter_names` order): one vector (P,) for every pose, or one per pose
-    (N, P), which lets many parameter sets be walked in one pass (stacked refits, trials)."""
+    (N, P), which lets many parameter sets be walked in one pass (stacked refits, trials).
+    `frames=True` also records the full frame (x, y, z axes) before every step, which the
+    complete error model needs (a 6-DOF error twist at each joint frame)."""
     Q = as_poses(robot, Q)
     vals = robot.values if values is None else np.asarray(values, dtype=float)
     if vals.ndim == 2:
@@ -50,14 +53,17 @@ def walk(robot: Robot, Q, values: np.ndarray | None = None, record: bool = False
     cols = [np.eye(3)[k][None, :] for k in range(3)]
     origin = np.zeros((1, 3))
     s_axis, s_origin = [], []
+    s_frame = [] if frames else None
     for s in robot.steps:
         amount = vals[s.param]
         if s.joint >= 0:
             qj = Q[:, s.joint]
             amount = amount + (qj if s.gain < 0 else vals[s.gain] * qj)
-        if record:
+        if record or frames:
             s_axis.append(cols[s.axis])
             s_origin.append(origin)
+        if frames:
+            s_frame.append(tuple(cols))
         if np.ndim(amount) == 0 and amount == 0.0 or np.ndim(amount) and not amount.any():
             continue  # identity step: nothing to move, but it was recorded for the Jacobian
         if s.kind == "P":
@@ -74,7 +80,7 @@ def walk(robot: Robot, Q, values: np.ndarray | None = None, record: bool = False
     n = Q.shape[0]
     cols = [np.broadcast_to(c, (n, 3)) for c in cols]
     origin = np.broadcast_to(origin, (n, 3))
-    return Walk(cols, origin, s_axis, s_origin, Q)
+    return Walk(cols, origin, s_axis, s_origin, Q, s_frame)
 
 
 def fk(robot: Robot, Q, values: np.ndarray | None = None) -> np.ndarray:

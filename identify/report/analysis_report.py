@@ -5,6 +5,7 @@ import json
 
 from ..analysis import Analysis, Status
 from ..analysis.rank import RTOL
+from ..analysis.wording import estimated_text
 from .tables import csv_text, markdown_table
 
 
@@ -18,8 +19,8 @@ def status_text(p) -> str:
 
 def note_text(p) -> str:
     note = p.note
-    if p.profile_flat:
-        note = (note + "; " if note else "") + "profile flat: not identifiable for finite moves"
+    if p.rounding_note:
+        note = (note + "; " if note else "") + p.rounding_note
     return note
 
 
@@ -29,8 +30,11 @@ def to_json(a: Analysis) -> str:
 
 def to_csv(a: Analysis) -> str:
     rows = [[p.name, p.symbol, p.status.value, p.mark, p.rank, p.relation.text if p.relation else "",
-             p.cause.value if p.cause else "", str(bool(p.profile_flat)).lower(), note_text(p)] for p in a.parameters]
-    return csv_text(["name", "symbol", "status", "mark", "rank", "relation", "cause", "profile_flat", "note"], rows)
+             p.cause.value if p.cause else "", str(bool(p.profile_flat)).lower(), note_text(p),
+             str(bool(p.estimated)).lower(), p.finite_moves or "", " ".join(p.absorbed_by),
+             "" if p.group is None else p.group] for p in a.parameters]
+    return csv_text(["name", "symbol", "status", "mark", "rank", "relation", "cause", "profile_flat", "note",
+                     "estimated", "finite_moves", "absorbed_by", "group"], rows)
 
 
 def to_markdown(a: Analysis) -> str:
@@ -41,15 +45,21 @@ def to_markdown(a: Analysis) -> str:
         known = f"; {len(e.known)} known" if e.known else ""
         lines += [f"Measures: {e.method.measures}. Poses: {a.poses}. Unknowns: {len(e.free)} robot parameters"
                   f"{unknowns}{known}.", ""]
-    lines.append(markdown_table(["Parameter", "Status", "Rank", "Note"],
-                                [[p.symbol, status_text(p), p.rank, note_text(p)] for p in a.parameters]))
+    if a.estimated is not None and e is not None:
+        lines.append(markdown_table(["Parameter", "Status", "Rank", "Estimated", "Note"],
+                                    [[p.symbol, status_text(p), p.rank, estimated_text(e, p), note_text(p)]
+                                     for p in a.parameters]))
+    else:
+        lines.append(markdown_table(["Parameter", "Status", "Rank", "Note"],
+                                    [[p.symbol, status_text(p), p.rank, note_text(p)] for p in a.parameters]))
     # Below the rank tolerance a singular value is rounding noise; print it as ≈0 so that the
     # report does not depend on the BLAS build.
     smax = a.singular_values[0] if len(a.singular_values) else 0.0
     sv = ", ".join(f"{v:.4g}" if v > RTOL * smax else "≈0" for v in a.singular_values)
     cond = f"{a.condition_number:.4g}" if a.condition_number != float("inf") else "∞"
     n_free = sum(p.status not in (Status.KNOWN, Status.COMPUTED) for p in a.parameters)
-    lines += ["", f"- Rank: **{a.rank}** of {n_free} (first order; σ counts if σ > {RTOL:g}·σ_max)",
+    comp = "" if a.complete_rank is None else f"; a complete error model: {a.complete_rank}"
+    lines += ["", f"- Rank: **{a.rank}** of {n_free} (first order; σ counts if σ > {RTOL:g}·σ_max{comp})",
               f"- Condition number (σ_max / σ_rank): {cond}", f"- Singular values (scaled): {sv}"]
     if e is not None:
         lines.append("- Scaling: length rows and columns by the robot's reach L = "
@@ -63,7 +73,8 @@ def to_markdown(a: Analysis) -> str:
     for w in a.warnings:
         lines.append(f"- **Warning:** {w}")
     lines += ["", "○ identifiable · ● weak (first-order dependent, not exactly) · ◎ combination · "
-              "× unidentifiable · # computed · = known", ""]
+              "× unidentifiable · # computed · = known. Estimated: in the set a calibration estimates, "
+              "checked for finite moves (docs/analysis.md).", ""]
     return "\n".join(lines)
 
 

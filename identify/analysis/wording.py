@@ -1,0 +1,125 @@
+"""What the report says about question 2 (the estimated set) and about completeness: the
+per-parameter fields and the notes, in one place so that the Markdown, CSV and JSON agree.
+
+Words, not marks, answer question 2 (docs/analysis.md): ○ ● ◎ × keep their meaning in the
+incremental table, and the "Estimated" column says "yes", "no: absorbed by …" (a ○ parameter
+that left the set), "can be added alone" / "not even alone: absorbed by …" (a ● parameter), or
+"undecided" with the refit's status. A row never says both "identifiable" and "not identifiable":
+a ○ row that left the estimated set says "○ identifiable (first order)" in the table and "no:
+absorbed" in the estimated column, two answers to two named questions.
+"""
+from __future__ import annotations
+
+from .finite import DELTAS, STARTS
+from .status import Status
+
+
+def _sym(exp, names) -> list[str]:
+    by = {p.name: p.symbol for p in (*exp.free, *exp.unknowns)}
+    return [by.get(n, n) for n in names]
+
+
+def apply_estimated(result, est) -> None:
+    """Copy the estimated-set verdicts onto the table's rows."""
+    for p in result.parameters:
+        v = None
+        if p.name in est.names:
+            p.estimated, v = True, est.verdicts[p.name]
+        elif p.name in est.left:
+            v = est.verdicts[p.name]
+        elif p.name in est.weak_alone:
+            v = est.weak_alone[p.name]
+        if v is not None:
+            p.finite_moves, p.absorbed_by, p.finite_check = v.verdict, v.absorbed_by, v
+
+
+def estimated_text(exp, p) -> str:
+    """The report's "Estimated" cell."""
+    v = p.finite_check
+    if p.status is Status.IDENTIFIABLE:
+        if v is None:
+            return "yes (finite moves not checked)" if p.estimated else ""
+        if p.finite_moves == "absorbed":
+            return f"no: absorbed by {', '.join(_sym(exp, p.absorbed_by))}"
+        if p.finite_moves == "undecided":
+            return f"yes, undecided for finite moves ({v.message})"
+        return "yes"
+    if p.status is Status.WEAK and v is not None:
+        if p.finite_moves == "identified":
+            return "can be added alone (--include-weak)"
+        if p.finite_moves == "absorbed":
+            return f"not even alone: absorbed by {', '.join(_sym(exp, p.absorbed_by))}"
+        return f"undecided alone ({v.message})"
+    return ""
+
+
+def finite_warnings(result, est) -> list[str]:
+    if est is None:
+        return []
+    out = []
+    stuck = [v for v in est.all_verdicts() if v.verdict == "undecided"]
+    if stuck:
+        out.append("finite-move checks undecided for " + ", ".join(
+            f"{v.name} ({v.message}, {v.iterations} iterations)" for v in stuck)
+            + ": their refits ended neither at the rounding floor nor clearly above it")
+    return out
+
+
+def estimated_notes(exp, result, est) -> list[str]:
+    if est is None:
+        return []
+    n_u = len(est.unknowns)
+    unk = f" and the method's {n_u} unknowns" if n_u else ""
+    ok = all(est.verdicts[nm].verdict == "identified" for nm in est.names + est.unknowns)
+    out = [f"Estimated set: {len(est.names)} ○ parameters{unk}; "
+           + ("every one is identified for finite moves" if ok else "see the Estimated column")
+           + f" (each fixed at nominal ± {DELTAS[0]:g} and ± {DELTAS[1]:g} in scaled units, the rest refitted from "
+           f"{STARTS} starts; docs/analysis.md)."]
+    for nm in est.left:
+        v = est.verdicts[nm]
+        out.append(f"{_sym(exp, [nm])[0]} left the estimated set: a finite move of it is absorbed exactly by "
+                   f"{', '.join(_sym(exp, v.absorbed_by))}.")
+    bad_u = [u for u in est.unknowns if est.verdicts[u].verdict == "absorbed"]
+    if bad_u:
+        out.append(f"The method's unknowns {', '.join(bad_u)} are not identifiable for finite moves.")
+    weak = list(est.weak_alone)
+    if weak:
+        alone = est.can_add_alone()
+        never = [w for w in weak if est.weak_alone[w].verdict == "absorbed"]
+        sw = {w: _sym(exp, [w])[0] for w in weak}
+        if never:
+            out.append("Weak parameters that cannot be added even alone: " + "; ".join(
+                f"{sw[w]} (absorbed by {', '.join(_sym(exp, est.weak_alone[w].absorbed_by))})" for w in never) + ".")
+        if alone:
+            txt = f"Weak parameters that can each be added alone (--include-weak): {', '.join(sw[w] for w in alone)}"
+            if est.weak_groups:
+                txt += "; not together: " + "; ".join(" with ".join(sw[w] for w in g) for g in est.weak_groups)
+            elif est.weak_together:
+                txt += "; also all together"
+            out.append(txt + ".")
+    return out
+
+
+def completeness_notes(exp, comp) -> list[str]:
+    if comp is None:
+        return []
+    conv = exp.robot.convention
+    txt = (f"Completeness: this parameterisation ({conv}) spans {comp.rank} of the {comp.complete_rank} directions "
+           "a complete error model (6 per rigid segment, through the method's own equations) identifies at "
+           "these poses")
+    if comp.missing:
+        txt += "; it lacks " + ", ".join(d.name for d in comp.missing)
+    out = [txt + "."]
+    others = []
+    for c, info in comp.conventions.items():
+        if info.get("rank") is None:
+            others.append(f"{c}: not applicable ({info.get('why', '')})")
+        else:
+            lack = f", lacking {', '.join(info['missing'])}" if info["missing"] else ", complete"
+            others.append(f"{c} {info['rank']} of {info['complete_rank']}{lack}")
+    if others:
+        out.append("The same poses in other conventions: " + "; ".join(others) + ".")
+    return out
+
+
+__all__ = ["apply_estimated", "completeness_notes", "estimated_notes", "estimated_text", "finite_warnings"]
