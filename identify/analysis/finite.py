@@ -52,8 +52,9 @@ ANGLE_BOUND = 0.1
 LENGTH_BOUND = 0.05
 STARTS = 2
 START_FRACTION = 0.3
-MAX_ITER = 60
+MAX_ITER = 100
 FINITE_POSES = 512
+DOUBT = 0.5  # a run stopped at the limit below half the best converged leftover may be heading lower
 MOVED = 1e-3  # a parameter moved to absorb if its move is ≥ 0.1% of the largest (scaled): a scale moves ~δ²
 BATCH_POSES = 50_000  # problems × poses per stacked walk (a few MB per step)
 
@@ -259,17 +260,18 @@ def run(exp, tests: list[Test], progress=None) -> list[Verdict]:
     rms = np.sqrt(2.0 * res.cost / max(ev.M, 1))
     out = []
     for ti, t in enumerate(tests):
-        mine = [b for b, (o, _, _) in enumerate(P.owner) if o == ti]
-        best = {}
-        for b in mine:
-            _, size, sign = P.owner[b]
-            if (size, sign) not in best or rms[b] < rms[best[(size, sign)]]:
-                best[(size, sign)] = b
-        out.append(_verdict(exp, t, P, res, rms, best, partial, sub))
+        runs: dict = {}
+        for b in (b for b, (o, _, _) in enumerate(P.owner) if o == ti):
+            runs.setdefault(P.owner[b][1:], []).append(b)
+        out.append(_verdict(exp, t, P, res, rms, runs, partial))
     return out
 
 
-def _verdict(exp, t: Test, P: _Problems, res, rms, best: dict, partial: bool, sub) -> Verdict:
+def _verdict(exp, t: Test, P: _Problems, res, rms, runs: dict, partial: bool) -> Verdict:
+    """runs: (δ, sign) -> the problems (one per start). A run at the floor is a certificate of an
+    exact dependency. Otherwise each (δ, sign) is judged by its best converged run, unless a run
+    that stopped at the iteration limit got lower (it might have been on its way to the floor)."""
+    best = {key: min(bs, key=lambda k: rms[k]) for key, bs in runs.items()}
     leftover = tuple((size, sign, float(rms[b])) for (size, sign), b in sorted(best.items()))
     exact = [b for b in best.values() if rms[b] <= FLOOR]
     if exact:
@@ -281,16 +283,20 @@ def _verdict(exp, t: Test, P: _Problems, res, rms, best: dict, partial: bool, su
         return Verdict(t.name, "absorbed", movers, leftover, int(res.status[b]), res.message(b),
                        int(res.iterations[b]), True)
     big = max(DELTAS)
-    at_big = [best[(big, s)] for s in (1.0, -1.0)]
+    doubtful = []
+    for (size, sign), bs in runs.items():
+        conv = [b for b in bs if res.status[b] != MAX_ITERATIONS]
+        if not conv or rms[best[(size, sign)]] < DOUBT * min(rms[b] for b in conv):
+            doubtful.append(best[(size, sign)])
+    clear = all(rms[best[(big, s)]] > GAP * FLOOR for s in (1.0, -1.0))
     worst = max(best.values(), key=lambda k: res.iterations[k])
-    stopped = [b for b in best.values() if res.status[b] == MAX_ITERATIONS]
-    if all(rms[b] > GAP * FLOOR for b in at_big) and not stopped:
+    if clear and not doubtful:
         return Verdict(t.name, "identified", (), leftover, int(res.status[worst]), res.message(worst),
                        int(res.iterations[worst]), True)
-    b = stopped[0] if stopped else min(at_big, key=lambda k: rms[k])
-    msg = res.message(b) if stopped else "the refit ended between the floor and a clear leftover"
+    b = doubtful[0] if doubtful else min((best[(big, s)] for s in (1.0, -1.0)), key=lambda k: rms[k])
+    msg = res.message(b) if doubtful else "the refit ended between the floor and a clear leftover"
     return Verdict(t.name, "undecided", _movers(P, res.x[b]), leftover, int(res.status[b]), msg,
-                   int(res.iterations[b]), not stopped)
+                   int(res.iterations[b]), not doubtful)
 
 
 def _movers(P: _Problems, x: np.ndarray) -> tuple[str, ...]:

@@ -18,11 +18,13 @@ from dataclasses import dataclass
 import numpy as np
 
 # Termination statuses, as scipy.optimize's OptimizeResult names them (< 0: still running).
-RUNNING, MAX_ITERATIONS, REACHED_FLOOR, SMALL_STEP, NO_DESCENT = -1, 0, 1, 2, 3
+RUNNING, MAX_ITERATIONS, REACHED_FLOOR, SMALL_STEP, NO_DESCENT, STALLED = -1, 0, 1, 2, 3, 4
 MESSAGES = {MAX_ITERATIONS: "stopped at the iteration limit",
             REACHED_FLOOR: "the residual fell to the rounding floor",
             SMALL_STEP: "converged: an accepted step lowered the cost by less than ftol",
-            NO_DESCENT: "converged: no step lowers the cost any more (damping exhausted)"}
+            NO_DESCENT: "converged: no step lowers the cost any more (damping exhausted)",
+            STALLED: f"converged: the cost fell by less than {1e-6:g} of itself over the last 10 iterations"}
+STALL_WINDOW, STALL_RTOL = 10, 1e-6  # an ill-conditioned valley: slow steps that no longer matter
 LAMBDA0, LAMBDA_MAX = 1e-3, 1e12  # initial damping; beyond LAMBDA_MAX the step is ~0: no descent
 
 
@@ -63,6 +65,7 @@ def batched_lm(evaluate, x0: np.ndarray, lower: np.ndarray, upper: np.ndarray, f
     status = np.full(B, RUNNING)
     iters = np.zeros(B, dtype=int)
     pinned = (~free).astype(float)
+    history = [cost.copy()]
     for _ in range(max_iter):
         status[(status == RUNNING) & (cost <= floor)] = REACHED_FLOOR
         act = np.flatnonzero(status == RUNNING)
@@ -97,6 +100,11 @@ def batched_lm(evaluate, x0: np.ndarray, lower: np.ndarray, upper: np.ndarray, f
         lam[rej] *= 10.0
         status[rej[lam[rej] > LAMBDA_MAX]] = NO_DESCENT
         status[act[small]] = SMALL_STEP
+        history.append(cost.copy())
+        if len(history) > STALL_WINDOW:
+            old = history[-1 - STALL_WINDOW]
+            stalled = (status == RUNNING) & (old - cost <= STALL_RTOL * cost) & (cost > floor)
+            status[stalled] = STALLED
     status[(status == RUNNING) & (cost <= floor)] = REACHED_FLOOR
     status[status == RUNNING] = MAX_ITERATIONS
     return BatchResult(x, cost, cost0, iters, status)

@@ -1,0 +1,102 @@
+"""Verdicts a calibration engineer can trust, on robots built for the purpose (a prismatic-joint
+arm, a UR-type arm in mm, a SCARA, a generic 6R): the two questions stay apart, and every verdict
+is stable over seeds and over half and twice the pose count."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import yaml
+
+from identify import experiment, fk
+from identify.analysis import Status, analyze
+from identify.io import load_robot
+from identify.model import Joint, Robot
+from identify.methods.contact import with_rod
+
+deg = np.radians
+
+PRISMATIC = Robot("prismatic-arm", "mdh", (
+    Joint("R", a=0.0, d=0.35, alpha=0.0, limits=(-2.5, 2.5)),
+    Joint("R", a=0.05, d=0.0, alpha=deg(-90), limits=(-2.0, 2.0)),
+    Joint("P", a=0.3, d=0.0, alpha=deg(90), limits=(0.2, 0.6)),
+    Joint("R", a=0.0, d=0.1, alpha=deg(-90), limits=(-2.5, 2.5)),
+    Joint("R", a=0.02, d=0.0, alpha=deg(90), limits=(-2.0, 2.0)),
+    Joint("R", a=0.0, d=0.08, alpha=deg(-90), limits=(-3.0, 3.0)),
+), tool_xyz=(0.03, 0.0, 0.05))
+
+GENERIC = Robot("generic-6r", "mdh", tuple(
+    Joint("R", a=a, d=d, alpha=deg(al), theta=deg(th), limits=(-2.8, 2.8))
+    for a, d, al, th in ((0.0, 0.3, 0, 0), (0.07, 0.02, -71, 11), (0.42, 0.05, 13, -7),
+                         (0.05, 0.38, -83, 23), (0.01, -0.03, 77, 5), (0.02, 0.07, -69, -13))),
+    tool_xyz=(0.02, 0.01, 0.06))
+
+
+def ur_in_mm(tmp_path):
+    doc = {"name": "ur-mm", "convention": "dh", "units": {"length": "mm", "angle": "deg"},
+           "joints": [{"type": "R", "a": a, "d": d, "alpha": al, "theta": 0, "limits": [-360, 360]}
+                      for a, d, al in ((0, 89.159, 90), (-425, 0, 0), (-392.25, 0, 0), (0, 109.15, 90),
+                                       (0, 94.65, -90), (0, 82.3, 0))],
+           "tool": {"xyz": [30, 20, 60]}}
+    path = tmp_path / "ur-mm.yaml"
+    path.write_text(yaml.safe_dump(doc))
+    return str(path)
+
+
+def reachable_point(robot, rod=0.1) -> str:
+    q = np.array([(lo + hi) / 2 + 0.3 * (hi - lo) / 2 for lo, hi in robot.limits])
+    p = fk(with_rod(robot, rod), q[None, :])[0, :3, 3]
+    return ",".join(repr(float(v)) for v in p)
+
+
+def verdicts(a) -> dict:
+    out = {}
+    for p in a.parameters:
+        out[p.name] = (p.status, p.estimated, p.finite_moves, p.cause)
+    return out
+
+
+def _robot(name, tmp_path):
+    return {"prismatic": PRISMATIC, "generic": GENERIC, "scara": load_robot("scara"),
+            "ur-mm": load_robot(ur_in_mm(tmp_path))}[name]
+
+
+CASES = [("prismatic", "position"), ("prismatic", "fixed-point"), ("generic", "position"),
+         ("generic", "fixed-point"), ("scara", "position"), ("ur-mm", "position"), ("ur-mm", "fixed-point")]
+
+
+@pytest.mark.parametrize("name,method", CASES)
+def test_verdicts_stable_over_seeds_and_pose_counts(name, method, tmp_path):
+    robot = _robot(name, tmp_path)
+    opts = {"point": reachable_point(robot)} if method == "fixed-point" else {}
+    base = experiment(robot, method, opts, seed=0)
+    n = base.n_poses
+    runs = [analyze(robot, method, opts, seed=s, poses=c) for s, c in ((0, n), (1, n), (2, n // 2), (3, 2 * n))]
+    ref = verdicts(runs[0])
+    for a in runs[1:]:
+        assert verdicts(a) == ref, (name, method, a.poses)
+        assert a.rank == runs[0].rank and a.complete_rank == runs[0].complete_rank
+    for a in runs:
+        for p in a.parameters:  # question 1 and question 2 never contradict each other in a row
+            if p.status is Status.IDENTIFIABLE:
+                assert p.finite_moves in ("identified", "absorbed")
+                assert p.estimated == (p.finite_moves == "identified")
+            else:
+                assert not p.estimated
+            if p.relation is not None:  # relations name only kept parameters
+                assert all(a.status(q) is Status.IDENTIFIABLE for q in p.relation.partners)
+
+
+def test_ur_in_mm_equals_ur_in_m(tmp_path):
+    """A UR-type arm given in mm is the same robot as in m: same table, same verdicts."""
+    mm = load_robot(ur_in_mm(tmp_path))
+    import dataclasses
+
+    m = dataclasses.replace(load_robot("ur5"), tool_xyz=(0.03, 0.02, 0.06))
+    opts = {"base": "free", "tool": "free"}  # a tracker in its own frame, the marker on the flange
+    Q = experiment(m, "position", opts, seed=0).Q
+    a, b = analyze(mm, "position", opts, poses=Q), analyze(m, "position", opts, poses=Q)
+    assert [v for v in verdicts(a).values()] == [v for v in verdicts(b).values()]
+    # 4 per revolute joint + 6 − 3 (a point does not see the marker's orientation): 27; the DH
+    # columns miss the tilts about y at the parallel joints 3 and 4 (Hayati's β2, β3).
+    assert (a.rank, a.complete_rank) == (b.rank, b.complete_rank) == (25, 27)
+    assert a.missing_directions == b.missing_directions == ["rotation about y at joint 3", "rotation about y at joint 4"]
