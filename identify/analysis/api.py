@@ -10,7 +10,7 @@ from ..errors import InputError
 from ..methods import Experiment, experiment, only_experiment
 from ..model import lookup
 from ..version import __version__
-from .causes import assign_causes, reference_poses, reference_statuses
+from .causes import assign_causes, immobility_notes, reference_poses, reference_statuses
 from .classify import ParameterStatus, classify
 from .complete import Completeness, complement_directions, completeness, other_conventions, twist_columns
 from .estimated import EstimatedSet, estimated_set
@@ -172,7 +172,7 @@ def analyze(robot, method=None, options=None, *, poses=None, poses_file=None, gr
             comp.conventions = other_conventions(exp, comp, progress)
         needs_ref = any(p.status is not Status.IDENTIFIABLE for p in result.parameters) or exp.known
         reference = reference_poses(exp, max(REFERENCE_POSES, min(exp.n_poses, REFERENCE_MAX))) if needs_ref else None
-        assign_causes(exp, result, reference_statuses(reference, result.order), comp)
+        assign_causes(exp, result, reference_statuses(reference, result.order), comp, reference)
         est = None
         if profiles:
             say("finite-move checks")
@@ -180,7 +180,7 @@ def analyze(robot, method=None, options=None, *, poses=None, poses_file=None, gr
             apply_estimated(result, est)
         rows = _all_rows(exp, result, reference, comp)
     warnings = list(exp.warnings) + list(result.warnings) + finite_warnings(result, est)
-    notes = list(exp.notes) + completeness_notes(exp, comp) + estimated_notes(exp, result, est)
+    notes = list(exp.notes) + immobility_notes(exp) + completeness_notes(exp, comp) + estimated_notes(exp, result, est)
     return Analysis(robot=exp.model.name, method=exp.method.name, poses=exp.n_poses, rank=result.rank,
                     condition_number=result.condition_number, singular_values=result.singular_values,
                     parameters=rows, warnings=warnings, notes=notes, experiment=exp, estimated=est,
@@ -196,7 +196,7 @@ def _all_rows(exp: Experiment, result, reference, comp=None) -> list[ParameterSt
         freed = replace(exp, known={})
         loose = classify(freed, order=_order_with(freed, result.order))
         ref = reference_statuses(replace(reference, known={}) if reference is not None else None, loose.order)
-        assign_causes(freed, loose, ref, comp)
+        assign_causes(freed, loose, ref, comp, reference)
         if_free = {p.name: p for p in loose.parameters if p.name in exp.known}
     rows, rank = [], 0
     for p in exp.model.active_parameters:

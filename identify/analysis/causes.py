@@ -120,12 +120,15 @@ def scale_note(setup, p, known_lengths: list[str]) -> str:
             "measure with two known, different lengths (rods of known lengths: --method multi-rod)")
 
 
-def assign_causes(setup, result, reference: dict | None, comp=None) -> None:
+def assign_causes(setup, result, reference: dict | None, comp=None, reference_exp=None) -> None:
     """Fill `cause` and `note` of every parameter of a classification `result`.
     `reference`: name -> independent (bool) in an analysis with many well-spread poses (or None).
-    `comp`: the completeness analysis (for the convention remedies it can vouch for)."""
+    `comp`: the completeness analysis (for the convention remedies it can vouch for);
+    `reference_exp`: the reference poses themselves (a joint that the method never moves, such
+    as a SCARA's quill on contact poses, is immobile there too: the cause is still immobility)."""
     still = immobile_joints(setup)
     fused = {nm: i for i in still for nm in fused_parameters(setup.model, i)}
+    ref_still = set(immobile_joints(reference_exp)) if reference_exp is not None else set()
     pos = {nm: k for k, nm in enumerate(setup.names)}
     F = result.factor
     known_lengths = [setup.model.parameter(nm).symbol for nm in setup.known if setup.model.parameter(nm).is_length]
@@ -170,6 +173,11 @@ def assign_causes(setup, result, reference: dict | None, comp=None) -> None:
         elif rel is not None and setup.model.closed and _parallel_translations(setup, [p.name, *rel.partners], 0):
             p.cause = Cause.FOUR_BAR
             p.note = f"parallelogram loop: links stay parallel, only {rel.symbols} is identifiable"
+        elif p.name in fused and fused[p.name] in ref_still:  # the method itself never moves that joint
+            i = fused[p.name]
+            p.cause = Cause.IMMOBILITY
+            p.note = (f"joint {i + 1} does not move in these poses (travel {float(np.ptp(setup.Q[:, i])):.2g}), nor "
+                      "in any this method makes: merge its neighbouring links into one virtual link")
         else:
             p.cause = Cause.REDUNDANT
             p.note = (f"duplicates {rel.symbols}: the same motion is described twice" if rel else
@@ -201,5 +209,15 @@ def reference_statuses(reference, order: list[str] | None = None) -> dict | None
     return None if reference is None else first_order_statuses(reference, order)
 
 
-__all__ = ["absorbing_unknowns", "assign_causes", "fused_parameters", "immobile_joints", "reference_poses",
+def immobility_notes(setup) -> list[str]:
+    """One line per joint that does not move in these poses, with its travel."""
+    out = []
+    for i in immobile_joints(setup):
+        unit = "m" if setup.model.joints[i].type == "P" else "rad"
+        out.append(f"Joint {i + 1} does not move in these poses (travel {float(np.ptp(setup.Q[:, i])):.2g} {unit}): "
+                   "the parameters next to it are fused (immobility).")
+    return out
+
+
+__all__ = ["absorbing_unknowns", "immobility_notes", "assign_causes", "fused_parameters", "immobile_joints", "reference_poses",
            "reference_statuses", "scale_note"]
