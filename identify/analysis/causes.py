@@ -106,11 +106,10 @@ def _group_combination(result, gid) -> str | None:
 def scale_note(setup, p, known_lengths: list[str]) -> str:
     rel = p.relation
     what = "all lengths" if rel.kind == "scale" else ", ".join(rel.scaled_symbols)
-    others = [s for s in rel.scaled_symbols if s != p.symbol]
-    head = (f"the lengths enter linearly: a change of {p.symbol} is the same as a common scale of "
-            f"{', '.join(others)}" if others else f"the lengths enter linearly: {p.symbol} scales the geometry")
-    if rel.kind == "scale":
-        head += " (all lengths)"
+    scaled = list(rel.scaled_symbols) if p.symbol in rel.scaled_symbols else [*rel.scaled_symbols, p.symbol]
+    head = (f"the lengths enter linearly: {', '.join(scaled)} can be scaled together without changing the "
+            f"measurements{' (all lengths)' if rel.kind == 'scale' else ''}, and a change of {p.symbol} is one of "
+            "that scale")
     if known_lengths:
         ref = (f"the known {', '.join(known_lengths)} {'does' if len(known_lengths) == 1 else 'do'} not pin this "
                f"scale of {what}: ")

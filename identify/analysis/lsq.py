@@ -23,8 +23,8 @@ MESSAGES = {MAX_ITERATIONS: "stopped at the iteration limit",
             REACHED_FLOOR: "the residual fell to the rounding floor",
             SMALL_STEP: "converged: an accepted step lowered the cost by less than ftol",
             NO_DESCENT: "converged: no step lowers the cost any more (damping exhausted)",
-            STALLED: f"converged: the cost fell by less than {1e-6:g} of itself over the last 10 iterations"}
-STALL_WINDOW, STALL_RTOL = 10, 1e-6  # an ill-conditioned valley: slow steps that no longer matter
+            STALLED: "converged: the cost fell by less than 1e-4 of itself over the last 10 iterations"}
+STALL_WINDOW, STALL_RTOL = 10, 1e-4  # an ill-conditioned valley: 0.01% in 10 steps, far above the floor
 LAMBDA0, LAMBDA_MAX = 1e-3, 1e12  # initial damping; beyond LAMBDA_MAX the step is ~0: no descent
 
 
@@ -62,6 +62,7 @@ def batched_lm(evaluate, x0: np.ndarray, lower: np.ndarray, upper: np.ndarray, f
     cost0 = cost.copy()
     floor = np.broadcast_to(np.asarray(floor_cost, dtype=float), (B,))
     lam = np.full(B, LAMBDA0)
+    nu = np.full(B, 2.0)
     status = np.full(B, RUNNING)
     iters = np.zeros(B, dtype=int)
     pinned = (~free).astype(float)
@@ -85,7 +86,7 @@ def batched_lm(evaluate, x0: np.ndarray, lower: np.ndarray, upper: np.ndarray, f
         flat = pred <= ftol * cost[act]  # the model promises nothing more: a minimum
         status[act[flat & (cost[act] > floor[act])]] = SMALL_STEP
         keep = ~flat
-        act, xt, ga, Ha = act[keep], xt[keep], ga[keep], Ha[keep]
+        act, xt, ga, Ha, pred = act[keep], xt[keep], ga[keep], Ha[keep], pred[keep]
         if act.size == 0:
             continue
         ct, Ht, gt = evaluate(xt, act)
@@ -93,11 +94,16 @@ def batched_lm(evaluate, x0: np.ndarray, lower: np.ndarray, upper: np.ndarray, f
         better = ct < cost[act]
         acc = act[better]
         small = better & (cost[act] - ct <= ftol * cost[act])
+        # Nielsen's damping update (gain ratio ρ = actual / predicted decrease): no accept/reject
+        # zig-zag of λ·10, λ/10, which crawls in ill-conditioned valleys.
+        rho = (cost[acc] - ct[better]) / np.maximum(pred[better], 1e-300)
         x[acc], H[acc], g[acc] = xt[better], Ht[better], gt[better]
         cost[acc] = ct[better]
-        lam[acc] = np.maximum(lam[acc] / 10.0, 1e-15)
+        lam[acc] = np.maximum(lam[acc] * np.maximum(1.0 / 3.0, 1.0 - (2.0 * np.clip(rho, 0, 1) - 1.0) ** 3), 1e-15)
+        nu[acc] = 2.0
         rej = act[~better]
-        lam[rej] *= 10.0
+        lam[rej] *= nu[rej]
+        nu[rej] *= 2.0
         status[rej[lam[rej] > LAMBDA_MAX]] = NO_DESCENT
         status[act[small]] = SMALL_STEP
         history.append(cost.copy())
