@@ -23,7 +23,7 @@ import numpy as np
 from ..errors import InputError
 from ..kinematics import walk
 from ..model import Family
-from .classify import first_order_statuses
+from .classify import classify, first_order_statuses
 from .rank import RTOL, orthonormal_basis
 from .relations import combination
 from .status import Cause, Status
@@ -184,14 +184,20 @@ def assign_causes(setup, result, reference: dict | None, comp=None, reference_ex
 
 
 def _hayati_gain(setup, result, comp) -> str:
-    """The Hayati remedy, said only when Hayati's parameterisation really has a higher rank at
-    these poses (it cannot replace a prismatic row's d, for one)."""
-    if comp is None or setup.robot.convention == "hayati":
+    """The Hayati remedy, said only when it is true at these poses: Hayati's parameterisation has
+    a higher rank and none of its own relations is a parallel-axis one (it cannot replace a
+    prismatic row's d, for one, so a SCARA's quill keeps its parallel-axis dependency)."""
+    if comp is None or setup.robot.convention == "hayati" or "hayati" not in comp.experiments:
         return ""
-    h = comp.conventions.get("hayati") or {}
+    h = comp.conventions["hayati"]
     if h.get("rank") is None or h["rank"] <= result.rank:
         return ""
-    return f"Hayati's β (--convention hayati) gives rank {h['rank']} here (this: {result.rank})"
+    hexp = comp.experiments["hayati"]
+    hres = classify(hexp, higher=False)
+    for q in hres.parameters:
+        if q.relation is not None and _parallel_translations(hexp, [q.name, *q.relation.partners], 2):
+            return ""
+    return f"Hayati's β (--convention hayati) removes this (rank {h['rank']} there, {result.rank} here)"
 
 
 def reference_poses(setup, count: int):

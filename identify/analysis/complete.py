@@ -57,6 +57,7 @@ class Completeness:
     missing: list[Direction]
     conventions: dict = field(default_factory=dict)  # convention -> {"rank": r_c, "missing": [names]}
     convention: str = ""
+    experiments: dict = field(default_factory=dict, repr=False)  # convention -> its Experiment (not in JSON)
 
 
 def _frames_at(robot, wk, k_step: int | None):
@@ -176,7 +177,8 @@ def completeness(exp, F: fac.Factor, directions) -> Completeness:
 
 
 def other_conventions(exp, this: Completeness, progress=None) -> dict:
-    """The rank and missing directions of the same experiment in the other conventions."""
+    """The rank and missing directions of the same experiment in the other conventions (their
+    experiments are kept in `this.experiments`)."""
     out = {}
     labels = exp.method.file_labels(exp)
     for conv in ("dh", "mdh", "hayati"):
@@ -193,6 +195,7 @@ def other_conventions(exp, this: Completeness, progress=None) -> dict:
         Fo = fac.accumulate(other, fac.robot_columns(other, twist_columns(other, dirs)), progress,
                             f"{conv} parameterisation")
         c = completeness(other, Fo, dirs)
+        this.experiments[conv] = other
         out[conv] = {"rank": c.rank, "complete_rank": c.complete_rank, "missing": [d.name for d in c.missing]}
     return out
 
