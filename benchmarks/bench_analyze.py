@@ -4,9 +4,11 @@
     python benchmarks/bench_analyze.py [--runs 7] [--counts 10,100,1000,10000] [--repeat 3]
                                        [--blas-threads N]
 
-(a) `python cli.py analyze puma560 --method fixed-point` as a subprocess from the repository
-    root (stdout to /dev/null): wall time from interpreter start to the printed table, `--runs`
-    runs, median and min. Target: median <= 1.0 s.
+(a) `python cli.py analyze puma560 --method fixed-point` (with the finite-move checks of the
+    estimated set) as a subprocess from the repository root (stdout to /dev/null): wall time
+    from interpreter start to the printed table, `--runs` runs, median and min, interleaved
+    with the bare `python -c "import numpy, scipy.linalg"` measured the same way. Targets:
+    median <= 1.0 s and <= 2x the bare import's median.
 (b) in-process `analyze(experiment)` with profiles=False and with profiles, for poses made by
     `identify.experiment("puma560", "position", poses=count)`; prints the time per pose, which should stay roughly
     constant once the fixed costs (the 200-pose reference analysis, imports) are amortised.
@@ -37,16 +39,20 @@ TARGET_CLI_S = 1.0
 
 def bench_cli(runs: int) -> None:
     cmd = [sys.executable, str(ROOT / "cli.py"), "analyze", "puma560", "--method", "fixed-point"]
+    bare = [sys.executable, "-c", "import numpy, scipy.linalg"]
     env = dict(os.environ)
-    times = []
-    for _ in range(runs):
-        t0 = time.perf_counter()
-        subprocess.run(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, check=True, env=env)
-        times.append(time.perf_counter() - t0)
-    med = statistics.median(times)
+    times, base = [], []
+    for _ in range(runs):  # interleaved, so that both see the same load
+        for c, out in ((bare, base), (cmd, times)):
+            t0 = time.perf_counter()
+            subprocess.run(c, cwd=ROOT, stdout=subprocess.DEVNULL, check=True, env=env)
+            out.append(time.perf_counter() - t0)
+    med, med0 = statistics.median(times), statistics.median(base)
     print(f"(a) identify analyze puma560 --method fixed-point  ({runs} runs, subprocess, stdout -> /dev/null)")
     print(f"    median {med:.3f} s   min {min(times):.3f} s   max {max(times):.3f} s   "
           f"target <= {TARGET_CLI_S:.1f} s median: {'met' if med <= TARGET_CLI_S else 'NOT met'}")
+    print(f"    bare 'import numpy, scipy.linalg': median {med0:.3f} s; ratio {med / med0:.2f} "
+          f"(target <= 2): {'met' if med <= 2 * med0 else 'NOT met'}")
 
 
 def bench_poses(counts: list[int], repeat: int) -> None:
