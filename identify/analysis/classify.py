@@ -79,9 +79,10 @@ class Classification:
 
 
 def classify(setup, order: list[str] | None = None, F: fac.Factor | None = None, progress=None,
-             higher: bool = True) -> Classification:
+             higher: bool = True, profiles: bool = False) -> Classification:
     """Classify the experiment's free parameters (`setup` is an Experiment), in `order`.
-    `F`: the first-order factor (computed here if not given)."""
+    `F`: the first-order factor (computed here if not given). `profiles` is accepted for old
+    callers and ignored: the finite-move checks are question 2 (estimated.py)."""
     F = fac.accumulate(setup, fac.robot_columns(setup), progress) if F is None else F
     params = list(setup.free)
     names = [p.name for p in params]

@@ -24,7 +24,7 @@ Gains are joint-level, not geometric: when switched on they are columns of both.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -186,8 +186,11 @@ def other_conventions(exp, this: Completeness, progress=None) -> dict:
             continue
         try:
             robot = convert(exp.robot, conv)
-            other = experiment(robot, exp.method.name, exp.options, fix=dict(exp.fixed) or None, poses=exp.Q,
-                               group=labels.get("group"), rod=labels.get("rod"), seed=exp.seed)
+            first = {k: v[:1] for k, v in labels.items()}
+            other = experiment(robot, exp.method.name, exp.options, fix=dict(exp.fixed) or None, poses=exp.Q[:1],
+                               group=first.get("group"), rod=first.get("rod"), seed=exp.seed)
+            # the same, already validated poses, shared rather than copied (memory stays flat)
+            other = replace(other, Q=exp.Q, group=exp.group, rod=exp.rod, source=exp.source)
         except (InputError, ValueError) as err:  # not expressible there (a prismatic Hayati row, a --fix name)
             out[conv] = {"rank": None, "missing": [], "why": str(err)}
             continue

@@ -21,8 +21,8 @@ thresholds, per residual row (RMS):
   inside the trust region.
 - The trust region is ±0.1 rad for angles (and gains) and ±5% of L for lengths, as before: a
   fixed-point refit without it can collapse the robot onto the point (a trivial solution).
-- STARTS = 2: from nominal, and from a random offset of 30% of the trust region (a fixed
-  generator: the same input gives the same verdicts).
+- STARTS = 2 at the larger δ: from nominal, and from a random offset of 30% of the trust region
+  (a fixed generator: the same input gives the same verdicts); from nominal at the smaller δ.
 
 All problems are solved together (lsq.batched_lm): one evaluation walks the chain once for
 every problem, each pose repeated per problem with its own parameter vector (`walk` takes one
@@ -116,7 +116,7 @@ class _Problems:
             offsets = offsets[:STARTS]
             for size in DELTAS:
                 for sign in (1.0, -1.0):
-                    for o in offsets:
+                    for o in (offsets if size == max(DELTAS) else offsets[:1]):
                         s = np.zeros(u)
                         s[pos[t.name]] = sign * size
                         shift.append(s)

@@ -74,7 +74,7 @@ def estimated_notes(exp, result, est) -> list[str]:
     out = [f"Estimated set: {len(est.names)} ○ parameters{unk}; "
            + ("every one is identified for finite moves" if ok else "see the Estimated column")
            + f" (each fixed at nominal ± {DELTAS[0]:g} and ± {DELTAS[1]:g} in scaled units, the rest refitted from "
-           f"{STARTS} starts; docs/analysis.md)."]
+           f"up to {STARTS} starts; docs/analysis.md)."]
     for nm in est.left:
         v = est.verdicts[nm]
         out.append(f"{_sym(exp, [nm])[0]} left the estimated set: a finite move of it is absorbed exactly by "
