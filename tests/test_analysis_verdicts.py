@@ -100,3 +100,25 @@ def test_ur_in_mm_equals_ur_in_m(tmp_path):
     # columns miss the tilts about y at the parallel joints 3 and 4 (Hayati's β2, β3).
     assert (a.rank, a.complete_rank) == (b.rank, b.complete_rank) == (25, 27)
     assert a.missing_directions == b.missing_directions == ["rotation about y at joint 3", "rotation about y at joint 4"]
+
+
+def test_weak_parameters_alone_but_not_together():
+    """PUMA position with the target 0.1 m along z6 and that length known: the wrist's tip circle
+    has three observables (radius √(a5² + d6²·sin²α5), height d5 + d6·cos α5, phase
+    θ5 + atan2(−d6·sin α5, a5)) for a5, d5, α5, θ5. With one of α5, θ5 held, three parameters
+    for three observables: each ● can be added alone; both together cannot (an exact family)."""
+    a = analyze("puma560", "position", {"rod": 0.1}, fix={"d6": 0.1}, seed=0)
+    assert a.status("alpha5") is a.status("theta5") is Status.WEAK
+    est = a.estimated
+    assert est.can_add_alone() == ["alpha5", "theta5"]
+    assert est.weak_groups == [("alpha5", "theta5")] and est.weak_together == ()
+    assert a.to_dict()["estimated_set"]["weak_groups"] == [["alpha5", "theta5"]]
+    assert any("not together: α5 with θ5" in n for n in a.notes)
+
+
+def test_weak_parameter_absorbed_when_the_rod_is_free():
+    """Without --fix the target offset d6 is free: moving α5 is absorbed by D5 and D6 (the radius
+    and height of the tip circle), so α5 cannot be added even alone."""
+    a = analyze("puma560", "position", {"rod": 0.1}, seed=0)
+    p = a.parameter("alpha5")
+    assert p.finite_moves == "absorbed" and set(p.absorbed_by[:2]) == {"d5", "d6"}

@@ -186,9 +186,10 @@ def other_conventions(exp, this: Completeness, progress=None) -> dict:
             continue
         try:
             robot = convert(exp.robot, conv)
-            first = {k: v[:1] for k, v in labels.items()}
-            other = experiment(robot, exp.method.name, exp.options, fix=dict(exp.fixed) or None, poses=exp.Q[:1],
-                               group=first.get("group"), rod=first.get("rod"), seed=exp.seed)
+            rows = _representative_rows(exp)
+            other = experiment(robot, exp.method.name, exp.options, fix=dict(exp.fixed) or None, poses=exp.Q[rows],
+                               group=_take(labels.get("group"), rows), rod=_take(labels.get("rod"), rows),
+                               seed=exp.seed)
             # the same, already validated poses, shared rather than copied (memory stays flat)
             other = replace(other, Q=exp.Q, group=exp.group, rod=exp.rod, source=exp.source)
         except (InputError, ValueError) as err:  # not expressible there (a prismatic Hayati row, a --fix name)
@@ -201,6 +202,18 @@ def other_conventions(exp, this: Completeness, progress=None) -> dict:
         this.experiments[conv] = other
         out[conv] = {"rank": c.rank, "complete_rank": c.complete_rank, "missing": [d.name for d in c.missing]}
     return out
+
+
+def _representative_rows(exp) -> np.ndarray:
+    """A few poses that pass the front door's checks as the whole set did: the first of every
+    (group, rod) label and enough for the method's minimum."""
+    keys = np.stack([exp.group.astype(float), exp.rod], axis=1)
+    _, first = np.unique(keys, axis=0, return_index=True)
+    return np.unique(np.r_[first, np.arange(min(exp.n_poses, max(exp.method.min_poses, 2)))])
+
+
+def _take(col, rows):
+    return None if col is None else np.asarray(col)[rows]
 
 
 __all__ = ["Completeness", "Direction", "complement_directions", "completeness", "other_conventions",
