@@ -172,3 +172,28 @@ def test_plane_h_is_normalised_with_the_normal():
     assert exp.settings["plane"] == pytest.approx([0, 0, 1, 0.3])
     p, _ = tool_pose(exp.model, exp.Q, exp.model.values, exp.rod)
     assert np.allclose(p[:, 2], 0.3, atol=1e-9)
+
+
+def _table(a):
+    return [(p.name, p.status, p.estimated, p.finite_moves) for p in a.parameters]
+
+
+def test_rounded_alpha_gives_the_same_table_with_a_note():
+    """α5 = −1.5708 instead of −π/2: at those exact values α5 becomes ◎ with coefficients of
+    ~1e-6; taken within rounding (1e-4 rad) it is ● as at −π/2, and the row says so."""
+    exact = analyze("puma560", "fixed-point", seed=0)
+    robot = load_robot("puma560").with_values({"alpha5": -1.5708})
+    a = analyze(robot, "fixed-point", seed=0)
+    assert _table(a) == _table(exact)
+    assert "holds only within the rounding" in a.parameter("alpha5").rounding_note
+    assert any("α5 = -1.5708 rad as −π/2" in n and "0.0001 rad" in n for n in a.notes)
+    assert not any("within rounding" in n for n in exact.notes)
+
+
+@pytest.mark.parametrize("method", ["fixed-point", "position", "closed-loop"])
+def test_nominal_values_rounded_at_1e_4_give_the_same_table(method):
+    robot = load_robot("puma560")
+    rounded = robot.with_values({nm: round(v, 4) for nm, v in robot.nominal().items()})
+    a, b = analyze(robot, method, seed=0), analyze(rounded, method, seed=0)
+    assert _table(a) == _table(b)
+    assert a.rank == b.rank and a.complete_rank == b.complete_rank

@@ -17,6 +17,7 @@ from .estimated import EstimatedSet, estimated_set
 from .factor import accumulate, robot_columns
 from .rank import RTOL
 from .status import Status
+from .structure import describe, snapped_experiment
 from .wording import apply_estimated, completeness_notes, estimated_notes, finite_warnings
 
 # Well-spread poses used to tell "excitation" from structural causes: at least 64 (≥ 3 rows
@@ -163,6 +164,7 @@ def analyze(robot, method=None, options=None, *, poses=None, poses_file=None, gr
     order = parse_order(order, exp) if order is not None else None
     say = progress if progress is not None else (lambda msg: None)
     with single_thread_blas():
+        given, (exp, snaps) = exp, snapped_experiment(exp)
         dirs = complement_directions(exp.model, exp.Q[0]) if exp.n_poses else []
         say("first-order factor")
         F = accumulate(exp, robot_columns(exp, twist_columns(exp, dirs)), progress)
@@ -179,8 +181,10 @@ def analyze(robot, method=None, options=None, *, poses=None, poses_file=None, gr
             est = estimated_set(exp, result, progress)
             apply_estimated(result, est)
         rows = _all_rows(exp, result, reference, comp)
+        if snaps:
+            _rounding_notes(given, result, order)
     warnings = list(exp.warnings) + list(result.warnings) + finite_warnings(result, est)
-    notes = list(exp.notes) + immobility_notes(exp) + completeness_notes(exp, comp) + estimated_notes(exp, result, est)
+    notes = list(exp.notes) + ([describe(given.robot, snaps)] if snaps else []) + immobility_notes(exp) + completeness_notes(exp, comp) + estimated_notes(exp, result, est)
     return Analysis(robot=exp.model.name, method=exp.method.name, poses=exp.n_poses, rank=result.rank,
                     condition_number=result.condition_number, singular_values=result.singular_values,
                     parameters=rows, warnings=warnings, notes=notes, experiment=exp, estimated=est,
@@ -220,6 +224,16 @@ def _all_rows(exp: Experiment, result, reference, comp=None) -> list[ParameterSt
         rank = row.rank
         rows.append(row)
     return rows
+
+
+def _rounding_notes(given: Experiment, result, order) -> None:
+    """Rows whose status holds only within the rounding of the nominal values say so."""
+    raw = {p.name: p for p in classify(given, order=order).parameters}
+    for p in result.parameters:
+        q = raw.get(p.name)
+        if q is not None and q.status is not p.status:
+            p.rounding_note = (f"holds only within the rounding of the nominal values; at the values exactly as "
+                               f"given: {q.mark} {q.status.value}")
 
 
 def _reference_note(free: ParameterStatus, result) -> str:
