@@ -200,7 +200,7 @@ def _all_rows(exp: Experiment, result, reference, comp=None) -> list[ParameterSt
         freed = replace(exp, known={})
         loose = classify(freed, order=_order_with(freed, result.order))
         ref = reference_statuses(replace(reference, known={}) if reference is not None else None, loose.order)
-        assign_causes(freed, loose, ref, comp, reference)
+        assign_causes(freed, loose, ref, None, reference, only=set(exp.known))
         if_free = {p.name: p for p in loose.parameters if p.name in exp.known}
     rows, rank = [], 0
     for p in exp.model.active_parameters:

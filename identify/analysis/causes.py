@@ -57,11 +57,22 @@ def _step_of(robot, name):
     return None, None
 
 
+_WALKS: dict = {}  # one recorded walk per experiment being explained (64 poses)
+
+
+def _walk_of(setup):
+    key = id(setup)
+    if key not in _WALKS or _WALKS[key][0] is not setup:
+        _WALKS.clear()  # keep only the experiment at hand
+        _WALKS[key] = (setup, walk(setup.model, setup.Q[: min(len(setup.Q), 64)], record=True))
+    return _WALKS[key][1]
+
+
 def _parallel_translations(setup, names: list[str], axis: int | None) -> bool:
     """All named parameters are translations (along `axis` if given) with world axes parallel
     in every pose."""
     robot = setup.model
-    w = walk(robot, setup.Q[: min(len(setup.Q), 64)], record=True)
+    w = _walk_of(setup)
     dirs = []
     for nm in names:
         k, s = _step_of(robot, nm)
@@ -119,20 +130,23 @@ def scale_note(setup, p, known_lengths: list[str]) -> str:
             "measure with two known, different lengths (rods of known lengths: --method multi-rod)")
 
 
-def assign_causes(setup, result, reference: dict | None, comp=None, reference_exp=None) -> None:
+def assign_causes(setup, result, reference: dict | None, comp=None, reference_exp=None, only=None) -> None:
     """Fill `cause` and `note` of every parameter of a classification `result`.
     `reference`: name -> independent (bool) in an analysis with many well-spread poses (or None).
     `comp`: the completeness analysis (for the convention remedies it can vouch for);
     `reference_exp`: the reference poses themselves (a joint that the method never moves, such
-    as a SCARA's quill on contact poses, is immobile there too: the cause is still immobility)."""
+    as a SCARA's quill on contact poses, is immobile there too: the cause is still immobility).
+    `only`: explain only these parameters (names)."""
     still = immobile_joints(setup)
     fused = {nm: i for i in still for nm in fused_parameters(setup.model, i)}
     ref_still = set(immobile_joints(reference_exp)) if reference_exp is not None else set()
     pos = {nm: k for k, nm in enumerate(setup.names)}
     F = result.factor
     known_lengths = [setup.model.parameter(nm).symbol for nm in setup.known if setup.model.parameter(nm).is_length]
-    hayati = _hayati_gain(setup, result, comp)
-    for p in result.parameters:
+    rows = [p for p in result.parameters if only is None or p.name in only]
+    parallel = any(p.relation is not None and p.relation.kind == "linear" for p in rows)
+    hayati = _hayati_gain(setup, result, comp) if parallel else ""
+    for p in rows:
         rel = p.relation
         if p.status is Status.IDENTIFIABLE:
             continue
