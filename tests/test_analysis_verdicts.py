@@ -122,3 +122,27 @@ def test_weak_parameter_absorbed_when_the_rod_is_free():
     a = analyze("puma560", "position", {"rod": 0.1}, seed=0)
     p = a.parameter("alpha5")
     assert p.finite_moves == "absorbed" and set(p.absorbed_by[:2]) == {"d5", "d6"}
+
+
+def test_fixed_point_estimated_set():
+    """Question 2: the 15 ○ parameters and the point are all identified for finite moves; the
+    wrist's ● α5 and θ5 cannot be added even alone: fixing α5 at −90° + ε is absorbed exactly by
+    D5 and a common scale cos ε of the other lengths and the point (hand-derived: the tip in
+    frame 5 is (a5, −d6·sin α5, d6·cos α5 + d5); with a5 = 0 it becomes c·(0, d6, 0) for
+    α5 = −(90° − ε), d5 = −d6·sin ε, c = cos ε, and every other length and the point scale by c),
+    θ5 likewise by A5 and the scale 1/cos ε. The rod pins the scale at first order only."""
+    a = analyze("puma560", "fixed-point", seed=0)
+    est = a.estimated
+    ident = {nm for nm, s in ((p.name, p.status) for p in a.parameters) if s is Status.IDENTIFIABLE}
+    assert set(est.names) == ident and not est.left
+    assert all(a.parameter(nm).estimated and a.parameter(nm).finite_moves == "identified" for nm in ident)
+    assert all(est.verdicts[u].verdict == "identified" for u in est.unknowns)
+    for w, partner in (("alpha5", "d5"), ("theta5", "a5")):
+        p = a.parameter(w)
+        assert not p.estimated and p.finite_moves == "absorbed"
+        assert p.absorbed_by[0] == partner
+        assert {"a2", "d4", "point1_x"} <= set(p.absorbed_by)  # the scale moves too
+        assert p.profile_flat  # the old JSON field: absorbed for finite moves
+    assert est.can_add_alone() == [] and est.weak_groups == []
+    for p in a.parameters:  # no row says both "identifiable" and "not identifiable"
+        assert not (p.status is Status.IDENTIFIABLE and p.estimated and p.finite_moves == "absorbed")
