@@ -14,7 +14,7 @@ from .causes import assign_causes, immobility_notes, reference_poses, reference_
 from .classify import ParameterStatus, classify
 from .complete import Completeness, complement_directions, completeness, other_conventions, twist_columns
 from .estimated import EstimatedSet, estimated_set
-from .factor import accumulate, robot_columns
+from .factor import accumulate, robot_columns, select
 from .rank import RTOL
 from .status import Status
 from .structure import describe, snapped_experiment
@@ -167,7 +167,8 @@ def analyze(robot, method=None, options=None, *, poses=None, poses_file=None, gr
         given, (exp, snaps) = exp, snapped_experiment(exp)
         dirs = complement_directions(exp.model, exp.Q[0]) if exp.n_poses else []
         say("first-order factor")
-        F = accumulate(exp, robot_columns(exp, twist_columns(exp, dirs)), progress)
+        known = [p.name for p in exp.model.active_parameters if p.name in exp.known]
+        F = accumulate(exp, robot_columns(exp, twist_columns(exp, dirs), also=known), progress)
         result = classify(exp, order=order, F=F, progress=progress)
         comp = completeness(exp, F, dirs)
         if comp.complete_rank > comp.rank:
@@ -180,7 +181,7 @@ def analyze(robot, method=None, options=None, *, poses=None, poses_file=None, gr
             say("finite-move checks")
             est = estimated_set(exp, result, progress)
             apply_estimated(result, est)
-        rows = _all_rows(exp, result, reference, comp)
+        rows = _all_rows(exp, result, reference, comp, F, len(dirs), known)
         if snaps:
             _rounding_notes(given, result, order)
     warnings = list(exp.warnings) + list(result.warnings) + finite_warnings(result, est)
@@ -191,14 +192,19 @@ def analyze(robot, method=None, options=None, *, poses=None, poses_file=None, gr
                     completeness=comp)
 
 
-def _all_rows(exp: Experiment, result, reference, comp=None) -> list[ParameterStatus]:
+def _all_rows(exp: Experiment, result, reference, comp=None, F=None, n_twists=0, known=()) -> list[ParameterStatus]:
     """The table: the classified free parameters, the known ones (with the status each would
     have were it unknown) and the computed ones, in the incremental order."""
     by_name = {p.name: p for p in result.parameters}
     if_free = {}
     if exp.known:
         freed = replace(exp, known={})
-        loose = classify(freed, order=_order_with(freed, result.order))
+        Ff = None
+        if F is not None:  # the known columns were folded in with the others: no second pass
+            at = {nm: k for k, nm in enumerate(exp.names)}
+            at.update({nm: F.p + n_twists + k for k, nm in enumerate(known)})
+            Ff = select(F, freed, [at[nm] for nm in freed.names])
+        loose = classify(freed, order=_order_with(freed, result.order), F=Ff)
         ref = reference_statuses(replace(reference, known={}) if reference is not None else None, loose.order)
         assign_causes(freed, loose, ref, None, reference, only=set(exp.known))
         if_free = {p.name: p for p in loose.parameters if p.name in exp.known}

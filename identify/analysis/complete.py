@@ -158,8 +158,8 @@ def twist_columns(exp, directions):
 
 
 def completeness(exp, F: fac.Factor, directions) -> Completeness:
-    """r, R and the missing directions from a factor whose extra columns are `directions`'."""
-    R_all = F.reduced()
+    """r, R and the missing directions from a factor whose first extra columns are `directions`'."""
+    R_all = F.reduced(np.arange(F.p + len(directions)))
     p = F.p
     s = singular_values(R_all)
     smax = float(s[0]) if s.size else 0.0

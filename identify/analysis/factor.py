@@ -106,18 +106,33 @@ def accumulate(exp, columns, progress=None, what: str = "first-order factor",
     return Factor(R, m, p, rows, col, ncol, L)
 
 
-def robot_columns(exp, extra=None):
+def robot_columns(exp, extra=None, also=()):
     """The chunk function for the plain first-order factor: the method's Jacobian, scaled;
-    `extra(sub, obs, rows_scale)` may add columns (the complete model's error twists)."""
+    `extra(sub, obs, rows_scale)` may add columns (the complete model's error twists), and
+    `also` names parameters (known ones) whose scaled columns follow those, from the same walk."""
     L, col, ncol = scales(exp)
+    also = tuple(also)
+    acol = np.array([L if exp.model.parameter(nm).is_length else 1.0 for nm in also])
+    p = len(exp.free)
 
     def columns(sub, row):
         obs = sub.simulate()
-        MJ = sub.jacobian(obs)
+        MJ = sub.jacobian(obs, names=sub.names + also)
         X = np.zeros((MJ.rows, 0)) if extra is None else extra(sub, obs, row)
-        return MJ.unknowns * row[:, None] * ncol[None, :], MJ.robot * row[:, None] * col[None, :], X
+        J = MJ.robot * row[:, None]
+        if also:
+            X = np.hstack([X, J[:, p:] * acol[None, :]])
+        return MJ.unknowns * row[:, None] * ncol[None, :], J[:, :p] * col[None, :], X
 
     return columns
+
+
+def select(F: Factor, exp, columns: list[int]) -> Factor:
+    """The factor of another experiment on the same poses whose free columns are `columns` of
+    F's non-unknown columns (for the known parameters' if-unknown rows: no second pass)."""
+    L, col, ncol = scales(exp)
+    R = F.R[:, np.r_[np.arange(F.m), F.m + np.asarray(columns, dtype=int)]]
+    return Factor(R, F.m, len(columns), F.rows, col, ncol, L)
 
 
 def rank_tolerance(s: np.ndarray) -> float:
@@ -125,4 +140,4 @@ def rank_tolerance(s: np.ndarray) -> float:
 
 
 __all__ = ["CHUNK_ROWS", "Factor", "accumulate", "fold", "pose_chunks", "rank_tolerance", "robot_columns",
-           "row_scale", "scales", "triangular"]
+           "row_scale", "scales", "select", "triangular"]
