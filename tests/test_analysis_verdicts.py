@@ -61,15 +61,19 @@ def _robot(name, tmp_path):
 
 
 CASES = [("prismatic", "position"), ("prismatic", "fixed-point"), ("generic", "position"),
-         ("generic", "fixed-point"), ("scara", "position"), ("ur-mm", "position"), ("ur-mm", "fixed-point")]
+         ("generic", "fixed-point"), ("scara", "position"), ("scara", "fixed-point"), ("ur-mm", "position"),
+         ("ur-mm", "fixed-point"), ("generic", "plane")]
 
 
 @pytest.mark.parametrize("name,method", CASES)
 def test_verdicts_stable_over_seeds_and_pose_counts(name, method, tmp_path):
     robot = _robot(name, tmp_path)
     opts = {"point": reachable_point(robot)} if method == "fixed-point" else {}
-    base = experiment(robot, method, opts, seed=0)
-    n = base.n_poses
+    if method == "plane":  # a horizontal plane through a reachable tip
+        opts = {"plane": f"0,0,1,{float(reachable_point(robot).split(',')[2])!r}"}
+    # one row per plane contact: 0.5× of the default 32 would be fewer rows than unknowns, which is
+    # "excitation", not instability; the plane starts from 80 poses
+    n = 80 if method == "plane" else experiment(robot, method, opts, seed=0).n_poses
     runs = [analyze(robot, method, opts, seed=s, poses=c) for s, c in ((0, n), (1, n), (2, n // 2), (3, 2 * n))]
     ref = verdicts(runs[0])
     for a in runs[1:]:
