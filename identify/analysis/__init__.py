@@ -1,6 +1,10 @@
-"""Layer 5a, identifiability analysis: scaling and rank (rank.py), relations (relations.py),
-nonlinear checks (nonlinear.py, lsq.py), causes (causes.py), the classification that ties them
-(classify.py), statuses and causes as types (status.py), and the one call (api.py)."""
+"""Layer 5a, identifiability analysis. The first-order factor accumulated over chunks of poses
+(factor.py, rank.py); question 1, the incremental table with its relations, groups and scales
+(classify.py, relations.py) and the higher-order test (nonlinear.py); question 2, the estimated
+set by batched finite-move refits (estimated.py, finite.py, lsq.py); completeness against a
+complete error model (complete.py); rounding of nominal values (structure.py); causes
+(causes.py); the report's wording (wording.py); statuses and causes as types (status.py); and
+the one call (api.py)."""
 from .api import Analysis, analyze, parse_order
 from .classify import ParameterStatus
 from .status import Cause, Status
