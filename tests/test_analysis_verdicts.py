@@ -146,6 +146,7 @@ def test_fixed_point_estimated_set():
         assert not p.estimated and p.finite_moves == "absorbed"
         assert p.absorbed_by[0] == partner
         assert {"a2", "d4", "point1_x"} <= set(p.absorbed_by)  # the scale moves too
+        assert set(p.finite_check.scale) == {"a2", "a3", "d4", "point1_x", "point1_y", "point1_z"}
         assert p.profile_flat  # the old JSON field: absorbed for finite moves
     assert est.can_add_alone() == [] and est.weak_groups == []
     for p in a.parameters:  # no row says both "identifiable" and "not identifiable"

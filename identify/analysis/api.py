@@ -129,7 +129,7 @@ def _row(p: ParameterStatus) -> dict:
     v = p.finite_check
     if v is not None:
         out["finite_check"] = {"verdict": v.verdict, "status": v.status, "message": v.message,
-                               "iterations": v.iterations, "converged": v.converged,
+                               "iterations": v.iterations, "converged": v.converged, "scale": list(v.scale),
                                "leftover": [{"delta": d, "sign": int(sg), "rms": r} for d, sg, r in v.leftover]}
     if p.rounding_note:
         out["rounding_note"] = p.rounding_note

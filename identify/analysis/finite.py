@@ -77,6 +77,7 @@ class Verdict:
     message: str = ""
     iterations: int = 0
     converged: bool = True
+    scale: tuple[str, ...] = ()  # among absorbed_by: lengths moved as one common scale (move ∝ nominal)
 
 
 class _Problems:
@@ -281,7 +282,7 @@ def _verdict(exp, t: Test, P: _Problems, res, rms, runs: dict, partial: bool) ->
             return Verdict(t.name, "undecided", movers, leftover, int(res.status[b]),
                            "exact on a subset of the poses only", int(res.iterations[b]), True)
         return Verdict(t.name, "absorbed", movers, leftover, int(res.status[b]), res.message(b),
-                       int(res.iterations[b]), True)
+                       int(res.iterations[b]), True, _common_scale(exp, P, res.x[b], movers))
     big = max(DELTAS)
     doubtful = []
     for (size, sign), bs in runs.items():
@@ -306,6 +307,27 @@ def _movers(P: _Problems, x: np.ndarray) -> tuple[str, ...]:
         return ()
     order = [k for k in np.argsort(-a) if a[k] >= MOVED * top and a[k] > 1e3 * FLOOR]
     return tuple(P.names[k] for k in order)
+
+
+SCALE_RTOL = 1e-4  # moves proportional to nominal lengths to this are one scale (a finite-move solution)
+
+
+def _common_scale(exp, P: _Problems, x: np.ndarray, movers) -> tuple[str, ...]:
+    """The movers that are lengths moved in proportion to their nominal values (robot lengths
+    and the method's length unknowns), if at least two share the largest such group."""
+    nominal = np.r_[exp.model.values[P.index], exp.unknown_values]
+    si = x * P.scale
+    names = P.names
+    cand = [k for k, nm in enumerate(names) if nm in movers and P.bound[k] == LENGTH_BOUND and nominal[k] != 0]
+    if len(cand) < 2:
+        return ()
+    ratio = {k: si[k] / nominal[k] for k in cand}
+    best: list[int] = []
+    for k in cand:
+        group = [j for j in cand if abs(ratio[j] - ratio[k]) <= SCALE_RTOL * abs(ratio[k])]
+        if len(group) > len(best):
+            best = group
+    return tuple(names[k] for k in best) if len(best) >= 2 else ()
 
 
 def _exact_on_all(exp, P: _Problems, x: np.ndarray, rows: np.ndarray) -> bool:

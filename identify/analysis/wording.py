@@ -19,6 +19,15 @@ def _sym(exp, names) -> list[str]:
     return [by.get(n, n) for n in names]
 
 
+def absorbers(exp, v) -> str:
+    """'D5 and a common scale of A2, A3, D4, point1_x, …' or the plain list of movers."""
+    if not v.scale:
+        return ", ".join(_sym(exp, v.absorbed_by))
+    rest = [nm for nm in v.absorbed_by if nm not in v.scale]
+    scale = "a common scale of " + ", ".join(_sym(exp, v.scale))
+    return (", ".join(_sym(exp, rest)) + " and " + scale) if rest else scale
+
+
 def apply_estimated(result, est) -> None:
     """Copy the estimated-set verdicts onto the table's rows."""
     for p in result.parameters:
@@ -40,7 +49,7 @@ def estimated_text(exp, p) -> str:
         if v is None:
             return "yes (finite moves not checked)" if p.estimated else ""
         if p.finite_moves == "absorbed":
-            return f"no: absorbed by {', '.join(_sym(exp, p.absorbed_by))}"
+            return f"no: absorbed by {absorbers(exp, v)}"
         if p.finite_moves == "undecided":
             return f"yes, undecided for finite moves ({v.message})"
         return "yes"
@@ -48,7 +57,7 @@ def estimated_text(exp, p) -> str:
         if p.finite_moves == "identified":
             return "can be added alone (--include-weak)"
         if p.finite_moves == "absorbed":
-            return f"not even alone: absorbed by {', '.join(_sym(exp, p.absorbed_by))}"
+            return f"not even alone: absorbed by {absorbers(exp, v)}"
         return f"undecided alone ({v.message})"
     return ""
 
@@ -78,7 +87,7 @@ def estimated_notes(exp, result, est) -> list[str]:
     for nm in est.left:
         v = est.verdicts[nm]
         out.append(f"{_sym(exp, [nm])[0]} left the estimated set: a finite move of it is absorbed exactly by "
-                   f"{', '.join(_sym(exp, v.absorbed_by))}.")
+                   f"{absorbers(exp, v)}.")
     bad_u = [u for u in est.unknowns if est.verdicts[u].verdict == "absorbed"]
     if bad_u:
         out.append(f"The method's unknowns {', '.join(bad_u)} are not identifiable for finite moves.")
@@ -89,7 +98,7 @@ def estimated_notes(exp, result, est) -> list[str]:
         sw = {w: _sym(exp, [w])[0] for w in weak}
         if never:
             out.append("Weak parameters that cannot be added even alone: " + "; ".join(
-                f"{sw[w]} (absorbed by {', '.join(_sym(exp, est.weak_alone[w].absorbed_by))})" for w in never) + ".")
+                f"{sw[w]} (absorbed by {absorbers(exp, est.weak_alone[w])})" for w in never) + ".")
         if alone:
             txt = f"Weak parameters that can each be added alone (--include-weak): {', '.join(sw[w] for w in alone)}"
             if est.weak_groups:
