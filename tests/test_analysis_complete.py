@@ -197,3 +197,22 @@ def test_nominal_values_rounded_at_1e_4_give_the_same_table(method):
     a, b = analyze(robot, method, seed=0), analyze(rounded, method, seed=0)
     assert _table(a) == _table(b)
     assert a.rank == b.rank and a.complete_rank == b.complete_rank
+
+
+def test_scara_multi_rod_partial_scale_of_three_lengths():
+    """A SCARA with a3 ≠ 0 on rods of known lengths along z: scaling a1, a2, a3 together (and the
+    point's horizontal position) keeps every contact; the relation says so instead of writing the
+    scale out as duplicates (A1 − 20·A3, A2 − 15·A3, ...)."""
+    from identify import fk
+    from identify.methods.contact import with_rod
+
+    robot = load_robot("scara").with_values({"a3": 0.02})
+    p = fk(with_rod(robot, 0.1), np.array([[0.3, 0.8, 0.1, 0.4]]))[0, :3, 3]
+    a = analyze(robot, "multi-rod", {"point": ",".join(repr(float(v)) for v in p)}, profiles=False)
+    rel = a.parameter("a3").relation
+    assert rel.kind == "partial-scale" and set(rel.scaled) == {"a1", "a2", "a3"}
+    # Kept partner a1 carries a2 (col_a2 = β·col_a1 on these two-configuration poses), so the scale
+    # reads b = −(φ_a1 + β·φ_a2)/φ_a3: a change of a3 is the common scale of all three.
+    beta = a.parameter("a2").relation.partners["a1"]
+    assert set(rel.partners) == {"a1"}
+    assert rel.partners["a1"] == pytest.approx(-(0.325 + beta * 0.275) / 0.02, rel=1e-6)
