@@ -239,7 +239,7 @@ def _rounding_notes(given: Experiment, result, order) -> None:
         q = raw.get(p.name)
         if q is not None and q.status is not p.status:
             p.rounding_note = (f"holds only within the rounding of the nominal values; at the values exactly as "
-                               f"given: {q.mark} {q.status.value}")
+                               f"given: {q.status.value}")
 
 
 def _reference_note(free: ParameterStatus, result) -> str:

@@ -160,7 +160,7 @@ def assign_causes(setup, result, reference: dict | None, comp=None, reference_ex
                       "its neighbouring links into one virtual link")
         elif reference is not None and reference.get(p.name):
             p.cause = Cause.EXCITATION
-            p.note = ("these poses do not excite it; it is ○ with a large set of well-spread poses: "
+            p.note = ("these poses do not excite it; it is identifiable with a large set of well-spread poses: "
                       "measure more or better-spread poses")
         elif absorbed:
             p.cause = Cause.ABSORBED

@@ -80,7 +80,7 @@ def estimated_notes(exp, result, est) -> list[str]:
     n_u = len(est.unknowns)
     unk = f" and the method's {n_u} unknowns" if n_u else ""
     ok = all(est.verdicts[nm].verdict == "identified" for nm in est.names + est.unknowns)
-    out = [f"Estimated set: {len(est.names)} ○ parameters{unk}; "
+    out = [f"Estimated set: the {len(est.names)} identifiable parameters{unk}; "
            + ("every one is identified for finite moves" if ok else "see the Estimated column")
            + f" (each fixed at nominal ± {DELTAS[0]:g} and ± {DELTAS[1]:g} in scaled units, the rest refitted from "
            f"up to {STARTS} starts; docs/analysis.md)."]
