@@ -137,6 +137,13 @@ def assign_causes(setup, result, reference: dict | None, comp=None, reference_ex
     `reference_exp`: the reference poses themselves (a joint that the method never moves, such
     as a SCARA's quill on contact poses, is immobile there too: the cause is still immobility).
     `only`: explain only these parameters (names)."""
+    try:
+        _explain(setup, result, reference, comp, reference_exp, only)
+    finally:
+        _WALKS.clear()  # the cached walk must not keep the experiment alive
+
+
+def _explain(setup, result, reference, comp, reference_exp, only) -> None:
     still = immobile_joints(setup)
     fused = {nm: i for i in still for nm in fused_parameters(setup.model, i)}
     ref_still = set(immobile_joints(reference_exp)) if reference_exp is not None else set()
