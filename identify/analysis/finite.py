@@ -154,6 +154,7 @@ class _Evaluator:
         self.batch = max(1, BATCH_POSES // max(n, 1))
         self._stacks: dict[int, tuple] = {}
         self.stackable = self._check_stacking()
+        self.fixed_unknown_columns = self._constant_unknown_columns() if self.stackable and problems.m else None
 
     def _stack(self, k: int):
         """The experiment repeated k times, each copy with its own unknowns (group labels)."""
@@ -183,6 +184,19 @@ class _Evaluator:
         except (ValueError, IndexError):  # unknowns that are not per group (a single plane)
             return False
 
+    def _constant_unknown_columns(self):
+        """The unknowns' columns, if they do not depend on the values (the contact methods' −I
+        pattern): then they are computed once, not once per problem and iteration."""
+        e, P = self.exp, self.P
+        rng = np.random.default_rng(11)
+        cols = []
+        for scale in (0.0, 1e-2):
+            x = rng.uniform(-1, 1, (1, len(P.names))) * scale
+            V, U = P.values(x, np.array([0]))
+            p = tool_points(e.model, e.method.readings(e), V[0], e.rod)[0]
+            cols.append(e.method.unknown_columns(e, self.obs, V[0], U[0], p))
+        return cols[0] if np.array_equal(cols[0], cols[1]) else None
+
     def __call__(self, x: np.ndarray, rows: np.ndarray, jac: bool = True):
         out_c, out_H, out_g = [], [], []
         step = self.batch if self.stackable else 1
@@ -210,8 +224,11 @@ class _Evaluator:
             p, Jp, Jr_, w = tool_points(st.model, method.readings(st), Vp, st.rod, rotation=True, names=P.cols)
             J = method.tool_rows(st, obs, Vp, Ustack, Jp, Jr_, w).reshape(k, self.M, -1)
             if P.m:
-                Jn = np.stack([method.unknown_columns(e, self.obs, V[b], U[b], p[b * n:(b + 1) * n])
-                               for b in range(k)])
+                if self.fixed_unknown_columns is not None:
+                    Jn = np.broadcast_to(self.fixed_unknown_columns, (k, *self.fixed_unknown_columns.shape))
+                else:
+                    Jn = np.stack([method.unknown_columns(e, self.obs, V[b], U[b], p[b * n:(b + 1) * n])
+                                   for b in range(k)])
                 J = np.concatenate([J, Jn], axis=2)
         else:
             rs, Js = [], []
