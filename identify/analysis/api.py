@@ -181,9 +181,9 @@ def analyze(robot, method=None, options=None, *, poses=None, poses_file=None, gr
             say("finite-move checks")
             est = estimated_set(exp, result, progress)
             apply_estimated(result, est)
-        rows = _all_rows(exp, result, reference, comp, F, len(dirs), known)
+        rows = _all_rows(exp, result, reference, comp, F, len(dirs), known, progress)
         if snaps:
-            _rounding_notes(given, result, order)
+            _rounding_notes(given, result, order, progress)
     warnings = list(exp.warnings) + list(result.warnings) + finite_warnings(result, est)
     notes = list(exp.notes) + ([describe(given.robot, snaps)] if snaps else []) + immobility_notes(exp) + completeness_notes(exp, comp) + estimated_notes(exp, result, est)
     return Analysis(robot=exp.model.name, method=exp.method.name, poses=exp.n_poses, rank=result.rank,
@@ -192,7 +192,8 @@ def analyze(robot, method=None, options=None, *, poses=None, poses_file=None, gr
                     completeness=comp)
 
 
-def _all_rows(exp: Experiment, result, reference, comp=None, F=None, n_twists=0, known=()) -> list[ParameterStatus]:
+def _all_rows(exp: Experiment, result, reference, comp=None, F=None, n_twists=0, known=(),
+              progress=None) -> list[ParameterStatus]:
     """The table: the classified free parameters, the known ones (with the status each would
     have were it unknown) and the computed ones, in the incremental order."""
     by_name = {p.name: p for p in result.parameters}
@@ -204,7 +205,7 @@ def _all_rows(exp: Experiment, result, reference, comp=None, F=None, n_twists=0,
             at = {nm: k for k, nm in enumerate(exp.names)}
             at.update({nm: F.p + n_twists + k for k, nm in enumerate(known)})
             Ff = select(F, freed, [at[nm] for nm in freed.names])
-        loose = classify(freed, order=_order_with(freed, result.order), F=Ff)
+        loose = classify(freed, order=_order_with(freed, result.order), F=Ff, progress=progress)
         ref = reference_statuses(replace(reference, known={}) if reference is not None else None, loose.order)
         assign_causes(freed, loose, ref, None, reference, only=set(exp.known))
         if_free = {p.name: p for p in loose.parameters if p.name in exp.known}
@@ -232,9 +233,9 @@ def _all_rows(exp: Experiment, result, reference, comp=None, F=None, n_twists=0,
     return rows
 
 
-def _rounding_notes(given: Experiment, result, order) -> None:
+def _rounding_notes(given: Experiment, result, order, progress=None) -> None:
     """Rows whose status holds only within the rounding of the nominal values say so."""
-    raw = {p.name: p for p in classify(given, order=order).parameters}
+    raw = {p.name: p for p in classify(given, order=order, progress=progress).parameters}
     for p in result.parameters:
         q = raw.get(p.name)
         if q is not None and q.status is not p.status:
