@@ -25,6 +25,7 @@ from __future__ import annotations
 import argparse
 import os
 import platform
+import resource
 import statistics
 import subprocess
 import sys
@@ -41,18 +42,24 @@ def bench_cli(runs: int) -> None:
     cmd = [sys.executable, str(ROOT / "cli.py"), "analyze", "puma560", "--method", "fixed-point"]
     bare = [sys.executable, "-c", "import numpy, scipy.linalg"]
     env = dict(os.environ)
-    times, base = [], []
+    times, base, cpu, cpu0 = [], [], [], []
     for _ in range(runs):  # interleaved, so that both see the same load
-        for c, out in ((bare, base), (cmd, times)):
+        for c, out, cpu_out in ((bare, base, cpu0), (cmd, times, cpu)):
+            r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
             t0 = time.perf_counter()
             subprocess.run(c, cwd=ROOT, stdout=subprocess.DEVNULL, check=True, env=env)
             out.append(time.perf_counter() - t0)
+            r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpu_out.append(r1.ru_utime + r1.ru_stime - r0.ru_utime - r0.ru_stime)
     med, med0 = statistics.median(times), statistics.median(base)
     print(f"(a) identify analyze puma560 --method fixed-point  ({runs} runs, subprocess, stdout -> /dev/null)")
     print(f"    median {med:.3f} s   min {min(times):.3f} s   max {max(times):.3f} s   "
           f"target <= {TARGET_CLI_S:.1f} s median: {'met' if med <= TARGET_CLI_S else 'NOT met'}")
     print(f"    bare 'import numpy, scipy.linalg': median {med0:.3f} s; ratio {med / med0:.2f} "
           f"(target <= 2): {'met' if med <= 2 * med0 else 'NOT met'}")
+    c, c0 = statistics.median(cpu), statistics.median(cpu0)
+    print(f"    CPU time (user + sys, less sensitive to the load): {c:.3f} s against {c0:.3f} s bare, "
+          f"ratio {c / c0:.2f}")
 
 
 def bench_poses(counts: list[int], repeat: int) -> None:
