@@ -45,6 +45,7 @@ PARALLEL_TOL = 1e-9
 """MDH -> Hayati picks the revolute rows i >= 2 with |sin α_{i-1}| < PARALLEL_TOL (parallel axes)."""
 
 _EXACT_SIN = 1e-15  # |sin α| below this is "exactly" parallel (sin(π) is 1.2e-16 in floating point)
+_ZERO_LENGTH = 1e-200  # m: below this a length is zero (denormal arithmetic keeps only a few bits)
 _PERP_COS = 1e-6  # MDH -> Hayati needs axis i not perpendicular to axis i-1: |cos| above this
 
 _EX = np.array([1.0, 0.0, 0.0])
@@ -158,7 +159,7 @@ def _mdh_row_to_hayati(d_prev: float, alpha: float, a: float, theta: float, d: f
     sd_c = s * d / c
     nr = math.hypot(a, sd_c)
     z0 = d_prev + d / c
-    if nr == 0.0:  # the frame origin is on axis i-1: the MDH x-axis will do (β = 0)
+    if nr < _ZERO_LENGTH:  # the frame origin is on axis i-1: the MDH x-axis will do (β = 0)
         return 0.0, z0 + 0.0, alpha, 0.0, 0.0, theta
     sg = -1.0 if a < 0.0 else 1.0  # x-axis sign: keeps the θ_{i-1} shift φ within ±90°
     ac = abs(c)
