@@ -37,8 +37,11 @@ xyz = st.tuples(lengths, lengths, lengths)
 rpy = st.tuples(angles, angles, angles)
 
 
+ROW_CONVENTIONS = tuple(c for c in CONVENTIONS if c != "urdf")  # URDF placements: tests/test_urdf_model.py
+
+
 @st.composite
-def robots(draw, min_joints: int = 1, max_joints: int = 7, conventions=CONVENTIONS) -> Robot:
+def robots(draw, min_joints: int = 1, max_joints: int = 7, conventions=ROW_CONVENTIONS) -> Robot:
     conv = draw(st.sampled_from(conventions))
     n = draw(st.integers(min_joints, max_joints))
     joints = []

@@ -79,7 +79,7 @@ def _finite(x: float):
 
 def analyze(robot, method=None, options=None, *, poses=None, poses_file=None, group=None, rod=None, seed: int = 0,
             fix=None, convention: str | None = None, gains: bool = False, order=None,
-            profiles: bool = True) -> Analysis:
+            profiles: bool = True, tip: str | None = None, root: str | None = None) -> Analysis:
     """Which parameters can `method` identify on `robot` with these poses?
 
     `robot` is a robot (name, path or `Robot`) built into an experiment with the other
@@ -88,11 +88,11 @@ def analyze(robot, method=None, options=None, *, poses=None, poses_file=None, gr
     """
     if isinstance(robot, Experiment):
         only_experiment(method=method, options=options, poses=poses, poses_file=poses_file, group=group, rod=rod,
-                         fix=fix, convention=convention, gains=gains or None, seed=seed or None)
+                         fix=fix, convention=convention, gains=gains or None, seed=seed or None, tip=tip, root=root)
         exp = robot
     else:
         exp = experiment(robot, method, options, fix=fix, poses=poses, poses_file=poses_file, group=group, rod=rod,
-                         seed=seed, convention=convention, gains=gains)
+                         seed=seed, convention=convention, gains=gains, tip=tip, root=root)
     order = parse_order(order, exp) if order is not None else None
     with single_thread_blas():
         result = classify(exp, order=order, profiles=profiles)

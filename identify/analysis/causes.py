@@ -39,7 +39,7 @@ def fused_parameters(robot, joint: int) -> set[str]:
     lo = by_joint.get(joint - 1, -1)
     hi = by_joint.get(joint + 1, len(robot.steps))
     names = robot.all_parameter_names
-    return {names[robot.steps[k].param] for k in range(lo + 1, hi)}
+    return {names[robot.steps[k].param] for k in range(lo + 1, hi) if robot.steps[k].param >= 0}
 
 
 def _step_of(robot, name):

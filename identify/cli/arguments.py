@@ -26,9 +26,11 @@ OPTION_FIELDS = _option_fields()
 
 
 def add_robot_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("robot", metavar="ROBOT", help="a built-in robot name or a robot YAML file")
+    p.add_argument("robot", metavar="ROBOT", help="a built-in robot name, a robot YAML file or a URDF file")
+    p.add_argument("--tip", metavar="LINK", help="URDF: the link at the end of the chain (default: the only leaf)")
+    p.add_argument("--root", metavar="LINK", help="URDF: the link at the start of the chain (default: the root)")
     p.add_argument("--convention", choices=CONVENTIONS, help="convert the robot first "
-                   "(hayati replaces d by a rotation beta about y at parallel axes)")
+                   "(hayati replaces d by a rotation beta about y at parallel axes; urdf: joint placements)")
 
 
 def add_experiment_arguments(p: argparse.ArgumentParser, poses: bool = True) -> None:
@@ -63,7 +65,7 @@ def method_options(args) -> dict:
 def experiment_kwargs(args) -> dict:
     """The front door's arguments from parsed command-line arguments."""
     return dict(method=args.method, options=method_options(args), fix=args.fix, seed=args.seed,
-                convention=args.convention, gains=args.gains)
+                convention=args.convention, gains=args.gains, tip=args.tip, root=args.root)
 
 
 __all__ = ["OPTION_FIELDS", "add_experiment_arguments", "add_robot_arguments", "experiment_kwargs",

@@ -28,7 +28,7 @@ def add_jacobian(sub) -> None:
 
 def run_jacobian(args) -> int:
     check_output(args.output)
-    robot = prepare_robot(args.robot, args.convention)
+    robot = prepare_robot(args.robot, args.convention, tip=args.tip, root=args.root)
     if args.symbolic:
         if args.measure != "position":
             raise InputError("the symbolic report has the position columns only", "--measure")

@@ -34,5 +34,5 @@ def add_show(sub) -> None:
 
 def run_show(args) -> int:
     check_output(args.output)
-    write_text(robot_table(prepare_robot(args.robot, args.convention)), args.output)
+    write_text(robot_table(prepare_robot(args.robot, args.convention, tip=args.tip, root=args.root)), args.output)
     return 0

@@ -131,7 +131,7 @@ DEFAULT_CANDIDATES = 1000
 def select_poses(robot, method=None, options=None, *, count: int | None = None, minimum: bool = False,
                  candidates: int | None = None, candidates_file=None, criterion: str = "O1", seed: int = 0,
                  fix=None, convention: str | None = None, gains: bool = False, n_random: int = RANDOM_SETS,
-                 progress=None, design: bool = True) -> Selection:
+                 progress=None, design: bool = True, tip: str | None = None, root: str | None = None) -> Selection:
     """Choose `count` poses (default: the method's; `minimum`: the fewest that give full rank)
     for a measurement method from candidate poses, maximising `criterion` (O1..O5).
 
@@ -145,7 +145,7 @@ def select_poses(robot, method=None, options=None, *, count: int | None = None, 
         raise InputError("give either a count or minimum, not both", "--min")
     if isinstance(robot, Experiment):
         only_experiment(method=method, options=options, candidates=candidates, candidates_file=candidates_file,
-                        fix=fix, convention=convention, gains=gains or None, seed=seed or None)
+                        fix=fix, convention=convention, gains=gains or None, seed=seed or None, tip=tip, root=root)
         cands = robot
     else:
         if candidates_file is None:
@@ -157,7 +157,7 @@ def select_poses(robot, method=None, options=None, *, count: int | None = None, 
         elif candidates is not None:
             raise InputError("give either a candidate count or a candidates file, not both", "--candidates-file")
         cands = experiment(robot, method, options, fix=fix, poses=candidates, poses_file=candidates_file, seed=seed,
-                           convention=convention, gains=gains)
+                           convention=convention, gains=gains, tip=tip, root=root)
     with single_thread_blas():
         if minimum:
             count = min_full_rank(cands, progress=progress).count

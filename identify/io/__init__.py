@@ -1,9 +1,13 @@
-"""Layer 2, input and output: robot files, poses and data CSVs, data-set loaders, and writing
-outputs atomically."""
+"""Layer 2, input and output: robot files (YAML and URDF, read and written), poses and data
+CSVs, data-set loaders, and writing outputs atomically."""
 from .datasets import ur5_lasertracker, ur5_lasertracker_file
 from .output import check_output, write_text
 from .poses_file import poses_csv, read_poses
 from .robot_file import builtin_names, load_robot, robot_from_dict
+from .robot_yaml import robot_yaml
+from .urdf import is_urdf, load_urdf, read_chain, urdf_fk
+from .urdf_out import calibrated_urdf, robot_urdf, write_calibrated_urdf
 
-__all__ = ["builtin_names", "check_output", "load_robot", "poses_csv", "read_poses", "robot_from_dict",
-           "ur5_lasertracker", "ur5_lasertracker_file", "write_text"]
+__all__ = ["builtin_names", "calibrated_urdf", "check_output", "is_urdf", "load_robot", "load_urdf", "poses_csv",
+           "read_chain", "read_poses", "robot_from_dict", "robot_urdf", "robot_yaml", "ur5_lasertracker",
+           "ur5_lasertracker_file", "urdf_fk", "write_calibrated_urdf", "write_text"]

@@ -12,6 +12,7 @@ import yaml
 
 from ..errors import InputError
 from ..model import CONVENTIONS, Joint, Robot
+from .urdf import is_urdf, load_urdf
 
 MODELS_DIR = Path(__file__).resolve().parent.parent / "models"
 LENGTH_UNITS = {"m": 1.0, "mm": 1e-3}
@@ -24,9 +25,17 @@ def builtin_names() -> list[str]:
     return sorted(p.stem for p in MODELS_DIR.glob("*.yaml"))
 
 
-def load_robot(name_or_path) -> Robot:
-    """A built-in robot by name (see `identify robots`) or a robot YAML file by path."""
+def load_robot(name_or_path, tip: str | None = None, root: str | None = None) -> Robot:
+    """A built-in robot by name (see `identify robots`), a robot YAML file by path, or the
+    chain from `root` to `tip` of a URDF file (`urdf.load_urdf`)."""
     key = str(name_or_path)
+    if is_urdf(key):
+        return load_urdf(key, tip, root)
+    if key.lower().endswith(".xacro"):
+        raise InputError("a xacro file: expand it to a URDF first (xacro robot.urdf.xacro > robot.urdf)", key)
+    for option, value in (("--tip", tip), ("--root", root)):
+        if value is not None:
+            raise InputError(f"{option} applies to URDF robots (a .urdf file) only", option)
     builtin = MODELS_DIR / f"{key}.yaml"
     if "/" not in key and builtin.is_file():
         return _load_file(builtin, label=key)
@@ -89,8 +98,11 @@ def robot_from_dict(doc, label: str = "<robot>") -> Robot:
     if not isinstance(name, str) or not name:
         raise InputError("must be a non-empty string", at("name"))
     conv = doc.get("convention", "mdh")
+    if conv == "urdf":
+        raise InputError("a robot in URDF placements is a URDF file: give the .urdf itself", at("convention"))
     if conv not in CONVENTIONS:
-        raise InputError(f"unknown convention {conv!r} (use {', '.join(CONVENTIONS)})", at("convention"))
+        raise InputError(f"unknown convention {conv!r} (use {', '.join(c for c in CONVENTIONS if c != 'urdf')})",
+                         at("convention"))
     units = doc.get("units") or {}
     _check_keys(units, {"length", "angle"}, at("units"))
     lu, au = units.get("length", "m"), units.get("angle", "deg")

@@ -51,7 +51,7 @@ def walk(robot: Robot, Q, values: np.ndarray | None = None, record: bool = False
     origin = np.zeros((1, 3))
     s_axis, s_origin = [], []
     for s in robot.steps:
-        amount = vals[s.param]
+        amount = s.const if s.param < 0 else vals[s.param]  # a constant step has no parameter
         if s.joint >= 0:
             qj = Q[:, s.joint]
             amount = amount + (qj if s.gain < 0 else vals[s.gain] * qj)

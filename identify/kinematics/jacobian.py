@@ -22,7 +22,7 @@ def jacobian_blocks(robot: Robot, Q, values: np.ndarray | None = None, names=Non
     w = walk(robot, Q, values, record=True)
     names = robot.parameter_names if names is None else names
     index = {nm: k for k, nm in enumerate(robot.all_parameter_names)}
-    owner = {s.param: k for k, s in enumerate(robot.steps)}
+    owner = {s.param: k for k, s in enumerate(robot.steps) if s.param >= 0}  # constant steps have no column
     gain_of = {s.gain: k for k, s in enumerate(robot.steps) if s.gain >= 0}
     N = w.origin.shape[0]
     p = w.origin

@@ -107,7 +107,8 @@ class Experiment:
 
 
 def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=None, rod=None,
-               poses_file=None, seed: int = 0, convention: str | None = None, gains: bool = False) -> Experiment:
+               poses_file=None, seed: int = 0, convention: str | None = None, gains: bool = False,
+               tip: str | None = None, root: str | None = None) -> Experiment:
     """Build and validate an experiment.
 
     `robot`: a `Robot`, a built-in name or a YAML path. `method`: a method name (default
@@ -115,8 +116,9 @@ def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=
     mapping (text or numbers) or its Options instance. `fix`: known parameters, a mapping
     {name or symbol: SI value} or "NAME=VALUE" strings. `poses`: a count of random valid poses
     (default: the method's) or an (N, n) array with optional `group`/`rod`; or `poses_file`.
+    `tip`, `root`: the chain of a URDF file (see `identify.io.load_urdf`).
     """
-    robot = prepare_robot(robot, convention, gains)
+    robot = prepare_robot(robot, convention, gains, tip, root)
     if method is None:
         method = "closed-loop" if robot.closed else "pose"
     m = get_method(method)
@@ -151,9 +153,13 @@ def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=
     return exp.with_poses(poses, group, rod, source="poses")
 
 
-def prepare_robot(robot, convention: str | None = None, gains: bool = False) -> Robot:
-    """A robot by name, path or `Robot`, converted to `convention`, with gains switched on."""
-    robot = robot if isinstance(robot, Robot) else load_robot(robot)
+def prepare_robot(robot, convention: str | None = None, gains: bool = False, tip: str | None = None,
+                  root: str | None = None) -> Robot:
+    """A robot by name, path (YAML, or URDF from `root` to `tip`) or `Robot`, converted to
+    `convention`, with gains switched on."""
+    if isinstance(robot, Robot) and (tip is not None or root is not None):
+        raise InputError("--tip and --root choose the chain of a URDF file, not of a Robot", "--tip")
+    robot = robot if isinstance(robot, Robot) else load_robot(robot, tip, root)
     if convention is not None:
         if convention not in CONVENTIONS:
             raise InputError(f"unknown convention {convention!r} (use {', '.join(CONVENTIONS)})", "--convention")

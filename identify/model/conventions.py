@@ -38,6 +38,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from .placements import rows_to_urdf, urdf_to_rows
 from .robot import CONVENTIONS, Robot
 from .rotations import frame_matrix, rot3, rpy_from_rotation
 
@@ -273,15 +274,22 @@ def hayati_to_mdh(robot: Robot) -> Robot:
 
 
 def convert(robot: Robot, target: str) -> Robot:
-    """The same robot (same FK) in convention `target` ('dh', 'mdh' or 'hayati').
+    """The same robot (same FK) in convention `target` ('dh', 'mdh', 'hayati' or 'urdf').
 
     To Hayati, the rows with axes parallel to the previous one become Hayati rows (see
-    `mdh_to_hayati`). A robot already in `target` is returned unchanged.
+    `mdh_to_hayati`; from URDF placements, axes within `placements.NEAR_PARALLEL`). To and
+    from 'urdf' (joint placements) see `placements`. A robot already in `target` is returned
+    unchanged.
     """
     if target not in CONVENTIONS:
         raise ValueError(f"unknown convention {target!r} (use {', '.join(CONVENTIONS)})")
     if robot.convention == target:
         return robot
+    if robot.convention == "urdf":  # through the joint-axis geometry
+        rows = urdf_to_rows(robot, "hayati" if target == "hayati" else "mdh")
+        return mdh_to_dh(rows) if target == "dh" else rows
+    if target == "urdf":
+        return rows_to_urdf(dh_to_mdh(robot) if robot.convention == "dh" else robot)
     if robot.convention == "dh":
         mdh = dh_to_mdh(robot)
     elif robot.convention == "hayati":

@@ -18,6 +18,12 @@ class Family(Enum):
     ALPHA = "alpha"  # link twist
     THETA = "theta"  # joint angle offset
     BETA = "beta"  # Hayati's twist about y at parallel axes
+    X = "x"  # URDF joint placement (convention "urdf"): origin x of joint i in link i-1
+    Y = "y"
+    Z = "z"
+    ROLL = "roll"  # placement rotation Rz(yaw)·Ry(pitch)·Rx(roll), as a URDF origin's rpy
+    PITCH = "pitch"
+    YAW = "yaw"
     GAIN = "gain"  # joint transducer gain k_i (θ = k·q + offset)
     BASE = "base"  # base (or tracker) frame
     TOOL = "tool"  # tool point or frame on the last link
@@ -40,10 +46,13 @@ class Unit(Enum):
 OPTIONAL_FAMILIES = (Family.GAIN, Family.BASE, Family.TOOL)
 
 _GREEK = {Family.ALPHA: ("α", r"\alpha"), Family.THETA: ("θ", r"\theta"), Family.BETA: ("β", r"\beta")}
+# The placement families of the "urdf" convention, in table order.
+PLACEMENT_FAMILIES = (Family.X, Family.Y, Family.Z, Family.ROLL, Family.PITCH, Family.YAW)
 _LINK_UNITS = {Family.A: Unit.LENGTH, Family.D: Unit.LENGTH, Family.ALPHA: Unit.ANGLE, Family.THETA: Unit.ANGLE,
-               Family.BETA: Unit.ANGLE, Family.GAIN: Unit.GAIN}
+               Family.BETA: Unit.ANGLE, Family.GAIN: Unit.GAIN, Family.X: Unit.LENGTH, Family.Y: Unit.LENGTH,
+               Family.Z: Unit.LENGTH, Family.ROLL: Unit.ANGLE, Family.PITCH: Unit.ANGLE, Family.YAW: Unit.ANGLE}
 _LINK_PREFIX = {Family.A: "a", Family.D: "d", Family.ALPHA: "alpha", Family.THETA: "theta", Family.BETA: "beta",
-                Family.GAIN: "k"}
+                Family.GAIN: "k", **{f: f.value for f in PLACEMENT_FAMILIES}}
 FRAME_AXES = ("x", "y", "z", "roll", "pitch", "yaw")
 
 
@@ -69,6 +78,9 @@ def link_parameter(family: Family, index: int, joint: int) -> Parameter:
     if family in _GREEK:
         sym, tex = _GREEK[family]
         symbol, latex = f"{sym}{index}", f"{tex}_{{{index}}}"
+    elif family in PLACEMENT_FAMILIES:  # x1, roll1: as a URDF origin names them
+        tex = prefix if len(prefix) == 1 else rf"\mathrm{{{prefix}}}"
+        symbol, latex = f"{prefix}{index}", f"{tex}_{{{index}}}"
     else:
         symbol, latex = f"{prefix.upper()}{index}", f"{prefix}_{{{index}}}"
     return Parameter(f"{prefix}{index}", family, _LINK_UNITS[family], joint, symbol, latex)
@@ -98,5 +110,5 @@ def lookup(parameters, key: str) -> Parameter | None:
     return None
 
 
-__all__ = ["FRAME_AXES", "Family", "OPTIONAL_FAMILIES", "Parameter", "Unit", "frame_parameter", "link_parameter",
-           "lookup", "method_parameter"]
+__all__ = ["FRAME_AXES", "Family", "OPTIONAL_FAMILIES", "PLACEMENT_FAMILIES", "Parameter", "Unit", "frame_parameter",
+           "link_parameter", "lookup", "method_parameter"]

@@ -1,4 +1,5 @@
-"""The robot model: joints in DH, modified DH (Craig) or Hayati form, plus base and tool.
+"""The robot model: joints in DH, modified DH (Craig), Hayati or URDF-placement form, plus base
+and tool.
 
 Everything here is SI (metres, radians). A robot is compiled (`compile.py`) into a flat
 sequence of elementary transforms ("steps"), each a rotation or translation about one local
@@ -7,15 +8,16 @@ every convention and every parameter family is handled by the same code.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 
 import numpy as np
 
 from .compile import Layout, Step, compile_robot
-from .parameters import OPTIONAL_FAMILIES, Family, Parameter
+from .parameters import OPTIONAL_FAMILIES, PLACEMENT_FAMILIES, Family, Parameter
 
-CONVENTIONS = ("dh", "mdh", "hayati")
+CONVENTIONS = ("dh", "mdh", "hayati", "urdf")
 
 
 @dataclass(frozen=True)
@@ -24,6 +26,14 @@ class Joint:
 
     `beta` is not None only for a Hayati row, which then has no `d` parameter.
     `passive` marks an unsensed joint (a hinge closing a loop): its angle is computed.
+
+    Convention "urdf" (a URDF joint's placement): the joint frame sits at `x, y, z` in the
+    previous link's frame, turned by the constant `frame_rpy` (the URDF origin's rpy, R =
+    Rz(yaw)·Ry(pitch)·Rx(roll)) and then by the parameters `roll, pitch, yaw` about its own
+    axes (Rz(yaw)·Ry(pitch)·Rx(roll), 0 as read: the rotation a calibration corrects, free of
+    the gimbal lock a URDF origin with pitch ±90° would put into its own rpy); it turns (R) or
+    slides (P) along the unit vector `axis` of that frame by q + `theta` (or q + `d`); `a`,
+    `alpha` stay 0. `name` is the joint's name in its source (the URDF joint), if any.
     """
 
     type: str = "R"
@@ -35,6 +45,20 @@ class Joint:
     limits: tuple[float, float] | None = None
     passive: bool = False
     gain: float = 1.0  # joint transducer gain k_i: θ_i = k_i·q_i + offset (a parameter when on)
+    x: float = 0.0  # the placement of convention "urdf" (see above)
+    y: float = 0.0
+    z: float = 0.0
+    roll: float = 0.0
+    pitch: float = 0.0
+    yaw: float = 0.0
+    frame_rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    axis: tuple[float, float, float] = (0.0, 0.0, 1.0)
+    name: str = ""
+
+    @property
+    def placement(self) -> tuple[float, ...]:
+        """(x, y, z, roll, pitch, yaw) of a "urdf" joint: its placement parameters."""
+        return (self.x, self.y, self.z, self.roll, self.pitch, self.yaw)
 
 
 @dataclass(frozen=True)
@@ -61,6 +85,13 @@ class Robot:
             raise ValueError(f"unknown convention {self.convention!r}")
         if self.convention != "hayati" and any(j.beta is not None for j in self.joints):
             raise ValueError(f"{self.name}: beta is only allowed in a hayati robot")
+        if self.convention == "urdf":
+            if any(j.a != 0.0 or j.alpha != 0.0 or j.beta is not None for j in self.joints):
+                raise ValueError(f"{self.name}: a urdf robot places its joints by x, y, z, roll, pitch, yaw")
+            if any(abs(math.hypot(*j.axis) - 1.0) > 1e-12 for j in self.joints):
+                raise ValueError(f"{self.name}: joint axes must be unit vectors")
+        elif any(any(j.placement) or any(j.frame_rpy) or j.axis != (0.0, 0.0, 1.0) for j in self.joints):
+            raise ValueError(f"{self.name}: placements and axes are only allowed in a urdf robot")
         bad = set(self.families) - set(OPTIONAL_FAMILIES)
         if bad:
             raise ValueError(f"not an optional parameter family: {sorted(f.value for f in bad)}")
@@ -96,8 +127,9 @@ class Robot:
     @cached_property
     def active_parameters(self) -> tuple[Parameter, ...]:
         """The parameters of the link families plus the switched-on families, in the notes'
-        table order: a, d, alpha, theta, beta, gains, base, tool."""
-        on = {Family.A, Family.D, Family.ALPHA, Family.THETA, Family.BETA} | set(self.families)
+        table order: a, d, alpha, theta, beta (or a "urdf" robot's placements and offsets),
+        gains, base, tool."""
+        on = {Family.A, Family.D, Family.ALPHA, Family.THETA, Family.BETA, *PLACEMENT_FAMILIES} | set(self.families)
         return tuple(p for p in self.parameters if p.family in on)
 
     @cached_property
@@ -139,9 +171,10 @@ class Robot:
 
     @cached_property
     def reach(self) -> float:
-        """Characteristic length L: the sum of |a| and |d| over rows and tool (an upper bound on
-        the distance from the first axis to the tip). Used to scale angles against lengths."""
-        total = sum(abs(j.a) + abs(j.d) for j in self.joints) + float(np.linalg.norm(self.tool_xyz))
+        """Characteristic length L: the sum of |a|, |d| and placement distances over rows, and
+        the tool's (an upper bound on the distance from the first axis to the tip). Used to scale angles against lengths."""
+        total = sum(abs(j.a) + abs(j.d) + math.hypot(j.x, j.y, j.z) for j in self.joints)
+        total += float(np.linalg.norm(self.tool_xyz))
         return total if total > 0 else 1.0
 
     # -- derived robots --------------------------------------------------------------------

@@ -4,6 +4,8 @@ from __future__ import annotations
 import math
 
 from ..model import Robot
+from ..model.placements import placement_matrix
+from ..model.rotations import rpy_from_rotation
 
 
 def _fmt(x: float, deg: bool = False) -> str:
@@ -20,8 +22,34 @@ def _plus(var: str, offset: float, deg: bool) -> str:
     return f"{var} − {v[1:]}" if v.startswith("-") else f"{var} + {v}"
 
 
+def _placements(robot: Robot) -> list[str]:
+    """The rows of a "urdf" robot: each joint's placement (URDF origin) and axis."""
+    head = ["i", "joint", "type", "xyz (m)", "rpy (°)", "axis", "q_i", "limits"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for i, j in enumerate(robot.joints, start=1):
+        xyz = ", ".join(_fmt(v) for v in (j.x, j.y, j.z))
+        rpy = ", ".join(_fmt(v, True) for v in rpy_from_rotation(placement_matrix(j)[:3, :3]))
+        var = _plus(f"q{i}", j.theta, True) if j.type == "R" else _plus(f"q{i}", j.d, False)
+        lines.append("| " + " | ".join([str(i), j.name or "—", j.type, xyz, rpy, ", ".join(_fmt(v) for v in j.axis),
+                                        var, _limits(j)]) + " |")
+    return lines
+
+
+def _limits(j) -> str:
+    if j.limits is None:
+        return "—"
+    lo, hi = (math.degrees(v) for v in j.limits) if j.type == "R" else j.limits
+    return f"[{lo:.6g}, {hi:.6g}]"
+
+
 def robot_table(robot: Robot) -> str:
     """Markdown: one row per joint, angles in degrees, lengths in metres, as the notes print."""
+    if robot.convention == "urdf":
+        lines = [f"# {robot.name} (URDF placements, {robot.n} joints)", ""]
+        if robot.source:
+            lines += [f"Source: {robot.source}", ""]
+        lines += _placements(robot) + [""]
+        return "\n".join(lines + _frames(robot)) + "\n"
     dh = robot.convention == "dh"
     if dh:
         head = ["i", "type", "θ_i (°)", "d_i (m)", "a_i (m)", "α_i (°)", "limits"]
@@ -39,11 +67,7 @@ def robot_table(robot: Robot) -> str:
         th = _plus(f"q{i}", j.theta, True) if j.type == "R" else _fmt(j.theta, True)
         if j.passive:
             th = _plus("#", j.theta, True)
-        if j.limits is None:
-            lim = "—"
-        else:
-            lo, hi = (math.degrees(v) for v in j.limits) if j.type == "R" else j.limits
-            lim = f"[{lo:.6g}, {hi:.6g}]"
+        lim = _limits(j)
         if dh:
             row = [str(i), j.type, th, d, _fmt(j.a), _fmt(j.alpha, True), lim]
         else:
@@ -53,6 +77,11 @@ def robot_table(robot: Robot) -> str:
                 row.insert(4, "—" if j.beta is None else _fmt(j.beta, True))
         lines.append("| " + " | ".join(row) + " |")
     lines.append("")
+    return "\n".join(lines + _frames(robot)) + "\n"
+
+
+def _frames(robot: Robot) -> list[str]:
+    lines = []
     if any(robot.base_xyz) or any(robot.base_rpy):
         lines.append(f"Base: xyz ({', '.join(map(_fmt, robot.base_xyz))}) m, rpy "
                      f"({', '.join(_fmt(v, True) for v in robot.base_rpy)}) deg")
@@ -61,4 +90,4 @@ def robot_table(robot: Robot) -> str:
         tool += f", rpy ({', '.join(_fmt(v, True) for v in robot.tool_rpy)}) deg"
     lines.append(tool)
     lines += ["", f"Parameters ({len(robot.parameter_names)}): " + ", ".join(robot.parameter_names)]
-    return "\n".join(lines) + "\n"
+    return lines

@@ -154,7 +154,7 @@ def _walk(robot: Robot, vals, q, start: int, stop: int, simplify: bool, float_tr
     fix = (lambda m: m.applyfunc(tidy)) if simplify else (lambda m: m)
     for k in range(start, stop):
         s = robot.steps[k]
-        amount = vals[s.param]
+        amount = exact_value(s.const, s.kind == "R") if s.param < 0 else vals[s.param]  # constant step
         if s.joint >= 0:
             amount = amount + (q[s.joint] if s.gain < 0 else vals[s.gain] * q[s.joint])
         s_axis[k], s_origin[k], s_frame[k] = cols[s.axis], origin, cols
@@ -292,7 +292,7 @@ def _columns(robot: Robot, w: SymbolicWalk, names, measure: str, local: bool = F
     unknown = [nm for nm in names if nm not in index]
     if unknown:
         raise ValueError(f"{robot.name}: unknown parameter(s) {unknown}")
-    owner = {s.param: k for k, s in enumerate(robot.steps)}
+    owner = {s.param: k for k, s in enumerate(robot.steps) if s.param >= 0}
     gain_of = {s.gain: k for k, s in enumerate(robot.steps) if s.gain >= 0}
     m, pre, R0, t0 = frame if frame is not None else (0, None, None, None)
     moving = [local and f is not None and any(c.has(*w.q) for col in f for c in col) for f in w.step_frame]

@@ -1,0 +1,192 @@
+"""Writing URDFs.
+
+`calibrated_urdf` writes the original file back with corrected joint origins: each moving
+joint's origin becomes its calibrated placement with its offset folded in (planners ignore
+<calibration> tags), the fixed joints before it left as they were; names, links, limits,
+inertias, meshes, comments and everything else are untouched. `robot_urdf` writes a new URDF
+for a robot from a DH, MDH or Hayati file. ElementTree only edits and prints the XML; reading
+a URDF's kinematics is yourdfpy's (`urdf.read_chain`).
+"""
+from __future__ import annotations
+
+import io
+import xml.etree.ElementTree as ET
+
+import numpy as np
+
+from ..errors import InputError
+from ..model import Joint, Robot, convert
+from ..model.placements import motion_matrix, placement_matrix
+from ..model.rotations import frame_matrix, rpy_from_rotation
+from .output import write_text
+from .urdf import read_chain
+
+
+def _num(v: float, snap: float) -> str:
+    """Shortest round-trip text of v; rounding residue below `snap` (same unit) is 0."""
+    v = float(v)
+    return repr(0.0 if abs(v) < snap else v + 0.0)
+
+
+def _origin_attrs(T: np.ndarray, L: float) -> dict[str, str]:
+    """xyz and rpy of a 4×4 transform as URDF text. Snapping: 1e-15·L for lengths, 1e-15 rad
+    for angles, far below anything a URDF consumer resolves (and below the 1e-12 FK check)."""
+    rpy = rpy_from_rotation(T[:3, :3])
+    return {"xyz": " ".join(_num(v, 1e-15 * L) for v in T[:3, 3]), "rpy": " ".join(_num(v, 1e-15) for v in rpy)}
+
+
+def _check_writable(robot: Robot, where: str) -> None:
+    if robot.closed:
+        raise InputError(f"{robot.name} is a closed loop (loop: closed): a URDF holds a tree, not a loop", where)
+    bad = [i for i, j in enumerate(robot.joints, start=1) if j.gain != 1.0]
+    if bad:
+        raise InputError(f"joint gains (k{bad[0]} = {robot.joints[bad[0] - 1].gain:g}) cannot be written to a URDF",
+                         where)
+
+
+def _offset_motion(j: Joint) -> np.ndarray:
+    return motion_matrix(j, j.theta if j.type == "R" else j.d)
+
+
+def robot_urdf(robot: Robot, where: str = "--to urdf") -> str:
+    """A new URDF for `robot` (any convention): links base_link, link1..linkn and tool0; joint
+    i's origin is its placement with the offset folded in; a base frame other than the identity
+    becomes a fixed joint from a root link `world`. Its FK from the root to tool0 is the
+    robot's. Joints without limits are continuous (revolute) or limited to ±reach (prismatic,
+    since a URDF prismatic joint needs limits); effort and velocity are written as 0."""
+    _check_writable(robot, where)
+    r = convert(robot, "urdf")
+    L = r.reach
+    root = ET.Element("robot", {"name": r.name})
+    root.append(ET.Comment(f" written by identify from {robot.convention.upper()} robot {robot.name!r}"
+                           + (f" ({robot.source})" if robot.source else "") + " "))
+    base = frame_matrix(r.base_xyz, r.base_rpy)
+    parent = "base_link"
+    if not np.array_equal(base, np.eye(4)):
+        ET.SubElement(root, "link", {"name": "world"})
+        _joint(root, "base_joint", "fixed", "world", "base_link", _origin_attrs(base, L))
+    ET.SubElement(root, "link", {"name": "base_link"})
+    for i, (j, lim) in enumerate(zip(r.joints, r.limits), start=1):
+        child = f"link{i}"
+        ET.SubElement(root, "link", {"name": child})
+        kind = "prismatic" if j.type == "P" else ("revolute" if j.limits is not None else "continuous")
+        el = _joint(root, j.name or f"joint{i}", kind, parent, child,
+                    _origin_attrs(placement_matrix(j) @ _offset_motion(j), L))
+        ET.SubElement(el, "axis", {"xyz": " ".join(_num(v, 1e-15) for v in j.axis)})
+        if kind != "continuous":
+            ET.SubElement(el, "limit", {"lower": repr(float(lim[0])), "upper": repr(float(lim[1])), "effort": "0",
+                                        "velocity": "0"})
+        parent = child
+    ET.SubElement(root, "link", {"name": "tool0"})
+    _joint(root, "tool_joint", "fixed", parent, "tool0", _origin_attrs(frame_matrix(r.tool_xyz, r.tool_rpy), L))
+    ET.indent(root, space="  ")
+    return '<?xml version="1.0"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
+
+
+def _joint(root, name: str, kind: str, parent: str, child: str, origin: dict):
+    el = ET.SubElement(root, "joint", {"name": name, "type": kind})
+    ET.SubElement(el, "parent", {"link": parent})
+    ET.SubElement(el, "child", {"link": child})
+    ET.SubElement(el, "origin", origin)
+    return el
+
+
+def calibrated_urdf(source, robot: Robot, tip: str | None = None, root: str | None = None, *, tool: bool = False,
+                    base: bool = False, where: str = "--output-robot") -> str:
+    """The URDF at `source` with the chain from `root` to `tip` set to `robot`'s parameter
+    values: `robot` is that chain as `urdf.load_urdf` reads it ("urdf" convention, same moving
+    joints), with changed placements and offsets (a calibration's result).
+
+    Each moving joint J gets the origin O' with F·O' = P·M(offset), F the fixed joints between
+    the previous moving joint and J (left as they are), P the robot's placement, M the motion
+    by the offset; joints whose origin does not change keep their text. The base frame (in a
+    calibration, the tracker's frame) is not part of the robot: `base=True` folds it into the
+    first moving joint. The tool (a measured target, if the calibration estimated it) is not
+    written unless `tool=True`, which sets the last fixed joint before the tip. The written
+    file's FK from root to tip is then `identify.fk(robot)` with the base (unless `base`) and
+    the tool (unless `tool`) as the file had them.
+    """
+    source = str(source)
+    chain = read_chain(source, tip, root)
+    _check_writable(robot, where)
+    moving = chain.moving
+    names = [j.name for j in robot.joints]
+    if robot.convention != "urdf" or names != [j.name for j in moving]:
+        raise InputError(f"the robot must be the URDF's chain in its own placements (joints "
+                         f"{', '.join(j.name for j in moving)}); got {robot.convention} joints {', '.join(names)}",
+                         where)
+    tree = _read_tree(source)
+    elements = {el.get("name"): el for el in tree.findall("joint")}
+    L = robot.reach
+    fixed, trailing, k = np.eye(4), [], 0
+    for j in chain.joints:
+        if j.type == "fixed":
+            fixed = fixed @ _matrix(j)
+            trailing.append(j)
+            continue
+        rj = robot.joints[k]
+        u = np.asarray(j.axis, dtype=float)
+        if np.max(np.abs(np.asarray(rj.axis) - u / np.linalg.norm(u))) > 1e-12:
+            raise InputError(f"joint {j.name}: the robot's axis {rj.axis} is not the URDF's {tuple(u)}", where)
+        want = placement_matrix(rj) @ _offset_motion(rj)
+        if k == 0 and base:
+            want = frame_matrix(robot.base_xyz, robot.base_rpy) @ want
+        _set(elements[j.name], np.linalg.solve(fixed, want), _matrix(j), L)
+        fixed, trailing, k = np.eye(4), [], k + 1
+    if tool:
+        want = frame_matrix(robot.tool_xyz, robot.tool_rpy)
+        if robot.tool_rpy is None:  # a tool point: keep the file's rotation
+            want[:3, :3] = fixed[:3, :3]
+        if not trailing:
+            if not _same(want, np.eye(4), L):
+                raise InputError(f"no fixed joint between the last moving joint and {chain.tip!r} to hold the tool",
+                                 where)
+        else:
+            pre = np.eye(4)
+            for j in trailing[:-1]:
+                pre = pre @ _matrix(j)
+            _set(elements[trailing[-1].name], np.linalg.solve(pre, want), _matrix(trailing[-1]), L)
+    return '<?xml version="1.0"?>\n' + ET.tostring(tree, encoding="unicode") + "\n"
+
+
+def _matrix(j) -> np.ndarray:
+    return np.eye(4) if j.origin is None else np.asarray(j.origin, dtype=float)
+
+
+def _same(A: np.ndarray, B: np.ndarray, L: float) -> bool:
+    """Equal to rounding: rotations to 1e-13, translations to 1e-13·L (a few hundred ulps of
+    the composition F⁻¹·(F·O) that an unchanged joint goes through)."""
+    return bool(np.max(np.abs(A[:3, :3] - B[:3, :3])) <= 1e-13 and np.max(np.abs(A[:3, 3] - B[:3, 3])) <= 1e-13 * L)
+
+
+def _set(el, new: np.ndarray, old: np.ndarray, L: float) -> None:
+    """Set joint element `el`'s <origin> to `new` unless it equals `old` to rounding."""
+    if _same(new, old, L):
+        return
+    origin = el.find("origin")
+    if origin is None:
+        origin = ET.Element("origin")
+        after = el.find("child")
+        at = list(el).index(after) + 1 if after is not None else len(el)
+        origin.tail = after.tail if after is not None else None
+        el.insert(at, origin)
+    origin.attrib.update(_origin_attrs(new, L))
+
+
+def _read_tree(path: str):
+    """The XML tree of `path` for editing, comments and processing instructions kept and the
+    namespace prefixes registered so that they print as they were."""
+    data = open(path, "rb").read()
+    for _, (prefix, uri) in ET.iterparse(io.BytesIO(data), events=("start-ns",)):
+        ET.register_namespace(prefix, uri)
+    parser = ET.XMLParser(target=ET.TreeBuilder(insert_comments=True, insert_pis=True))
+    return ET.fromstring(data, parser=parser)
+
+
+def write_calibrated_urdf(source, robot: Robot, output, tip: str | None = None, root: str | None = None, *,
+                          tool: bool = False, base: bool = False, option: str = "--output-robot") -> None:
+    """`calibrated_urdf` written atomically to `output` (InputErrors name `option`)."""
+    write_text(calibrated_urdf(source, robot, tip, root, tool=tool, base=base, where=option), str(output), option)
+
+
+__all__ = ["calibrated_urdf", "robot_urdf", "write_calibrated_urdf"]
