@@ -2,8 +2,9 @@
 from __future__ import annotations
 
 from .analyze_cmd import add_analyze
+from .convert_cmd import add_convert
 from .jacobian_cmd import add_jacobian
 from .poses_cmd import add_poses
 from .robots import add_robots, add_show
 
-REGISTRY = [add_robots, add_show, add_jacobian, add_analyze, add_poses]
+REGISTRY = [add_robots, add_show, add_jacobian, add_analyze, add_poses, add_convert]

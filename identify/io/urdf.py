@@ -65,18 +65,21 @@ def _parse(path: str):
     handler, propagate = _Keep(logging.ERROR), log.propagate
     log.addHandler(handler)
     log.propagate = False  # yourdfpy logs XML errors and then recovers: they are ours to report
+    model, problem = None, None
     try:
         model = yourdfpy.URDF.load(path, build_scene_graph=False, load_meshes=False)
     except (ValueError, TypeError, AttributeError, KeyError, IndexError) as exc:
-        raise InputError(f"not a valid URDF ({type(exc).__name__}: {exc}); a joint or link may lack a "
-                         "required element or attribute, or hold a non-number", path) from None
+        problem = (f"not a valid URDF ({type(exc).__name__}: {exc}); a joint or link may lack a required element "
+                   "or attribute, or hold a non-number")
     except OSError as exc:
-        raise InputError(f"cannot read ({exc})", path) from None
+        problem = f"cannot read ({exc})"
     finally:
         log.removeHandler(handler)
         log.propagate = propagate
-    if records:
+    if records:  # the XML error first: what yourdfpy made of a recovered file does not matter
         raise InputError(f"not well-formed XML ({records[0].getMessage()})", path)
+    if problem:
+        raise InputError(problem, path)
     if model.robot is None or not model.robot.links:
         raise InputError("no links: not a URDF robot", path)
     return model

@@ -3,13 +3,13 @@
 `calibrated_urdf` writes the original file back with corrected joint origins: each moving
 joint's origin becomes its calibrated placement with its offset folded in (planners ignore
 <calibration> tags), the fixed joints before it left as they were; names, links, limits,
-inertias, meshes, comments and everything else are untouched. `robot_urdf` writes a new URDF
-for a robot from a DH, MDH or Hayati file. ElementTree only edits and prints the XML; reading
-a URDF's kinematics is yourdfpy's (`urdf.read_chain`).
+inertias, meshes, comments and everything else are untouched (lxml, which yourdfpy uses,
+edits the file and prints the rest as it was). `robot_urdf` writes a new URDF for a robot from
+a DH, MDH or Hayati file (ElementTree). Reading a URDF's kinematics is yourdfpy's
+(`urdf.read_chain`); the XML libraries only edit and print.
 """
 from __future__ import annotations
 
-import io
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -23,9 +23,10 @@ from .urdf import read_chain
 
 
 def _num(v: float, snap: float) -> str:
-    """Shortest round-trip text of v; rounding residue below `snap` (same unit) is 0."""
+    """v to 15 significant digits (1e-15 relative: clears the rounding residue of composing
+    transforms, 0.09999999999999998 -> 0.1); residue below `snap` (same unit) is 0."""
     v = float(v)
-    return repr(0.0 if abs(v) < snap else v + 0.0)
+    return "0" if abs(v) < snap else f"{v:.15g}"
 
 
 def _origin_attrs(T: np.ndarray, L: float) -> dict[str, str]:
@@ -74,7 +75,7 @@ def robot_urdf(robot: Robot, where: str = "--to urdf") -> str:
                     _origin_attrs(placement_matrix(j) @ _offset_motion(j), L))
         ET.SubElement(el, "axis", {"xyz": " ".join(_num(v, 1e-15) for v in j.axis)})
         if kind != "continuous":
-            ET.SubElement(el, "limit", {"lower": repr(float(lim[0])), "upper": repr(float(lim[1])), "effort": "0",
+            ET.SubElement(el, "limit", {"lower": _num(lim[0], 0.0), "upper": _num(lim[1], 0.0), "effort": "0",
                                         "velocity": "0"})
         parent = child
     ET.SubElement(root, "link", {"name": "tool0"})
@@ -116,7 +117,7 @@ def calibrated_urdf(source, robot: Robot, tip: str | None = None, root: str | No
                          f"{', '.join(j.name for j in moving)}); got {robot.convention} joints {', '.join(names)}",
                          where)
     tree = _read_tree(source)
-    elements = {el.get("name"): el for el in tree.findall("joint")}
+    elements = {el.get("name"): el for el in tree.getroot().findall("joint")}
     L = robot.reach
     fixed, trailing, k = np.eye(4), [], 0
     for j in chain.joints:
@@ -146,7 +147,22 @@ def calibrated_urdf(source, robot: Robot, tip: str | None = None, root: str | No
             for j in trailing[:-1]:
                 pre = pre @ _matrix(j)
             _set(elements[trailing[-1].name], np.linalg.solve(pre, want), _matrix(trailing[-1]), L)
-    return '<?xml version="1.0"?>\n' + ET.tostring(tree, encoding="unicode") + "\n"
+    return _print(tree)
+
+
+def _print(tree) -> str:
+    """The document as text: declaration, the nodes around the root (comments) each on its
+    own line, the root as it was parsed."""
+    from lxml import etree
+
+    info, root = tree.docinfo, tree.getroot()
+    parts = [f'<?xml version="{info.xml_version or "1.0"}" encoding="{info.encoding or "UTF-8"}"?>']
+    if info.doctype:
+        parts.append(info.doctype)
+    parts += [etree.tostring(n, encoding="unicode", with_tail=False) for n in reversed(list(root.itersiblings(preceding=True)))]
+    parts.append(etree.tostring(root, encoding="unicode", with_tail=False))
+    parts += [etree.tostring(n, encoding="unicode", with_tail=False) for n in root.itersiblings()]
+    return "\n".join(parts) + "\n"
 
 
 def _matrix(j) -> np.ndarray:
@@ -165,22 +181,21 @@ def _set(el, new: np.ndarray, old: np.ndarray, L: float) -> None:
         return
     origin = el.find("origin")
     if origin is None:
-        origin = ET.Element("origin")
+        origin = el.makeelement("origin", {})
         after = el.find("child")
         at = list(el).index(after) + 1 if after is not None else len(el)
         origin.tail = after.tail if after is not None else None
         el.insert(at, origin)
-    origin.attrib.update(_origin_attrs(new, L))
+    for key, value in _origin_attrs(new, L).items():
+        origin.set(key, value)
 
 
 def _read_tree(path: str):
-    """The XML tree of `path` for editing, comments and processing instructions kept and the
-    namespace prefixes registered so that they print as they were."""
-    data = open(path, "rb").read()
-    for _, (prefix, uri) in ET.iterparse(io.BytesIO(data), events=("start-ns",)):
-        ET.register_namespace(prefix, uri)
-    parser = ET.XMLParser(target=ET.TreeBuilder(insert_comments=True, insert_pis=True))
-    return ET.fromstring(data, parser=parser)
+    """The lxml tree of `path` for editing: comments, processing instructions, namespaces and
+    the formatting of everything not edited are kept."""
+    from lxml import etree
+
+    return etree.parse(path, etree.XMLParser(remove_blank_text=False, remove_comments=False, resolve_entities=False))
 
 
 def write_calibrated_urdf(source, robot: Robot, output, tip: str | None = None, root: str | None = None, *,

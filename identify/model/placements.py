@@ -201,7 +201,7 @@ def _mdh_row(rel: np.ndarray, j: Joint) -> Joint:
     R, t = rel[:3, :3], rel[:3, 3]
     al = math.atan2(-R[1, 2], R[2, 2])
     th = math.atan2(-R[0, 1], R[0, 0])
-    d = -math.sin(al) * t[1] + math.cos(al) * t[2]
+    d = float(-math.sin(al) * t[1] + math.cos(al) * t[2])
     return Joint(j.type, float(t[0]) + 0.0, d + 0.0, al + 0.0, th + 0.0, None, j.limits, j.passive, j.gain,
                  name=j.name)
 
@@ -244,8 +244,9 @@ def urdf_to_rows(robot: Robot, target: str = "mdh", tol: float = NEAR_PARALLEL) 
         joints.append(row)
     base = frame_matrix(robot.base_xyz, robot.base_rpy) @ frames[0]
     tool = np.linalg.solve(frames[-1], tip)
+    point = robot.tool_rpy is None and np.max(np.abs(tool[:3, :3] - np.eye(3))) <= 1e-15  # as conventions do
     kw = {"tool_xyz": tuple(float(v) + 0.0 for v in tool[:3, 3]),
-          "tool_rpy": None if robot.tool_rpy is None else rpy_from_rotation(tool[:3, :3])}
+          "tool_rpy": None if point else rpy_from_rotation(tool[:3, :3])}
     return replace(robot, convention="hayati" if hayati else "mdh", joints=tuple(joints),
                    base_xyz=tuple(float(v) + 0.0 for v in base[:3, 3]), base_rpy=rpy_from_rotation(base[:3, :3]),
                    **kw)

@@ -1,0 +1,223 @@
+"""The URDF placements convention ("urdf", identify/model/placements.py and compile.py): its
+FK against an independent matrix product, its Jacobian against central differences, and its
+exact conversions to MDH, Hayati and DH rows and back.
+
+Tolerances: FK comparisons to 1e-12 m (metre-sized random robots: rounding is ~1e-15 m); the
+analytic Jacobian to 1e-7 relative of central differences with h = 1e-6, as in
+tests/test_jacobian.py (FD error ~1e-9).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from identify import Family, Joint, Robot, convert, fk, jacobian, numeric_jacobian
+from identify.model.compile import axis_turn
+from identify.model.placements import NEAR_PARALLEL, hayati_candidates, rows_to_urdf, urdf_to_rows
+from identify.model.rotations import rot3
+
+FAMILIES = (Family.GAIN, Family.BASE, Family.TOOL)
+FD_RTOL = 1e-7
+FK_ATOL = 1e-12
+
+angles = st.floats(-math.pi, math.pi, allow_nan=False, allow_infinity=False)
+small = st.floats(-0.05, 0.05, allow_nan=False, allow_infinity=False)
+lengths = st.floats(-0.5, 0.5, allow_nan=False, allow_infinity=False)
+AXES = [(1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0), (-1.0, 0.0, 0.0), (0.0, -1.0, 0.0), (0.0, 0.0, -1.0),
+        (0.0, 0.6, 0.8), (0.48, -0.6, 0.64)]
+
+
+@st.composite
+def axes(draw):
+    if draw(st.booleans()):
+        return draw(st.sampled_from(AXES))
+    v = np.array([draw(st.floats(-1, 1)) for _ in range(3)])
+    if np.linalg.norm(v) < 0.1:
+        return (0.0, 0.0, 1.0)
+    return tuple(float(x) for x in v / np.linalg.norm(v))
+
+
+@st.composite
+def urdf_robots(draw, min_joints=1, max_joints=7, parallel_runs=False):
+    joints = []
+    n = draw(st.integers(min_joints, max_joints))
+    for i in range(n):
+        kind = draw(st.sampled_from("RRRP"))
+        if parallel_runs and i and draw(st.booleans()):  # an axis parallel to the previous one
+            frame, axis = (0.0, 0.0, 0.0), joints[-1].axis
+        else:
+            frame, axis = (draw(angles), draw(angles), draw(angles)), draw(axes())
+        joints.append(Joint(kind, theta=draw(small) if kind == "R" else 0.0, d=draw(small) if kind == "P" else 0.0,
+                            x=draw(lengths), y=draw(lengths), z=draw(lengths), roll=draw(small), pitch=draw(small),
+                            yaw=draw(small), frame_rpy=frame, axis=axis, name=f"j{i + 1}",
+                            limits=(-0.3, 0.3) if kind == "P" else None))
+    return Robot("random-urdf", "urdf", tuple(joints), base_xyz=(draw(lengths), draw(lengths), draw(lengths)),
+                 base_rpy=(draw(angles), draw(angles), draw(angles)),
+                 tool_xyz=(draw(lengths), draw(lengths), draw(lengths)),
+                 tool_rpy=draw(st.none() | st.tuples(angles, angles, angles)))
+
+
+def poses(robot: Robot, count: int, seed: int) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    return np.column_stack([rng.uniform(-math.pi, math.pi, count) if j.type == "R" else rng.uniform(-0.3, 0.3, count)
+                            for j in robot.joints])
+
+
+# -- an independent FK: 4x4 products, Rodrigues for the joint axis ---------------------------
+def _frame(xyz, rpy) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, 3] = xyz
+    if rpy is not None:
+        T[:3, :3] = rot3(2, rpy[2]) @ rot3(1, rpy[1]) @ rot3(0, rpy[0])
+    return T
+
+
+def _rodrigues(u, t) -> np.ndarray:
+    u = np.asarray(u)
+    K = np.array([[0, -u[2], u[1]], [u[2], 0, -u[0]], [-u[1], u[0], 0]])
+    return np.eye(3) + math.sin(t) * K + (1 - math.cos(t)) * K @ K
+
+
+def reference_fk(robot: Robot, q) -> np.ndarray:
+    T = _frame(robot.base_xyz, robot.base_rpy)
+    for j, qi in zip(robot.joints, q):
+        T = T @ _frame((j.x, j.y, j.z), j.frame_rpy) @ _frame((0, 0, 0), (j.roll, j.pitch, j.yaw))
+        M = np.eye(4)
+        if j.type == "R":
+            M[:3, :3] = _rodrigues(j.axis, j.gain * qi + j.theta)
+        else:
+            M[:3, 3] = (j.gain * qi + j.d) * np.asarray(j.axis)
+        T = T @ M
+    return T @ _frame(robot.tool_xyz, robot.tool_rpy)
+
+
+@settings(max_examples=40, deadline=None)
+@given(urdf_robots(), st.integers(0, 1000))
+def test_fk_matches_independent_product(robot, seed):
+    Q = poses(robot, 5, seed)
+    T = fk(robot, Q)
+    for k, q in enumerate(Q):
+        np.testing.assert_allclose(T[k], reference_fk(robot, q), rtol=0, atol=FK_ATOL)
+
+
+@settings(max_examples=60, deadline=None)
+@given(urdf_robots(), st.sampled_from(["position", "pose"]), st.integers(0, 1000))
+def test_jacobian_matches_central_differences(robot, measure, seed):
+    robot = robot.with_families(*FAMILIES)
+    Q = poses(robot, 4, seed)
+    Ja, Jn = jacobian(robot, Q, measure), numeric_jacobian(robot, Q, measure)
+    scale = np.maximum(np.abs(Jn).max(axis=0), 1.0)
+    assert float((np.abs(Ja - Jn) / scale).max()) <= FD_RTOL
+
+
+def test_parameters_are_records_in_table_order():
+    robot = Robot("two", "urdf", (Joint("R", x=0.1, name="a"), Joint("P", z=0.2, axis=(1.0, 0.0, 0.0), name="b")))
+    names = robot.parameter_names
+    assert names == ("x1", "x2", "y1", "y2", "z1", "z2", "roll1", "roll2", "pitch1", "pitch2", "yaw1", "yaw2", "d2",
+                     "theta1")
+    p = robot.parameter("roll2")
+    assert (p.family, p.joint, p.unit.value, p.symbol, p.latex) == (Family.ROLL, 2, "angle", "roll2",
+                                                                    r"\mathrm{roll}_{2}")
+    assert robot.parameter("x1").is_length and robot.parameter("d2").family is Family.D
+    assert robot.joint_variable(1).name == "d2" and robot.joint_variable(0).name == "theta1"
+    # with_values changes the placement by name
+    moved = robot.with_values({"x1": 0.3, "yaw2": 0.1})
+    assert moved.joints[0].x == 0.3 and moved.joints[1].yaw == 0.1
+    assert robot.reach == pytest.approx(0.3)
+
+
+def test_constant_steps_have_no_column():
+    robot = Robot("tilted", "urdf", (Joint("R", frame_rpy=(0.3, 1.0, -0.2), axis=(0.0, 0.6, 0.8), x=0.2),))
+    const = [s for s in robot.steps if s.constant]
+    assert len(const) >= 5  # the frame's three turns and the axis turn there and back
+    assert all(s.param == -1 for s in const)
+    assert jacobian(robot, np.zeros((1, 1))).shape == (3, len(robot.parameter_names))
+
+
+@pytest.mark.parametrize("axis", AXES)
+def test_axis_turn_maps_local_axis_onto_joint_axis(axis):
+    turn, k = axis_turn(axis)
+    C = np.eye(3)
+    for ax, ang in turn:
+        C = C @ rot3(ax, ang)
+    np.testing.assert_allclose(C[:, k], axis, atol=1e-15)
+
+
+def test_placement_rotation_parameters_are_free_of_gimbal_lock():
+    """A URDF origin with pitch 90° (UR's shoulder): its own rpy would lose a rank; the turns
+    about the frame's own axes do not."""
+    robot = Robot("locked", "urdf", (Joint("R", frame_rpy=(0.0, math.pi / 2, 0.0), axis=(0.0, 1.0, 0.0), z=0.1),
+                                     Joint("R", x=0.3, axis=(0.0, 1.0, 0.0))), tool_xyz=(0.2, 0.05, 0.1))
+    cols = [robot.parameter_names.index(n) for n in ("roll1", "pitch1", "yaw1")]
+    J = jacobian(robot, poses(robot, 6, 1), "pose")[:, cols]
+    assert np.linalg.matrix_rank(J, tol=1e-10) == 3
+
+
+# -- conversions -----------------------------------------------------------------------------
+@settings(max_examples=60, deadline=None)
+@given(urdf_robots(min_joints=1, parallel_runs=True), st.sampled_from(["mdh", "hayati", "dh"]), st.integers(0, 99))
+def test_conversion_keeps_fk(robot, target, seed):
+    Q = poses(robot, 20, seed)
+    converted = convert(robot, target)
+    assert converted.convention == target or (target == "hayati" and converted.convention == "mdh")
+    scale = max(1.0, robot.reach)
+    np.testing.assert_allclose(fk(converted, Q), fk(robot, Q), rtol=0, atol=FK_ATOL * scale)
+    back = convert(converted, "urdf")
+    np.testing.assert_allclose(fk(back, Q), fk(robot, Q), rtol=0, atol=FK_ATOL * scale)
+
+
+def test_parallel_runs_become_hayati_rows():
+    """A UR-like chain (axes 2, 3, 4 parallel): to Hayati, rows 3 and 4 get β; to MDH, the run's
+    offset sits in its last axis, as in UR's published table."""
+    y = (0.0, 1.0, 0.0)
+    joints = (Joint("R", z=0.09), Joint("R", y=0.136, frame_rpy=(0.0, math.pi / 2, 0.0), axis=y),
+              Joint("R", y=-0.12, z=0.425, axis=y), Joint("R", z=0.392, frame_rpy=(0.0, math.pi / 2, 0.0), axis=y),
+              Joint("R", y=0.093), Joint("R", z=0.095, axis=y))
+    robot = Robot("ur-like", "urdf", joints, tool_xyz=(0.0, 0.08, 0.0))
+    assert hayati_candidates(robot) == [3, 4]
+    h = urdf_to_rows(robot, "hayati")
+    assert [j.beta is not None for j in h.joints] == [False, False, True, True, False, False]
+    assert h.joints[1].d == pytest.approx(0.136 - 0.12 + 0.093, abs=1e-15)
+    m = urdf_to_rows(robot, "mdh")
+    assert [abs(j.d) < 1e-15 for j in m.joints[1:3]] == [True, True]
+    assert m.joints[3].d == pytest.approx(0.136 - 0.12 + 0.093, abs=1e-15)
+    assert abs(m.joints[2].a) == pytest.approx(0.425, abs=1e-15) and abs(m.joints[3].a) == pytest.approx(0.392)
+
+
+@pytest.mark.parametrize("tilt", [1e-3, 1e-6, 1e-8])
+def test_nearly_parallel_axes_are_exact_in_hayati(tilt):
+    """Hayati's rows are built from the geometry directly, so a tilt of 1e-8 rad between two
+    axes costs nothing; MDH's common normal runs off like a/tilt."""
+    y = (0.0, 1.0, 0.0)
+    tilted = (0.0, math.cos(tilt), math.sin(tilt))  # towards axis 2: the axes meet ~0.4/tilt away
+    robot = Robot("tilted", "urdf", (Joint("R", z=0.1), Joint("R", x=0.05, axis=y), Joint("R", z=0.4, axis=tilted),
+                                     Joint("R", z=0.3, axis=(1.0, 0.0, 0.0))), tool_xyz=(0.1, 0.0, 0.05))
+    assert tilt < NEAR_PARALLEL and 3 in hayati_candidates(robot)
+    Q = poses(robot, 50, 3)
+    np.testing.assert_allclose(fk(convert(robot, "hayati"), Q), fk(robot, Q), rtol=0, atol=FK_ATOL)
+    assert max(abs(j.d) for j in convert(robot, "mdh").joints) > 0.01 / tilt
+
+
+def test_rows_to_urdf_keeps_names_limits_and_gains():
+    from identify import load_robot
+
+    puma = load_robot("puma560").with_values({"theta2": 0.1})
+    u = rows_to_urdf(puma)
+    assert u.convention == "urdf" and [j.name for j in u.joints] == [f"joint{i}" for i in range(1, 7)]
+    assert [j.limits for j in u.joints] == [j.limits for j in puma.joints]
+    assert u.joints[1].theta == 0.1  # the offset stays an offset
+    Q = poses(puma, 30, 2)
+    np.testing.assert_allclose(fk(u, Q), fk(puma, Q), rtol=0, atol=FK_ATOL)
+
+
+def test_urdf_robot_rejects_row_fields():
+    with pytest.raises(ValueError):
+        Robot("bad", "urdf", (Joint("R", a=0.1),))
+    with pytest.raises(ValueError):
+        Robot("bad", "mdh", (Joint("R", x=0.1),))
+    with pytest.raises(ValueError):
+        Robot("bad", "urdf", (Joint("R", axis=(0.0, 0.0, 2.0)),))
