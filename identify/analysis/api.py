@@ -13,6 +13,7 @@ from .causes import assign_causes, reference_poses, reference_statuses
 from .classify import ParameterStatus, classify
 from .rank import RTOL
 from .status import Status
+from .sweep import RankSweep, parse_counts, rank_sweep
 
 REFERENCE_POSES = 200  # well-spread poses used to tell "excitation" from structural causes
 
@@ -32,6 +33,7 @@ class Analysis:
     notes: list[str] = field(default_factory=list)
     rank_tolerance: float = RTOL
     experiment: Experiment | None = field(default=None, repr=False)
+    sweep: RankSweep | None = field(default=None, repr=False)  # rank against the number of poses
 
     @property
     def table(self):
@@ -79,13 +81,18 @@ def _finite(x: float):
 
 def analyze(robot, method=None, options=None, *, poses=None, poses_file=None, group=None, rod=None, seed: int = 0,
             fix=None, convention: str | None = None, gains: bool = False, order=None,
-            profiles: bool = True, tip: str | None = None, root: str | None = None) -> Analysis:
+            profiles: bool = True, tip: str | None = None, root: str | None = None, sweep=None) -> Analysis:
     """Which parameters can `method` identify on `robot` with these poses?
 
     `robot` is a robot (name, path or `Robot`) built into an experiment with the other
     arguments (see `identify.experiment`), or an `Experiment` itself. `order` changes the
-    incremental order (code names or table symbols, each free parameter once).
+    incremental order (code names or table symbols, each free parameter once). `sweep`: pose
+    counts ('4,8,16' or a sequence) for the rank against the number of poses, at the first k
+    poses of the experiment (whose default pose count is then the largest).
     """
+    counts = parse_counts(sweep) if sweep is not None else None
+    if counts is not None and poses is None and poses_file is None and not isinstance(robot, Experiment):
+        poses = counts[-1]
     if isinstance(robot, Experiment):
         only_experiment(method=method, options=options, poses=poses, poses_file=poses_file, group=group, rod=rod,
                          fix=fix, convention=convention, gains=gains or None, seed=seed or None, tip=tip, root=root)
@@ -105,9 +112,11 @@ def analyze(robot, method=None, options=None, *, poses=None, poses_file=None, gr
     if scale and any(p.profile_flat for p in result.parameters):
         warnings.append("the fixed length pins the scale only at first order; two rods of known, different "
                         "lengths (--method multi-rod) fix it for finite moves too")
+    swept = rank_sweep(exp, counts) if counts is not None else None
+    notes = list(exp.notes) + ([swept.text()] if swept is not None else [])
     return Analysis(robot=exp.model.name, method=exp.method.name, poses=exp.n_poses, rank=result.rank,
                     condition_number=result.condition_number, singular_values=result.singular_values,
-                    parameters=rows, warnings=warnings, notes=list(exp.notes), experiment=exp)
+                    parameters=rows, warnings=warnings, notes=notes, experiment=exp, sweep=swept)
 
 
 def _all_rows(exp: Experiment, result, reference) -> list[ParameterStatus]:

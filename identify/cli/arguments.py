@@ -8,6 +8,9 @@ from __future__ import annotations
 
 import argparse
 from dataclasses import fields
+from pathlib import Path
+
+from ..errors import InputError
 
 from ..methods import METHODS, cli_name
 from ..model import CONVENTIONS
@@ -57,6 +60,29 @@ def add_experiment_arguments(p: argparse.ArgumentParser, poses: bool = True) -> 
                               help=help_text)
 
 
+def add_plots_argument(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--plots", metavar="DIR", help="also write the plots as PNG files into DIR (created if missing; "
+                   "needs matplotlib: pip install 'identify[plots]')")
+
+
+def plots_folder(args) -> Path | None:
+    """The --plots folder, created if its parent exists; checked before the work starts."""
+    if not getattr(args, "plots", None):
+        return None
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        raise InputError("plots need matplotlib: pip install 'identify[plots]'", "--plots") from None
+    folder = Path(args.plots)
+    if folder.exists() and not folder.is_dir():
+        raise InputError("not a folder", f"--plots {args.plots}")
+    if not folder.exists():
+        if not (folder.parent if str(folder.parent) else Path(".")).is_dir():
+            raise InputError("its parent folder does not exist", f"--plots {args.plots}")
+        folder.mkdir()
+    return folder
+
+
 def method_options(args) -> dict:
     """The method options the user gave (only those)."""
     return {name: getattr(args, name) for name in OPTION_FIELDS if hasattr(args, name)}
@@ -68,5 +94,5 @@ def experiment_kwargs(args) -> dict:
                 convention=args.convention, gains=args.gains, tip=args.tip, root=args.root)
 
 
-__all__ = ["OPTION_FIELDS", "add_experiment_arguments", "add_robot_arguments", "experiment_kwargs",
-           "method_options"]
+__all__ = ["OPTION_FIELDS", "add_experiment_arguments", "add_plots_argument", "add_robot_arguments",
+           "experiment_kwargs", "method_options", "plots_folder"]

@@ -10,9 +10,9 @@ from __future__ import annotations
 import sys
 
 from ..design import CRITERIA, DEFAULT_CANDIDATES, Selection, select_poses
-from ..io import check_output, poses_csv, write_text
+from ..io import check_output, poses_csv, write_bytes, write_text
 from ..report import formats, render
-from .arguments import add_experiment_arguments, experiment_kwargs
+from .arguments import add_experiment_arguments, add_plots_argument, experiment_kwargs, plots_folder
 from .progress import Progress
 
 
@@ -34,12 +34,14 @@ def add_poses(sub) -> None:
     p.add_argument("--format", choices=formats(Selection), default="md", help="summary format (default md)")
     p.add_argument("--output", metavar="CSV", help="write the chosen poses to this poses file")
     p.add_argument("--summary", metavar="FILE", help="write the summary to this file instead of stdout")
+    add_plots_argument(p)
     p.set_defaults(run=run_poses)
 
 
 def run_poses(args) -> int:
     check_output(args.summary, "--summary")
     check_output(args.output)
+    folder = plots_folder(args)
     with Progress("identify poses") as progress:
         sel = select_poses(args.robot, count=args.count, minimum=args.min, candidates=args.candidates,
                            candidates_file=args.candidates_file, criterion=args.criterion, progress=progress,
@@ -48,5 +50,11 @@ def run_poses(args) -> int:
         print(f"identify poses: warning: {w}", file=sys.stderr)
     if args.output:
         write_text(poses_csv(sel.experiment.file_columns()), args.output)
+    if folder is not None:
+        from ..design import criterion_curve
+        from ..report.plots import png_bytes, selection_figures
+
+        for stem, fig in selection_figures(sel, criterion_curve(sel, seed=sel.seed)).items():
+            write_bytes(png_bytes(fig), folder / f"{stem}.png", "--plots")
     write_text(render(sel, args.format), args.summary, "--summary")
     return 0

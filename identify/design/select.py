@@ -79,6 +79,7 @@ class Selection:
     seed: int = 0
     warnings: list = field(default_factory=list)
     source: str = ""  # where the candidates came from
+    candidates: object = field(default=None, repr=False)  # the candidates' experiment (for plots)
 
     @property
     def experiment(self) -> Experiment:
@@ -191,7 +192,9 @@ def choose(setup: Experiment, count, criterion: str = "O1", seed: int = 0, n_ran
         raise InputError(f"too few poses: {count}; the {setup.method.name} method needs at least "
                          f"{setup.method.min_poses}", "--count")
     with single_thread_blas():
-        return _select(setup, count, criterion, seed, n_random, progress, design)
+        sel = _select(setup, count, criterion, seed, n_random, progress, design)
+    sel.candidates = setup
+    return sel
 
 
 def _improve(cand: Candidates, chosen: list[int], criterion: str, full_rank: bool, progress=None,

@@ -1,7 +1,7 @@
 """Layer 2, input and output: robot files (YAML and URDF, read and written), poses and data
 CSVs, data-set loaders, and writing outputs atomically."""
 from .datasets import ur5_lasertracker, ur5_lasertracker_file
-from .output import check_output, write_text
+from .output import check_output, write_bytes, write_text
 from .poses_file import poses_csv, read_poses
 from .robot_file import builtin_names, load_robot, robot_from_dict
 from .robot_yaml import robot_yaml
@@ -10,4 +10,4 @@ from .urdf_out import calibrated_urdf, robot_urdf, write_calibrated_urdf
 
 __all__ = ["builtin_names", "calibrated_urdf", "check_output", "is_urdf", "load_robot", "load_urdf", "poses_csv",
            "read_chain", "read_poses", "robot_from_dict", "robot_urdf", "robot_yaml", "ur5_lasertracker",
-           "ur5_lasertracker_file", "urdf_fk", "write_calibrated_urdf", "write_text"]
+           "ur5_lasertracker_file", "urdf_fk", "write_bytes", "write_calibrated_urdf", "write_text"]

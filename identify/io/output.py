@@ -1,4 +1,4 @@
-"""Writing results: to stdout, or atomically to a file (never a partial file)."""
+"""Writing results: to stdout, or atomically to a file (never a partial file); text or bytes."""
 from __future__ import annotations
 
 import os
@@ -32,8 +32,32 @@ def write_text(text: str, output: str | None, option: str = "--output") -> None:
     try:
         with os.fdopen(fd, "w", newline="") as fh:
             fh.write(text if text.endswith("\n") else text + "\n")
+        _usual_mode(tmp)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+
+
+def write_bytes(data: bytes, output, option: str = "--output") -> None:
+    """Write `data` to the file `output` through a temporary file and an atomic rename."""
+    path = Path(output)
+    folder = check_output(str(path), option)
+    fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+        _usual_mode(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def _usual_mode(path: str) -> None:
+    """The mode a plain open() would give (0666 less the umask), not mkstemp's private 0600."""
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(path, 0o666 & ~umask)

@@ -100,7 +100,8 @@ def read_chain(path, tip: str | None = None, root: str | None = None) -> Chain:
                 raise InputError(f"names link {end!r}, which the file does not define", f"{path}: joint {j.name}")
         if j.child in parent_joint:
             raise InputError(f"closes a loop: link {j.child!r} is already the child of joint "
-                             f"{parent_joint[j.child].name!r} (closed chains are not supported)", f"{path}: joint {j.name}")
+                             f"{parent_joint[j.child].name!r} (closed chains are not supported)",
+                             f"{path}: joint {j.name}")
         parent_joint[j.child] = j
         children[j.parent].append(j)
     _no_cycle(parent_joint, path)
@@ -115,7 +116,8 @@ def read_chain(path, tip: str | None = None, root: str | None = None) -> Chain:
         tip = leaves[0]
     elif tip not in known:
         joint = next((j for j in model.joints if j.name == tip), None)
-        hint = f"{tip!r} is a joint; its child link is {joint.child!r}" if joint is not None else f"no link named {tip!r}"
+        hint = (f"{tip!r} is a joint; its child link is {joint.child!r}" if joint is not None
+                else f"no link named {tip!r}")
         raise InputError(f"{hint}; candidate tips: {_listing(leaves)}", "--tip")
     path_joints = []
     link = tip

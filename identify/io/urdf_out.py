@@ -159,9 +159,8 @@ def _print(tree) -> str:
     parts = [f'<?xml version="{info.xml_version or "1.0"}" encoding="{info.encoding or "UTF-8"}"?>']
     if info.doctype:
         parts.append(info.doctype)
-    parts += [etree.tostring(n, encoding="unicode", with_tail=False) for n in reversed(list(root.itersiblings(preceding=True)))]
-    parts.append(etree.tostring(root, encoding="unicode", with_tail=False))
-    parts += [etree.tostring(n, encoding="unicode", with_tail=False) for n in root.itersiblings()]
+    before = reversed(list(root.itersiblings(preceding=True)))
+    parts += [etree.tostring(n, encoding="unicode", with_tail=False) for n in (*before, root, *root.itersiblings())]
     return "\n".join(parts) + "\n"
 
 

@@ -172,7 +172,8 @@ class Robot:
     @cached_property
     def reach(self) -> float:
         """Characteristic length L: the sum of |a|, |d| and placement distances over rows, and
-        the tool's (an upper bound on the distance from the first axis to the tip). Used to scale angles against lengths."""
+        the tool's (an upper bound on the distance from the first axis to the tip). Used to
+        scale angles against lengths."""
         total = sum(abs(j.a) + abs(j.d) + math.hypot(j.x, j.y, j.z) for j in self.joints)
         total += float(np.linalg.norm(self.tool_xyz))
         return total if total > 0 else 1.0

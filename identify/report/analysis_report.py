@@ -41,6 +41,9 @@ def to_markdown(a: Analysis) -> str:
         known = f"; {len(e.known)} known" if e.known else ""
         lines += [f"Measures: {e.method.measures}. Poses: {a.poses}. Unknowns: {len(e.free)} robot parameters"
                   f"{unknowns}{known}.", ""]
+        names = [j.name for j in e.model.joints if j.name]
+        if names:  # a URDF chain: which joint each index is
+            lines += ["Joints: " + ", ".join(f"{i} = {nm}" for i, nm in enumerate(names, start=1)) + ".", ""]
     lines.append(markdown_table(["Parameter", "Status", "Rank", "Note"],
                                 [[p.symbol, status_text(p), p.rank, note_text(p)] for p in a.parameters]))
     # Below the rank tolerance a singular value is rounding noise; print it as ≈0 so that the

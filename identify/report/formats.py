@@ -3,11 +3,11 @@ from __future__ import annotations
 
 from ..analysis import Analysis
 from ..design import Selection
-from . import analysis_report, selection_report
+from . import analysis_report, html, selection_report
 
 REGISTRY: dict[type, dict] = {
-    Analysis: analysis_report.FORMATS,
-    Selection: selection_report.FORMATS,
+    Analysis: {**analysis_report.FORMATS, "html": html.analysis_html},
+    Selection: {**selection_report.FORMATS, "html": html.selection_html},
 }
 
 
