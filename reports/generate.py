@@ -15,6 +15,11 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
+FIXTURES = HERE.parent / "tests" / "fixtures"
+# The 27-parameter case: a UR5 (joints 2-4 parallel) measured by position only, tracker frame and
+# marker offset unknown, the marker off the last axis; from the URDF (placements) and from Hayati.
+UR5_27 = ["--method", "position", "--base", "free", "--tool", "free"]
+UR5_URDF = [str(FIXTURES / "ur5.urdf"), "--tip", "marker"]
 
 # file name -> command-line arguments of `identify analyze`
 REPORTS = {
@@ -29,6 +34,16 @@ REPORTS = {
     "ur5-position.md": ["ur5", "--method", "position", "--rod", "0.1"],
     "ur5-position-hayati.md": ["ur5", "--method", "position", "--rod", "0.1", "--convention", "hayati"],
     "fourbar-closed-loop.md": ["fourbar", "--method", "closed-loop"],
+    "ur5-urdf-position-27.md": [*UR5_URDF, *UR5_27],
+    "ur5-hayati-position-27.md": [str(FIXTURES / "ur5-marker-hayati.yaml"), *UR5_27],
+}
+
+# Samples of the plots and of the HTML page (written by `python reports/generate.py`, not
+# compared by the test: PNG bytes depend on the matplotlib and FreeType builds).
+SAMPLES = {
+    "ur5-urdf-position-27.html": ["analyze", *UR5_URDF, *UR5_27, "--sweep", "4,8,12,16,24,32", "--format", "html",
+                                  "--plots", "plots"],
+    "ur5-urdf-position-27-poses.md": ["poses", *UR5_URDF, *UR5_27, "--count", "32", "--plots", "plots"],
 }
 
 # Reports on real poses: name -> (data set file inside the data folder, analyze arguments). The
@@ -64,6 +79,27 @@ def generate(folder: Path) -> list[Path]:
     return out
 
 
+def generate_samples(folder: Path) -> list[Path]:
+    """The sample plots (folder/plots/*.png) and HTML page; the files written."""
+    from identify.cli import main
+
+    plots = folder / "plots"
+    out = []
+    for name, args in SAMPLES.items():
+        args = [str(plots) if a == "plots" else a for a in args]
+        option = "--summary" if args[0] == "poses" else "--output"
+        before = set(plots.glob("*.png")) if plots.is_dir() else set()
+        if main([*args, option, str(folder / name)]) != 0:
+            raise SystemExit(f"identify {' '.join(args)} failed")
+        out.append(folder / name)
+        for png in sorted(plots.glob("*.png")):  # name each plot after its sample
+            if png not in before and not png.name.startswith(name.split(".")[0]):
+                target = plots / f"{name.split('.')[0]}-{png.name}"
+                png.replace(target)
+                out.append(target)
+    return out
+
+
 def _run(main, path: Path, args: list[str]) -> Path:
     code = main(["analyze", *args, "--output", str(path)])
     if code != 0:
@@ -72,7 +108,7 @@ def _run(main, path: Path, args: list[str]) -> Path:
 
 
 if __name__ == "__main__":
-    for p in generate(HERE):
+    for p in generate(HERE) + generate_samples(HERE):
         print(p.relative_to(HERE.parent))
     missing = [n for n, (f, _) in DATA_REPORTS.items() if not (data_folder() / f).is_file()]
     if missing:

@@ -1,0 +1,175 @@
+"""The HTML report (`--format html`, identify/report/html.py): one self-contained page with the
+table, the causes and remedies, the warnings and the plots inlined as data URIs.
+
+The page is checked as HTML (every parameter a table row, every image a PNG data URI, nothing
+fetched from anywhere), and rendered in headless Chromium (Debian's `chromium`), which must
+show the table and every image; a screenshot of it is saved (into $IDENTIFY_SCREENSHOTS if set,
+else the test's temporary folder). Without a browser that part skips, saying so.
+"""
+from __future__ import annotations
+
+import base64
+import json
+import os
+import re
+import shutil
+import subprocess
+from html.parser import HTMLParser
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("matplotlib")
+
+import identify  # noqa: E402
+from identify.cli import main  # noqa: E402
+from identify.io import robot_from_dict  # noqa: E402
+from identify.report import formats, render  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+BROWSERS = ("chromium", "chromium-browser", "google-chrome", "google-chrome-stable")
+FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+         "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+
+
+class Page(HTMLParser):
+    """The parts of a page the tests look at."""
+
+    def __init__(self, text: str) -> None:
+        super().__init__()
+        self.rows, self.images, self.refs, self.h2, self._in_h2 = 0, [], [], [], False
+        self._in_body_table = False
+        self.tables = 0
+        self.feed(text)
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if tag == "table":
+            self.tables += 1
+        if tag == "tbody" and self.tables == 1:
+            self._in_body_table = True
+        if tag == "tr" and self._in_body_table:
+            self.rows += 1
+        if tag == "img":
+            self.images.append(a)
+        for key in ("src", "href"):
+            if key in a:
+                self.refs.append(a[key])
+        if tag in ("script", "link", "iframe", "object", "embed"):
+            self.refs.append(f"<{tag}>")
+        self._in_h2 = tag == "h2"
+
+    def handle_endtag(self, tag):
+        if tag == "tbody":
+            self._in_body_table = False
+        if tag == "h2":
+            self._in_h2 = False
+
+    def handle_data(self, data):
+        if self._in_h2:
+            self.h2.append(data)
+
+
+@pytest.fixture(scope="module")
+def analysis():
+    return identify.analyze("puma560", "fixed-point", profiles=False, sweep="8,16,32")
+
+
+def test_html_is_a_registered_format():
+    assert "html" in formats(identify.Analysis) and "html" in formats(identify.Selection)
+
+
+def test_page_is_self_contained(analysis):
+    text = render(analysis, "html")
+    page = Page(text)
+    assert page.rows == len(analysis.parameters)
+    assert {"Parameters", "Causes and remedies", "Notes", "Plots"} <= set(page.h2)
+    assert len(page.images) == 3  # singular values, status, rank against poses
+    for img in page.images:
+        assert img["alt"]
+        head, data = img["src"].split(",", 1)
+        assert head == "data:image/png;base64"
+        assert base64.b64decode(data).startswith(b"\x89PNG\r\n\x1a\n")
+    assert all(r.startswith("data:") for r in page.refs), page.refs  # no link, script or remote resource
+    assert not re.search(r"https?://|url\(|@import", text)
+    for p in analysis.parameters:  # the causes and remedies are on the page
+        if p.note:
+            assert p.note.replace("'", "&#x27;").split(":")[0] in text
+
+
+def test_text_is_escaped(tmp_path):
+    robot = robot_from_dict({"name": "<script>alert(1)</script>", "convention": "mdh",
+                             "joints": [{"a": 0, "alpha": 0, "d": 0, "theta": 0}, {"a": 0.3, "alpha": 90, "d": 0.1,
+                                                                                    "theta": 0}]})
+    text = render(identify.analyze(robot, "pose", profiles=False), "html")
+    assert "<script>" not in text and "&lt;script&gt;" in text
+
+
+def test_selection_page(tmp_path):
+    sel = identify.select_poses("puma560", "fixed-point", count=10, candidates=150)
+    page = Page(render(sel, "html"))
+    assert len(page.images) == 2 and page.rows == 5  # coverage and criterion; O1..O5
+
+
+def test_cli_writes_html(tmp_path, capsys):
+    out = tmp_path / "a.html"
+    assert main(["analyze", "puma560", "--method", "fixed-point", "--no-profile", "--format", "html",
+                 "--output", str(out)]) == 0
+    assert out.read_text().startswith("<!DOCTYPE html>")
+
+
+# -- rendered in a browser -------------------------------------------------------------------------
+CHECK = """<script>
+window.addEventListener('load', function () {
+  var images = Array.prototype.slice.call(document.images).map(function (i) {
+    var r = i.getBoundingClientRect();
+    return {complete: i.complete, natural: [i.naturalWidth, i.naturalHeight], shown: [r.width, r.height]};
+  });
+  var t = document.querySelector('table'), r = t.getBoundingClientRect();
+  var pre = document.createElement('pre');
+  pre.id = 'check';
+  pre.textContent = JSON.stringify({images: images, table: {shown: [r.width, r.height], rows: t.rows.length}});
+  document.body.appendChild(pre);
+});
+</script>"""
+
+
+def _browser() -> str:
+    for name in BROWSERS:
+        path = shutil.which(name)
+        if path:
+            return path
+    pytest.skip("no headless browser (chromium) found: install Debian's chromium (apt-get install chromium) "
+                "to render the HTML report")
+
+
+def _run(browser, tmp_path, *args) -> str:
+    profile = tmp_path / "profile"
+    proc = subprocess.run([browser, *FLAGS, f"--user-data-dir={profile}", *args], capture_output=True, text=True,
+                          timeout=180)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    return proc.stdout
+
+
+def test_chromium_shows_the_table_and_every_image(tmp_path, analysis):
+    browser = _browser()
+    text = render(analysis, "html")
+    probe = tmp_path / "probe.html"  # the page plus a script that measures it (the page has none)
+    probe.write_text(text.replace("</body>", CHECK + "</body>"))
+    dom = _run(browser, tmp_path, "--window-size=1280,2000", "--dump-dom", probe.as_uri())
+    found = re.search(r'<pre id="check">(.*?)</pre>', dom, re.S)
+    assert found, dom[-2000:]
+    check = json.loads(found.group(1).replace("&quot;", '"'))
+    assert check["table"]["rows"] == len(analysis.parameters) + 1  # and the header
+    assert min(check["table"]["shown"]) > 100
+    assert len(check["images"]) == 3
+    for img in check["images"]:
+        assert img["complete"] and img["natural"][0] >= 600 and img["natural"][1] >= 400
+        assert img["shown"][0] > 300 and img["shown"][1] > 150  # displayed, not a broken-image icon
+    page = tmp_path / "report.html"
+    page.write_text(text)
+    shots = Path(os.environ.get("IDENTIFY_SCREENSHOTS", tmp_path))
+    shot = shots / "html-report.png"
+    _run(browser, tmp_path, "--window-size=1280,5200", f"--screenshot={shot}", page.as_uri())
+    assert shot.read_bytes().startswith(b"\x89PNG")
+    print(f"screenshot: {shot}")
