@@ -27,6 +27,9 @@ def last_d(robot):
 def with_rod(robot, rod: float):
     """The robot with a probe rod of length `rod` added along its last z axis (to d_n)."""
     dn = last_d(robot)
+    if robot.convention == "urdf":
+        raise InputError("a robot in URDF placements has no d_n to carry the rod along its last axis: convert it "
+                         "first (--convention mdh or --convention hayati)", "--rod")
     if dn is None or robot.joints[-1].type != "R":
         raise InputError("the last joint must be a revolute DH/MDH row to carry a rod along its z axis", "--rod")
     return robot.with_values({dn.name: robot.joints[-1].d + rod})
