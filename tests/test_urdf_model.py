@@ -221,3 +221,55 @@ def test_urdf_robot_rejects_row_fields():
         Robot("bad", "mdh", (Joint("R", x=0.1),))
     with pytest.raises(ValueError):
         Robot("bad", "urdf", (Joint("R", axis=(0.0, 0.0, 2.0)),))
+
+
+# -- invariants: units, base frame, pose order ---------------------------------------------------
+def scaled(robot: Robot, s: float) -> Robot:
+    """The same robot with every length ×s (placements, prismatic offsets, base, tool)."""
+    from dataclasses import replace
+
+    joints = tuple(replace(j, x=j.x * s, y=j.y * s, z=j.z * s, d=j.d * s,
+                           limits=None if j.limits is None or j.type == "R" else (j.limits[0] * s, j.limits[1] * s))
+                   for j in robot.joints)
+    return replace(robot, joints=joints, base_xyz=tuple(v * s for v in robot.base_xyz),
+                   tool_xyz=tuple(v * s for v in robot.tool_xyz))
+
+
+@settings(max_examples=30, deadline=None)
+@given(urdf_robots(), st.integers(0, 1000))
+def test_metres_to_millimetres(robot, seed):
+    """Lengths ×1000: length columns unchanged, angle columns ×1000 in the position rows."""
+    robot = robot.with_families(Family.BASE, Family.TOOL)
+    s = 1000.0
+    big = scaled(robot, s)
+    Q = poses(robot, 4, seed)
+    Qbig = Q * np.array([1.0 if j.type == "R" else s for j in robot.joints])
+    J = jacobian(robot, Q, "pose").reshape(len(Q), 6, -1)
+    Jb = jacobian(big, Qbig, "pose").reshape(len(Q), 6, -1)
+    for c, p in enumerate(robot.active_parameters):
+        factor = 1.0 if p.is_length else s
+        np.testing.assert_allclose(Jb[:, :3, c], factor * J[:, :3, c], rtol=0, atol=1e-12 * s, err_msg=p.name)
+        np.testing.assert_allclose(Jb[:, 3:, c], J[:, 3:, c], rtol=0, atol=1e-12, err_msg=p.name)
+
+
+@settings(max_examples=30, deadline=None)
+@given(urdf_robots(), st.tuples(lengths, lengths, lengths), st.tuples(angles, angles, angles), st.integers(0, 99))
+def test_base_frame_rotates_the_other_columns(robot, xyz, rpy, seed):
+    from dataclasses import replace
+
+    moved = replace(robot, base_xyz=xyz, base_rpy=rpy)
+    R = _frame((0, 0, 0), rpy)[:3, :3] @ _frame((0, 0, 0), robot.base_rpy)[:3, :3].T
+    Q = poses(robot, 4, seed)
+    J = jacobian(robot, Q, "pose").reshape(len(Q), 6, -1)
+    Jm = jacobian(moved, Q, "pose").reshape(len(Q), 6, -1)
+    np.testing.assert_allclose(Jm[:, :3], R @ J[:, :3], rtol=0, atol=1e-12 * max(1.0, np.abs(J).max()))
+    np.testing.assert_allclose(Jm[:, 3:], R @ J[:, 3:], rtol=0, atol=1e-12)
+
+
+@settings(max_examples=20, deadline=None)
+@given(urdf_robots(min_joints=2), st.data())
+def test_permuting_poses_permutes_rows(robot, data):
+    Q = poses(robot, 5, data.draw(st.integers(0, 99)))
+    perm = np.array(data.draw(st.permutations(range(5))))
+    J = jacobian(robot, Q, "position").reshape(5, 3, -1)
+    np.testing.assert_allclose(jacobian(robot, Q[perm], "position").reshape(5, 3, -1), J[perm], rtol=0, atol=1e-13)

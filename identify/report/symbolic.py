@@ -22,6 +22,7 @@ def symbolic_report(robot: Robot, fmt: str = "md", names=None) -> str:
     J = symbolic_jacobian(robot, names, "position", nominal=True)
     qs = ", ".join(f"q{i}" for i in range(1, robot.n + 1))
     angles = [v for nm, v in zip(robot.all_parameter_names, robot.values) if is_angle(robot, nm)]
+    angles += [s.const for s in robot.steps if s.constant and s.kind == "R"]  # a URDF chain's fixed turns
     round_angles = all(exact_value(v, True).is_zero or exact_value(v, True).has(sympy.pi) for v in angles)
     how = "exactly: lengths as fractions, angles as multiples of π" if round_angles else (
         "lengths as exact fractions, angles that are multiples of 15° as multiples of π, the sines "
