@@ -120,13 +120,39 @@ def test_tool_and_base_are_written_only_when_asked(tmp_path):
     assert root.find("joint[@name='world_joint']/origin").get("xyz") == "0.0 0.0 0.0"
 
 
+@pytest.mark.parametrize("convention", ["mdh", "hayati", "dh"])
+@pytest.mark.parametrize("path, tip", [(UR5, "marker"), (ARM, "tool0")])
+def test_calibrated_rows_go_back_into_the_urdf(tmp_path, convention, path, tip):
+    """A robot calibrated in rows (--convention): every row parameter perturbed, the URDF's links
+    follow the rows' joint axes, and the written file has the calibrated FK."""
+    nominal = load_urdf(path, tip)
+    rows = identify.convert(nominal, convention).with_families(Family.BASE, Family.TOOL)
+    cal = perturbed(rows, seed=3)
+    out = tmp_path / "cal.urdf"
+    write_calibrated_urdf(path, cal, out, tip)
+    Q = random_q(nominal)
+    np.testing.assert_allclose(urdf_fk(out, Q, tip), fk(cal, Q), rtol=0, atol=CAL_ATOL)
+    # the base (tracker) and the tool's own parameters (marker) only when asked
+    moved = cal.with_values({"tool_x": cal.tool_xyz[0] + 0.01, "base_yaw": 0.2})
+    write_calibrated_urdf(path, moved, out, tip)
+    np.testing.assert_allclose(urdf_fk(out, Q, tip), fk(cal, Q), rtol=0, atol=CAL_ATOL)
+    write_calibrated_urdf(path, moved, out, tip, tool=True, base=True)
+    np.testing.assert_allclose(urdf_fk(out, Q, tip), fk(moved, Q), rtol=0, atol=CAL_ATOL)
+
+
 def test_calibrated_urdf_rejects_another_robot():
-    with pytest.raises(InputError, match="placements"):
-        calibrated_urdf(ARM, identify.convert(load_urdf(ARM, "tool0"), "mdh"), "tool0")
+    from identify.model.conventions import mdh_to_hayati
+
+    other = mdh_to_hayati(identify.convert(load_urdf(UR5, "marker"), "mdh"), joints=[3])  # β at row 3 only
+    with pytest.raises(InputError, match="rows are not those"):
+        calibrated_urdf(UR5, other, "marker")
     with pytest.raises(InputError, match="gains"):
         calibrated_urdf(ARM, load_urdf(ARM, "tool0").with_families(Family.GAIN).with_values({"k2": 1.01}), "tool0")
-    with pytest.raises(InputError, match="placements"):
+    with pytest.raises(InputError, match="the URDF's chain"):
         calibrated_urdf(ARM, load_urdf(ARM, "camera_link"), "tool0")
+    with pytest.raises(InputError, match="no fixed joint"):  # DH's a_n moves the tip; nothing to hold it
+        rows = identify.convert(load_urdf(ARM, "finger_left"), "dh")
+        calibrated_urdf(ARM, rows.with_values({"a7": rows.joints[-1].a + 0.01}), "finger_left")
 
 
 # -- new URDFs from DH / MDH / Hayati files, and `identify convert` ------------------------------

@@ -15,11 +15,11 @@ import xml.etree.ElementTree as ET
 import numpy as np
 
 from ..errors import InputError
-from ..model import Joint, Robot, convert
-from ..model.placements import motion_matrix, placement_matrix
+from ..model import Family, Joint, Robot, convert
+from ..model.placements import motion_matrix, placement_matrix, rows_to_placements
 from ..model.rotations import frame_matrix, rpy_from_rotation
 from .output import write_text
-from .urdf import read_chain
+from .urdf import read_chain, robot_from_chain
 
 
 def _num(v: float, snap: float) -> str:
@@ -106,16 +106,28 @@ def calibrated_urdf(source, robot: Robot, tip: str | None = None, root: str | No
     written unless `tool=True`, which sets the last fixed joint before the tip. The written
     file's FK from root to tip is then `identify.fk(robot)` with the base (unless `base`) and
     the tool (unless `tool`) as the file had them.
+
+    `robot` may also be the chain in DH, MDH or Hayati rows (as `--convention` makes it): each
+    URDF link then stays rigid with the frame right after its joint's motion
+    (`placements.rows_to_placements`), so links and meshes follow the calibrated joint axes.
     """
     source = str(source)
     chain = read_chain(source, tip, root)
     _check_writable(robot, where)
     moving = chain.moving
     names = [j.name for j in robot.joints]
-    if robot.convention != "urdf" or names != [j.name for j in moving]:
-        raise InputError(f"the robot must be the URDF's chain in its own placements (joints "
-                         f"{', '.join(j.name for j in moving)}); got {robot.convention} joints {', '.join(names)}",
-                         where)
+    if names != [j.name for j in moving]:
+        raise InputError(f"the robot must be the URDF's chain (joints {', '.join(j.name for j in moving)}); "
+                         f"got joints {', '.join(names)}", where)
+    if robot.convention != "urdf":  # rows (--convention): the link geometry follows their joint axes
+        nominal = robot_from_chain(chain)
+        rows = convert(nominal, robot.convention)
+        if [(j.type, j.beta is None) for j in rows.joints] != [(j.type, j.beta is None) for j in robot.joints]:
+            raise InputError(f"the robot's {robot.convention} rows are not those of the URDF's chain", where)
+        if not tool:  # the tool's own parameters (a marker) stay out; what the rows move is written
+            robot = robot.with_values({p.name: v for p, v in zip(rows.parameters, rows.values)
+                                       if p.family is Family.TOOL})
+        robot, tool = rows_to_placements(nominal, rows, robot), True
     tree = _read_tree(source)
     elements = {el.get("name"): el for el in tree.getroot().findall("joint")}
     L = robot.reach
@@ -140,7 +152,8 @@ def calibrated_urdf(source, robot: Robot, tip: str | None = None, root: str | No
             want[:3, :3] = fixed[:3, :3]
         if not trailing:
             if not _same(want, np.eye(4), L):
-                raise InputError(f"no fixed joint between the last moving joint and {chain.tip!r} to hold the tool",
+                raise InputError(f"the tip moves on the last link (the tool's parameters, or DH's a_n, α_n), but the "
+                                 f"URDF has no fixed joint between the last moving joint and {chain.tip!r} to hold it",
                                  where)
         else:
             pre = np.eye(4)

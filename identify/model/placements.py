@@ -87,6 +87,76 @@ def zero_geometry(robot: Robot):
     return lines, T @ frame_matrix(robot.tool_xyz, robot.tool_rpy)
 
 
+def link_frames(robot: Robot) -> tuple[list[np.ndarray], np.ndarray]:
+    """A "urdf" robot's link frames at q = 0 (root frame, base left out; offsets included) and
+    its tip frame."""
+    _require(robot, "urdf")
+    T, out = np.eye(4), []
+    for j in robot.joints:
+        T = T @ placement_matrix(j) @ motion_matrix(j, j.theta if j.type == "R" else j.d)
+        out.append(T)
+    return out, T @ frame_matrix(robot.tool_xyz, robot.tool_rpy)
+
+
+def axis_frames(robot: Robot) -> tuple[list[np.ndarray], np.ndarray]:
+    """A DH, MDH or Hayati robot at q = 0: for each joint, the frame after its motion step and
+    after the steps of its row along or about the same axis that follow (Tz(d_i)): rigid with
+    link i, with z along axis i and the origin on it, as a URDF joint frame is (MDH's and
+    Hayati's frame i; DH's frame i−1 turned by θ_i and moved by d_i). Also the tip frame."""
+    T, out = np.eye(4), [np.eye(4)] * robot.n
+    vals, params = robot.values, robot.parameters
+    current = None  # the 0-based joint whose axis frame is being followed
+    for s in robot.steps:
+        amount = s.const if s.param < 0 else float(vals[s.param])
+        M = np.eye(4)
+        if s.kind == "P":
+            M[s.axis, 3] = amount
+        else:
+            M[:3, :3] = rot3(s.axis, amount)
+        T = T @ M
+        if s.joint >= 0:
+            current = s.joint
+            out[current] = T
+        elif current is not None and s.axis == 2 and s.param >= 0 and params[s.param].joint == current + 1:
+            out[current] = T
+        else:
+            current = None
+    return out, T
+
+
+def rows_to_placements(nominal: Robot, nominal_rows: Robot, rows: Robot) -> Robot:
+    """The placements of `nominal` (a "urdf" robot) moved as `rows` moves against
+    `nominal_rows` (the same robot in DH, MDH or Hayati rows, e.g. a calibrated one against
+    its nominal conversion): each URDF link frame stays rigid with the rows' frame on its joint
+    axis (`axis_frames`), so the URDF link geometry follows the rows' joint axes. The result has
+    the same FK as `rows`, its offsets and rotation parameters 0 (folded into the placements),
+    and as its base the frame that takes the nominal root to where `rows`' base puts it. (Its
+    tool changes with the tool parameters, and for DH also with a_n and α_n, which follow the
+    last joint's axis frame.)"""
+    _require(nominal, "urdf")
+    if rows.n != nominal.n or nominal_rows.n != nominal.n:
+        raise ValueError("rows_to_placements: the robots have different numbers of joints")
+    links, _ = link_frames(nominal)
+    mot0, _ = axis_frames(nominal_rows)
+    mot1, tip1 = axis_frames(rows)
+    base0 = frame_matrix(nominal_rows.base_xyz, nominal_rows.base_rpy)
+    base1 = frame_matrix(rows.base_xyz, rows.base_rpy)
+    world0 = frame_matrix(nominal.base_xyz, nominal.base_rpy)  # nominal world -> root
+    root1 = base1 @ np.linalg.solve(base0, world0)  # calibrated world -> root
+    # K_i: from the rows' frame i to URDF link i (nominal, constant)
+    cal = [np.linalg.solve(root1, m1 @ np.linalg.solve(m0, world0 @ L)) for m0, m1, L in zip(mot0, mot1, links)]
+    joints, prev = [], np.eye(4)
+    for j, L in zip(nominal.joints, cal):
+        P = np.linalg.solve(prev, L)
+        joints.append(replace(j, x=float(P[0, 3]) + 0.0, y=float(P[1, 3]) + 0.0, z=float(P[2, 3]) + 0.0,
+                              roll=0.0, pitch=0.0, yaw=0.0, theta=0.0, d=0.0, frame_rpy=rpy_from_rotation(P[:3, :3])))
+        prev = L
+    tool = np.linalg.solve(root1 @ prev, tip1)
+    return replace(nominal, joints=tuple(joints), base_xyz=tuple(float(v) + 0.0 for v in root1[:3, 3]),
+                   base_rpy=rpy_from_rotation(root1[:3, :3]), tool_xyz=tuple(float(v) + 0.0 for v in tool[:3, 3]),
+                   tool_rpy=rpy_from_rotation(tool[:3, :3]))
+
+
 def axis_angles(robot: Robot) -> list[float]:
     """Angle (rad, in [0, π/2]) between each pair of consecutive joint axes, as lines."""
     lines, _ = zero_geometry(robot)
@@ -285,5 +355,5 @@ def _require(robot: Robot, conv: str) -> None:
         raise ValueError(f"{robot.name} is in {robot.convention!r}, expected {conv!r}")
 
 
-__all__ = ["NEAR_PARALLEL", "PARALLEL_TOL", "axis_angles", "hayati_candidates", "motion_matrix", "placement_matrix",
-           "rows_to_urdf", "urdf_to_rows", "zero_geometry"]
+__all__ = ["NEAR_PARALLEL", "PARALLEL_TOL", "axis_angles", "hayati_candidates", "axis_frames", "link_frames",
+           "motion_matrix", "placement_matrix", "rows_to_placements", "rows_to_urdf", "urdf_to_rows", "zero_geometry"]
