@@ -75,7 +75,8 @@ def test_coverage_figure_in_degrees_and_mm():
     rng = np.random.default_rng(0)
     cands = np.column_stack([rng.uniform(-np.pi, np.pi, 500), rng.uniform(0, 0.4, 500)])
     chosen = cands[:20]
-    fig = plots.coverage_figure(chosen, cands, ["j1", "slide"], ["R", "P"], np.array([[-np.pi, np.pi], [0, 0.4]]), "cov")
+    limits = np.array([[-np.pi, np.pi], [0, 0.4]])
+    fig = plots.coverage_figure(chosen, cands, ["j1", "slide"], ["R", "P"], limits, "cov")
     axes = labelled(fig)
     assert "°" in axes[0].get_xlabel() and "mm" in axes[1].get_xlabel()
     assert axes[1].get_xlim()[1] == pytest.approx(400, rel=0.1)  # metres shown in mm

@@ -100,6 +100,10 @@ def test_load_robot_dispatches_urdf_and_front_door_takes_tip():
     assert exp.model.convention == "urdf" and "tool_x" in exp.names
     exp = identify.experiment(UR5, "position", tip="marker", convention="hayati", poses=8)
     assert exp.model.convention == "hayati"
+    with pytest.raises(identify.InputError, match="--tip"):  # a Robot has no chain to choose
+        identify.experiment(load_urdf(UR5, "marker"), "position", tip="marker", poses=8)
+    sel = identify.select_poses(UR5, "position", tip="marker", count=8, candidates=100)
+    assert sel.experiment.model.name == "ur5"
 
 
 # -- errors: exit 2, one line naming the joint or listing the candidate tips -------------------

@@ -21,7 +21,8 @@ import identify  # noqa: E402
 from identify import fk  # noqa: E402
 from identify.cli import main  # noqa: E402
 from identify.errors import InputError  # noqa: E402
-from identify.io import calibrated_urdf, load_urdf, robot_from_dict, robot_urdf, urdf_fk, write_calibrated_urdf  # noqa: E402
+from identify.io import (calibrated_urdf, load_urdf, robot_from_dict, robot_urdf, urdf_fk,  # noqa: E402
+                         write_calibrated_urdf)
 from identify.model import Family  # noqa: E402
 from identify.model.rotations import frame_matrix  # noqa: E402
 
@@ -49,7 +50,8 @@ def _elements(path_or_text):
     return ET.fromstring(text)
 
 
-@pytest.mark.parametrize("path, tip, root", [(ARM, "tool0", None), (ARM, "finger_left", "link2"), (UR5, "marker", None)])
+@pytest.mark.parametrize("path, tip, root", [(ARM, "tool0", None), (ARM, "finger_left", "link2"),
+                                             (UR5, "marker", None)])
 def test_calibrated_urdf_reproduces_the_calibrated_fk(tmp_path, path, tip, root):
     nominal = load_urdf(path, tip, root)
     cal = perturbed(nominal)
@@ -180,7 +182,8 @@ def test_robot_urdf_rejects_closed_loops():
 
 
 @pytest.mark.parametrize("source, extra, to", [(UR5, ["--tip", "marker"], "mdh"), (UR5, ["--tip", "marker"], "hayati"),
-                                               (ARM, ["--tip", "tool0"], "dh"), (ARM, ["--tip", "finger_left"], "hayati")])
+                                               (ARM, ["--tip", "tool0"], "dh"),
+                                               (ARM, ["--tip", "finger_left"], "hayati")])
 def test_convert_urdf_to_rows(tmp_path, capsys, source, extra, to):
     out = tmp_path / "robot.yaml"
     assert main(["convert", source, *extra, "--to", to, "--output", str(out)]) == 0

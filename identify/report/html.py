@@ -113,8 +113,8 @@ def analysis_html(a: Analysis) -> str:
              p.cause.value if p.cause else "", note_text(p)] for p in a.parameters]
     body.append(_table(["Parameter", "Status", "Rank", "Relation", "Cause", "Note"], rows,
                        [p.status.value for p in a.parameters], numeric={2}))
-    body.append('<p class="legend">○ identifiable · ● weak (first-order dependent, not exactly) · ◎ combination · '
-                "× unidentifiable · # computed · = known</p>")
+    body.append('<p class="legend">○ identifiable · ● weak (first-order dependent, not exactly) · '
+                "◎ combination · × unidentifiable · # computed · = known</p>")
     body += _causes(a)
     body += _messages(a.warnings, a.notes)
     body.append("<h2>Plots</h2>")

@@ -206,9 +206,10 @@ def selection_figures(sel, curve=None) -> dict:
     sensed = [i for i, j in enumerate(joints) if not j.passive]
     names = [joints[i].name or f"q{i + 1}" for i in sensed]
     limits = chosen.model.limits[sensed]
-    figs = {"coverage": coverage_figure(chosen.Q[:, sensed], cands.Q[:, sensed], names, [joints[i].type for i in sensed],
-                                        limits, f"Joint coverage: {sel.count} chosen poses against {sel.n_candidates} "
-                                        f"candidates ({chosen.model.name} / {chosen.method.name})")}
+    title = (f"Joint coverage: {sel.count} chosen poses against {sel.n_candidates} candidates "
+             f"({chosen.model.name} / {chosen.method.name})")
+    kinds = [joints[i].type for i in sensed]
+    figs = {"coverage": coverage_figure(chosen.Q[:, sensed], cands.Q[:, sensed], names, kinds, limits, title)}
     if curve is not None:
         label = f"{curve.criterion} (scaled, dimensionless)\n{SOURCES[curve.criterion].split(':')[0]}"
         figs["criterion"] = criterion_figure(curve, label, f"{curve.criterion} against the number of poses: "
