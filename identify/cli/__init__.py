@@ -1,4 +1,4 @@
-"""Layer 8, the command line: `identify robots | show | jacobian | analyze | poses`.
+"""Layer 8, the command line: `identify robots | show | jacobian | analyze | poses | convert`.
 
 User errors (InputError, bad options) exit 2 with one line on stderr; anything else is an
 internal error and exits 1, also without a traceback unless IDENTIFY_DEBUG is set.
