@@ -12,12 +12,13 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from identify import Family, Joint, Robot, convert, fk, jacobian, numeric_jacobian
 from identify.model.compile import axis_turn
-from identify.model.placements import NEAR_PARALLEL, hayati_candidates, rows_to_urdf, urdf_to_rows
+from identify.model.placements import (NEAR_PARALLEL, PARALLEL_TOL, axis_angles, hayati_candidates, rows_to_urdf,
+                                      urdf_to_rows)
 from identify.model.rotations import rot3
 
 FAMILIES = (Family.GAIN, Family.BASE, Family.TOOL)
@@ -161,6 +162,11 @@ def test_placement_rotation_parameters_are_free_of_gimbal_lock():
 @settings(max_examples=60, deadline=None)
 @given(urdf_robots(min_joints=1, parallel_runs=True), st.sampled_from(["mdh", "hayati", "dh"]), st.integers(0, 99))
 def test_conversion_keeps_fk(robot, target, seed):
+    """Exact to 1e-12, except MDH (and DH) of nearly parallel axes: their common normal lies
+    ~L/γ away, so rounding grows like eps·L/γ (test_nearly_parallel_axes_are_exact_in_hayati);
+    such robots are left to Hayati here."""
+    if target != "hayati":
+        assume(all(not PARALLEL_TOL <= math.sin(g) < 1e-3 for g in axis_angles(robot)))
     Q = poses(robot, 20, seed)
     converted = convert(robot, target)
     assert converted.convention == target or (target == "hayati" and converted.convention == "mdh")
