@@ -4,9 +4,10 @@
 set by batched finite-move refits (estimated.py, finite.py, lsq.py); completeness against a
 complete error model (complete.py); rounding of nominal values (structure.py); causes
 (causes.py); the report's wording (wording.py); statuses and causes as types (status.py); and
-the one call (api.py)."""
+the one call (api.py); rank against the number of poses (sweep.py)."""
 from .api import Analysis, analyze, parse_order
 from .classify import ParameterStatus
 from .status import Cause, Status
+from .sweep import RankSweep, rank_sweep
 
-__all__ = ["Analysis", "Cause", "ParameterStatus", "Status", "analyze", "parse_order"]
+__all__ = ["Analysis", "Cause", "ParameterStatus", "RankSweep", "Status", "analyze", "parse_order", "rank_sweep"]

@@ -19,6 +19,7 @@ from .rank import RTOL
 from .status import Status
 from .structure import describe, snapped_experiment
 from .wording import apply_estimated, completeness_notes, estimated_notes, finite_warnings
+from .sweep import RankSweep, parse_counts, rank_sweep
 
 # Well-spread poses used to tell "excitation" from structural causes: at least 64 (≥ 3 rows
 # per pose against ≤ ~40 columns is generically full rank), at most REFERENCE_MAX.
@@ -45,6 +46,7 @@ class Analysis:
     experiment: Experiment | None = field(default=None, repr=False)
     estimated: EstimatedSet | None = None  # question 2 (None without the finite-move checks)
     completeness: Completeness | None = None
+    sweep: RankSweep | None = field(default=None, repr=False)  # rank against the number of poses
 
     @property
     def table(self):
@@ -145,7 +147,8 @@ def _finite(x: float):
 
 def analyze(robot, method=None, options=None, *, poses=None, poses_file=None, group=None, rod=None, seed: int = 0,
             fix=None, convention: str | None = None, gains: bool = False, order=None,
-            profiles: bool = True, progress=None) -> Analysis:
+            profiles: bool = True, progress=None, tip: str | None = None, root: str | None = None,
+            sweep=None) -> Analysis:
     """Which parameters can `method` identify on `robot` with these poses?
 
     `robot` is a robot (name, path or `Robot`) built into an experiment with the other
@@ -153,14 +156,20 @@ def analyze(robot, method=None, options=None, *, poses=None, poses_file=None, gr
     incremental order (code names or table symbols, each free parameter once). `profiles`
     runs the finite-move checks (the estimated set, question 2). `progress`, if given, is called
     with a short message during every step that can take more than a few seconds.
+    `sweep`: pose counts ('4,8,16' or a sequence) for the rank against the number of poses, at
+    the first k poses of the experiment (whose default pose count is then the largest).
     """
+    counts = parse_counts(sweep) if sweep is not None else None
+    if counts is not None and poses is None and poses_file is None and not isinstance(robot, Experiment):
+        poses = counts[-1]
     if isinstance(robot, Experiment):
         only_experiment(method=method, options=options, poses=poses, poses_file=poses_file, group=group, rod=rod,
-                        fix=fix, convention=convention, gains=gains or None, seed=seed or None)
+                        fix=fix, convention=convention, gains=gains or None, seed=seed or None, tip=tip,
+                        root=root)
         exp = robot
     else:
         exp = experiment(robot, method, options, fix=fix, poses=poses, poses_file=poses_file, group=group, rod=rod,
-                         seed=seed, convention=convention, gains=gains)
+                         seed=seed, convention=convention, gains=gains, tip=tip, root=root)
     order = parse_order(order, exp) if order is not None else None
     say = progress if progress is not None else (lambda msg: None)
     with single_thread_blas():
@@ -186,10 +195,13 @@ def analyze(robot, method=None, options=None, *, poses=None, poses_file=None, gr
             _rounding_notes(given, result, order, progress)
     warnings = list(exp.warnings) + list(result.warnings) + finite_warnings(result, est)
     notes = list(exp.notes) + ([describe(given.robot, snaps)] if snaps else []) + immobility_notes(exp) + completeness_notes(exp, comp) + estimated_notes(exp, result, est)
+    swept = rank_sweep(exp, counts) if counts is not None else None
+    if swept is not None:
+        notes.append(swept.text())
     return Analysis(robot=exp.model.name, method=exp.method.name, poses=exp.n_poses, rank=result.rank,
                     condition_number=result.condition_number, singular_values=result.singular_values,
                     parameters=rows, warnings=warnings, notes=notes, experiment=exp, estimated=est,
-                    completeness=comp)
+                    completeness=comp, sweep=swept)
 
 
 def _all_rows(exp: Experiment, result, reference, comp=None, F=None, n_twists=0, known=(),

@@ -8,6 +8,9 @@ from __future__ import annotations
 
 import argparse
 from dataclasses import fields
+from pathlib import Path
+
+from ..errors import InputError
 
 from ..methods import METHODS, cli_name
 from ..model import CONVENTIONS
@@ -26,9 +29,11 @@ OPTION_FIELDS = _option_fields()
 
 
 def add_robot_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("robot", metavar="ROBOT", help="a built-in robot name or a robot YAML file")
+    p.add_argument("robot", metavar="ROBOT", help="a built-in robot name, a robot YAML file or a URDF file")
+    p.add_argument("--tip", metavar="LINK", help="URDF: the link at the end of the chain (default: the only leaf)")
+    p.add_argument("--root", metavar="LINK", help="URDF: the link at the start of the chain (default: the root)")
     p.add_argument("--convention", choices=CONVENTIONS, help="convert the robot first "
-                   "(hayati replaces d by a rotation beta about y at parallel axes)")
+                   "(hayati replaces d by a rotation beta about y at parallel axes; urdf: joint placements)")
 
 
 def add_experiment_arguments(p: argparse.ArgumentParser, poses: bool = True) -> None:
@@ -55,6 +60,29 @@ def add_experiment_arguments(p: argparse.ArgumentParser, poses: bool = True) -> 
                               help=help_text)
 
 
+def add_plots_argument(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--plots", metavar="DIR", help="also write the plots as PNG files into DIR (created if missing; "
+                   "needs matplotlib: pip install 'identify[plots]')")
+
+
+def plots_folder(args) -> Path | None:
+    """The --plots folder, created if its parent exists; checked before the work starts."""
+    if not getattr(args, "plots", None):
+        return None
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        raise InputError("plots need matplotlib: pip install 'identify[plots]'", "--plots") from None
+    folder = Path(args.plots)
+    if folder.exists() and not folder.is_dir():
+        raise InputError("not a folder", f"--plots {args.plots}")
+    if not folder.exists():
+        if not (folder.parent if str(folder.parent) else Path(".")).is_dir():
+            raise InputError("its parent folder does not exist", f"--plots {args.plots}")
+        folder.mkdir()
+    return folder
+
+
 def method_options(args) -> dict:
     """The method options the user gave (only those)."""
     return {name: getattr(args, name) for name in OPTION_FIELDS if hasattr(args, name)}
@@ -63,8 +91,8 @@ def method_options(args) -> dict:
 def experiment_kwargs(args) -> dict:
     """The front door's arguments from parsed command-line arguments."""
     return dict(method=args.method, options=method_options(args), fix=args.fix, seed=args.seed,
-                convention=args.convention, gains=args.gains)
+                convention=args.convention, gains=args.gains, tip=args.tip, root=args.root)
 
 
-__all__ = ["OPTION_FIELDS", "add_experiment_arguments", "add_robot_arguments", "experiment_kwargs",
-           "method_options"]
+__all__ = ["OPTION_FIELDS", "add_experiment_arguments", "add_plots_argument", "add_robot_arguments",
+           "experiment_kwargs", "method_options", "plots_folder"]

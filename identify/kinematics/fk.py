@@ -55,7 +55,7 @@ def walk(robot: Robot, Q, values: np.ndarray | None = None, record: bool = False
     s_axis, s_origin = [], []
     s_frame = [] if frames else None
     for s in robot.steps:
-        amount = vals[s.param]
+        amount = s.const if s.param < 0 else vals[s.param]  # a constant step has no parameter
         if s.joint >= 0:
             qj = Q[:, s.joint]
             amount = amount + (qj if s.gain < 0 else vals[s.gain] * qj)
