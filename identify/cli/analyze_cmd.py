@@ -8,6 +8,7 @@ from ..analysis.sweep import parse_counts
 from ..io import check_output, write_bytes, write_text
 from ..methods import experiment
 from ..report import formats, render
+from ..report.plots import analysis_figures, png_bytes
 from .arguments import add_experiment_arguments, add_plots_argument, experiment_kwargs, plots_folder
 
 
@@ -38,8 +39,6 @@ def run_analyze(args) -> int:
         print(f"analysing {exp.model.name} / {exp.method.name} with {exp.n_poses} poses…", file=sys.stderr)
     result = analyze(exp, order=args.order, profiles=not args.no_profile, sweep=counts)
     if folder is not None:
-        from ..report.plots import analysis_figures, png_bytes
-
         for stem, fig in analysis_figures(result, result.sweep).items():
             write_bytes(png_bytes(fig), folder / f"{stem}.png", "--plots")
     write_text(render(result, args.format), args.output)

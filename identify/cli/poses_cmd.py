@@ -9,9 +9,10 @@ from __future__ import annotations
 
 import sys
 
-from ..design import CRITERIA, DEFAULT_CANDIDATES, Selection, select_poses
+from ..design import CRITERIA, DEFAULT_CANDIDATES, Selection, criterion_curve, select_poses
 from ..io import check_output, poses_csv, write_bytes, write_text
 from ..report import formats, render
+from ..report.plots import png_bytes, selection_figures
 from .arguments import add_experiment_arguments, add_plots_argument, experiment_kwargs, plots_folder
 from .progress import Progress
 
@@ -51,9 +52,6 @@ def run_poses(args) -> int:
     if args.output:
         write_text(poses_csv(sel.experiment.file_columns()), args.output)
     if folder is not None:
-        from ..design import criterion_curve
-        from ..report.plots import png_bytes, selection_figures
-
         for stem, fig in selection_figures(sel, criterion_curve(sel, seed=sel.seed)).items():
             write_bytes(png_bytes(fig), folder / f"{stem}.png", "--plots")
     write_text(render(sel, args.format), args.summary, "--summary")

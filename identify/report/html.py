@@ -11,8 +11,10 @@ import math
 
 from ..analysis import Analysis, Cause, Status
 from ..analysis.rank import RTOL
-from ..design import CRITERIA, SOURCES, Selection
+from ..analysis.wording import estimated_text
+from ..design import CRITERIA, SOURCES, Selection, criterion_curve
 from .analysis_report import note_text, status_text
+from .plots import analysis_figures, png_bytes, selection_figures
 
 STYLE = """
 body { font-family: "DejaVu Sans", Arial, sans-serif; margin: 2em auto; max-width: 1100px; color: #212121;
@@ -60,8 +62,6 @@ def _figures(make) -> list[str]:
         import matplotlib  # noqa: F401
     except ImportError:
         return ['<p class="note">The plots need matplotlib (pip install \'identify[plots]\').</p>']
-    from .plots import png_bytes
-
     out = []
     for stem, (fig, caption) in make().items():
         data = base64.b64encode(png_bytes(fig)).decode("ascii")
@@ -111,10 +111,15 @@ def analysis_html(a: Analysis) -> str:
     body.append("<h2>Parameters</h2>")
     rows = [[p.symbol, status_text(p), p.rank, p.relation.symbols if p.relation else "",
              p.cause.value if p.cause else "", note_text(p)] for p in a.parameters]
-    body.append(_table(["Parameter", "Status", "Rank", "Relation", "Cause", "Note"], rows,
-                       [p.status.value for p in a.parameters], numeric={2}))
+    headers = ["Parameter", "Status", "Rank", "Relation", "Cause", "Note"]
+    if a.estimated is not None and e is not None:  # question 2: the estimated set (docs/analysis.md)
+        headers.insert(3, "Estimated")
+        for row, p in zip(rows, a.parameters):
+            row.insert(3, estimated_text(e, p))
+    body.append(_table(headers, rows, [p.status.value for p in a.parameters], numeric={2}))
     body.append('<p class="legend">○ identifiable · ● weak (first-order dependent, not exactly) · '
-                "◎ combination · × unidentifiable · # computed · = known</p>")
+                "◎ combination · × unidentifiable · # computed · = known. Estimated: in the set a calibration "
+                "estimates, checked for finite moves (docs/analysis.md).</p>")
     body += _causes(a)
     body += _messages(a.warnings, a.notes)
     body.append("<h2>Plots</h2>")
@@ -126,8 +131,6 @@ def analysis_html(a: Analysis) -> str:
 
 
 def _analysis_plots(a: Analysis) -> dict:
-    from .plots import analysis_figures
-
     return {k: (f, CAPTIONS[k]) for k, f in analysis_figures(a, a.sweep).items()}
 
 
@@ -184,9 +187,6 @@ def selection_html(sel: Selection) -> str:
 
 
 def _selection_plots(sel: Selection) -> dict:
-    from ..design import criterion_curve
-    from .plots import selection_figures
-
     captions = {"coverage": "Joint values of the chosen poses against the candidates.",
                 "criterion": "The criterion against the number of poses: greedy selection against random sets."}
     curve = criterion_curve(sel, seed=sel.seed) if sel.candidates is not None else None

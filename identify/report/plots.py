@@ -22,11 +22,12 @@ from pathlib import Path
 
 import numpy as np
 
+from ..analysis import Status
+from ..design import SOURCES
+
 DPI = 100  # figures are sized in inches for this: 8 in -> 800 px, 10-11 pt text stays legible
 STATUS_COLOURS = {"identifiable": "#2e7d32", "weak": "#ef6c00", "combination": "#1565c0",
                   "unidentifiable": "#c62828", "computed": "#757575", "known": "#6a1b9a"}
-MARKS = {"identifiable": "○", "weak": "●", "combination": "◎", "unidentifiable": "×", "computed": "#",
-         "known": "="}
 DISPLAY = {"m": (1e3, "mm"), "rad": (1e3, "mrad"), "": (1e3, "×10⁻³")}  # SI unit -> (factor, shown unit)
 
 
@@ -98,7 +99,7 @@ def status_figure(symbols, statuses, ranks, title: str):
     colours = [STATUS_COLOURS[s] for s in statuses]
     ax.barh(y, ranks, color=colours, height=0.7)
     for yi, r, s in zip(y, ranks, statuses):
-        ax.text(r + 0.15, yi, MARKS[s], va="center", fontsize=9, color=STATUS_COLOURS[s])
+        ax.text(r + 0.15, yi, Status(s).mark, va="center", fontsize=9, color=STATUS_COLOURS[s])
     ax.set_yticks(y, list(symbols), fontsize=9)
     ax.invert_yaxis()
     ax.set_xlabel("rank after adding the parameter (first order, table order)")
@@ -108,7 +109,7 @@ def status_figure(symbols, statuses, ranks, title: str):
     from matplotlib.patches import Patch
 
     seen = [s for s in STATUS_COLOURS if s in set(statuses)]
-    ax.legend(handles=[Patch(color=STATUS_COLOURS[s], label=f"{MARKS[s]} {s}") for s in seen], loc="upper right",
+    ax.legend(handles=[Patch(color=STATUS_COLOURS[s], label=f"{Status(s).mark} {s}") for s in seen], loc="upper right",
               fontsize=9)  # the bars grow downwards: the top right is free
     ax.grid(True, axis="x", alpha=0.3)
     return fig
@@ -181,8 +182,6 @@ def criterion_figure(curve, label: str, title: str):
 # -- the figures of a result ------------------------------------------------------------------
 def analysis_figures(a, sweep=None) -> dict:
     """{file stem: Figure} for an `Analysis` (and a `RankSweep`, if any)."""
-    from ..analysis import Status
-
     e = a.experiment
     name = f"{a.robot} / {a.method}, {a.poses} poses"
     reach = e.model.reach if e is not None else None
@@ -199,8 +198,6 @@ def analysis_figures(a, sweep=None) -> dict:
 
 def selection_figures(sel, curve=None) -> dict:
     """{file stem: Figure} for a `Selection` (and its `CriterionCurve`, if any)."""
-    from ..design import SOURCES
-
     chosen, cands = sel.setup, sel.candidates
     joints = chosen.model.joints
     sensed = [i for i, j in enumerate(joints) if not j.passive]
