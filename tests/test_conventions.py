@@ -104,8 +104,8 @@ def assert_same_robot(original: Robot, converted: Robot, seed: int = 0, target: 
 
 
 def geometry_names(robot: Robot) -> set[str]:
-    return {nm for nm in robot.all_parameter_names
-            if not nm.startswith(("base_", "tool_")) and not (nm[0] == "k" and nm[1:].isdigit())}
+    link = (Family.A, Family.D, Family.ALPHA, Family.THETA, Family.BETA)
+    return {p.name for p in robot.parameters if p.family in link}
 
 
 def expected_names(robot: Robot) -> set[str]:

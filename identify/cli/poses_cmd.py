@@ -34,6 +34,8 @@ def add_poses(sub) -> None:
     p.add_argument("--format", choices=formats(Selection), default="md", help="summary format (default md)")
     p.add_argument("--output", metavar="CSV", help="write the chosen poses to this poses file")
     p.add_argument("--summary", metavar="FILE", help="write the summary to this file instead of stdout")
+    p.add_argument("--noise", metavar="SIZE", help="also predict the accuracy after calibration at this measurement "
+                   "noise (e.g. 20um, or 20um,0.005deg), for the chosen and for random poses")
     p.set_defaults(run=run_poses)
 
 
@@ -43,7 +45,7 @@ def run_poses(args) -> int:
     with Progress("identify poses") as progress:
         sel = select_poses(args.robot, count=args.count, minimum=args.min, candidates=args.candidates,
                            candidates_file=args.candidates_file, criterion=args.criterion, progress=progress,
-                           **experiment_kwargs(args))
+                           noise=args.noise, **experiment_kwargs(args))
     for w in sel.warnings:
         print(f"identify poses: warning: {w}", file=sys.stderr)
     if args.output:

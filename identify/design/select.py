@@ -46,6 +46,8 @@ from .continuous import DESIGN_TOL, Design, continuous_design
 from .exchange import (MAX_PASSES, Candidates, MinRank, _full_rank, _greedy_continue, _greedy_rank, _tol,
                        d_gains, detmax, exact_sigma, exact_sigma_batch, fedorov, lower_bound, min_full_rank,
                        prepare_candidates)
+from ..io.quantities import noise_sizes
+from .accuracy import RANDOM_ACCURACY_SETS, predicted_accuracy
 from .indices import NAMES, criterion_from_eigenvalues, observability, observability_batch
 
 CRITERIA = NAMES
@@ -79,6 +81,7 @@ class Selection:
     seed: int = 0
     warnings: list = field(default_factory=list)
     source: str = ""  # where the candidates came from
+    accuracy: dict | None = None  # predicted accuracy after calibration (select_poses(noise=...)), flat
 
     @property
     def experiment(self) -> Experiment:
@@ -113,6 +116,7 @@ class Selection:
             "d_efficiency": self.d_efficiency,
             "d_efficiency_certified": self.d_efficiency_certified,
             "warnings": list(self.warnings),
+            **({"predicted_accuracy": dict(self.accuracy)} if self.accuracy is not None else {}),
         }
 
 
@@ -131,13 +135,15 @@ DEFAULT_CANDIDATES = 1000
 def select_poses(robot, method=None, options=None, *, count: int | None = None, minimum: bool = False,
                  candidates: int | None = None, candidates_file=None, criterion: str = "O1", seed: int = 0,
                  fix=None, convention: str | None = None, gains: bool = False, n_random: int = RANDOM_SETS,
-                 progress=None, design: bool = True) -> Selection:
+                 progress=None, design: bool = True, noise=None) -> Selection:
     """Choose `count` poses (default: the method's; `minimum`: the fewest that give full rank)
     for a measurement method from candidate poses, maximising `criterion` (O1..O5).
 
     `robot` and the experiment arguments go through `identify.experiment`: the candidates are
     `candidates` random valid poses (default 1,000) or the poses of `candidates_file`; `robot`
-    may also be an `Experiment` whose poses are the candidates.
+    may also be an `Experiment` whose poses are the candidates. `noise` ("20um", or
+    "20um,0.005deg"): also predict the accuracy after calibration (design/accuracy.py) for the
+    chosen poses and for random valid poses of the same count.
     """
     if criterion not in CRITERIA:
         raise InputError(f"unknown criterion {criterion!r}; choose from {', '.join(CRITERIA)}", "--criterion")
@@ -164,6 +170,10 @@ def select_poses(robot, method=None, options=None, *, count: int | None = None, 
         elif count is None:
             count = cands.method.default_poses
         sel = choose(cands, count, criterion, cands.seed, n_random, progress, design)
+        if noise is not None:
+            if progress:
+                progress("predicted accuracy")
+            sel.accuracy = predicted_accuracy(sel, noise_sizes(noise, cands.model.reach))
     sel.source = cands.source
     return sel
 

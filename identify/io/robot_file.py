@@ -17,7 +17,7 @@ MODELS_DIR = Path(__file__).resolve().parent.parent / "models"
 LENGTH_UNITS = {"m": 1.0, "mm": 1e-3}
 ANGLE_UNITS = {"deg": math.pi / 180.0, "rad": 1.0}
 TOP_KEYS = {"name", "convention", "units", "joints", "base", "tool", "source", "configurations", "loop"}
-JOINT_KEYS = {"type", "alpha", "a", "theta", "d", "beta", "limits", "passive"}
+JOINT_KEYS = {"type", "alpha", "a", "theta", "d", "beta", "limits", "passive", "gain", "compliance"}
 
 
 def builtin_names() -> list[str]:
@@ -137,7 +137,14 @@ def robot_from_dict(doc, label: str = "<robot>") -> Robot:
         passive = row.get("passive", False)
         if not isinstance(passive, bool):
             raise InputError("must be true or false", at(f"{w}.passive"))
-        joints.append(Joint(jtype, vals["a"], vals.get("d", 0.0), vals["alpha"], vals["theta"], beta, limits, passive))
+        gain = _number(row["gain"], at(f"{w}.gain")) if "gain" in row else 1.0
+        compliance = 0.0
+        if "compliance" in row:  # file units: angle per length (deg/mm in a deg, mm file)
+            if jtype != "R":
+                raise InputError("only a revolute joint has a compliance", at(f"{w}.compliance"))
+            compliance = _number(row["compliance"], at(f"{w}.compliance")) * A / L
+        joints.append(Joint(jtype, vals["a"], vals.get("d", 0.0), vals["alpha"], vals["theta"], beta, limits, passive,
+                            gain, compliance))
 
     kw = {}
     for part in ("base", "tool"):
@@ -161,4 +168,4 @@ def robot_from_dict(doc, label: str = "<robot>") -> Robot:
     if loop not in (None, "closed"):
         raise InputError("the only loop kind is 'closed' (the tool frame closes on the base frame)", at("loop"))
     return Robot(name=name, convention=conv, joints=tuple(joints), source=source, configurations=configs,
-                 closed=loop == "closed", **kw)
+                 closed=loop == "closed", units={"length": lu, "angle": au}, **kw)

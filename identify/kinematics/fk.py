@@ -4,6 +4,14 @@ The frame is carried as its three axis columns and its origin, each an (N, 3) ar
 while no joint variable has been met, which keeps the base part free). A rotation about a local
 axis mixes two columns; a translation adds a multiple of one column to the origin. There is no
 Python loop over poses: the loop is over the ~30 steps, each a handful of vector operations.
+
+Joint compliance under gravity (Family.COMPLIANCE, the notes' level 3). A revolute joint i
+deflects by Δθ_i = c_i·τ_i, where τ_i = ĝ·(z_i × (p − o_i)) is the moment, about the joint
+axis, of a unit force along gravity applied at the tool point p (metres: the lever), evaluated on
+the undeflected chain; ĝ is −z of the robot's base frame (the frame after the base transform),
+i.e. the robot stands upright. c_i (rad/m) lumps the joint's compliance and the weight it
+carries. The deflection is first order in c (c·τ ≲ 1e-3 rad), which is what a stiff arm under
+its own weight needs; the Jacobian (jacobian.py) is the exact derivative of this model.
 """
 from __future__ import annotations
 
@@ -40,21 +48,58 @@ def as_poses(robot: Robot, Q) -> np.ndarray:
 def walk(robot: Robot, Q, values: np.ndarray | None = None, record: bool = False) -> Walk:
     """Walk the chain for all poses at once. `values` overrides the nominal parameter vector
     (`robot.all_parameter_names` order): one vector (P,) for every pose, or one per pose
-    (N, P), which lets many parameter sets be walked in one pass (stacked refits, trials)."""
+    (N, P), which lets many parameter sets be walked in one pass (stacked refits, trials).
+    Nonzero joint compliances add their gravity deflection (module docstring)."""
+    Q, vals = _inputs(robot, Q, values)
+    deflection = None
+    if any(np.any(vals[s.stiff]) for s in robot.steps if s.stiff >= 0):
+        deflection = deflections(robot, _walk(robot, Q, vals, True, None), vals)
+    return _walk(robot, Q, vals, record, deflection)
+
+
+def _inputs(robot: Robot, Q, values):
     Q = as_poses(robot, Q)
     vals = robot.values if values is None else np.asarray(values, dtype=float)
     if vals.ndim == 2:
         if vals.shape[0] != Q.shape[0]:
             raise ValueError(f"values of shape {vals.shape} for {Q.shape[0]} poses")
         vals = vals.T  # rows of vals[param] are then per-pose amounts
+    return Q, vals
+
+
+def gravity(robot: Robot, vals: np.ndarray) -> np.ndarray:
+    """ĝ, (1|N, 3): −z of the robot's base frame Rz(yaw)·Ry(pitch)·Rx(roll), in the world."""
+    r, p, y = (vals[robot.index(f"base_{a}")] for a in ("roll", "pitch", "yaw"))
+    z = np.stack(np.broadcast_arrays(np.cos(y) * np.sin(p) * np.cos(r) + np.sin(y) * np.sin(r),
+                                     np.sin(y) * np.sin(p) * np.cos(r) - np.cos(y) * np.sin(r),
+                                     np.cos(p) * np.cos(r)), axis=-1)
+    return -np.atleast_2d(z)
+
+
+def levers(robot: Robot, w0: Walk, vals: np.ndarray) -> dict[int, np.ndarray]:
+    """Step index -> τ (N,): the gravity lever ĝ·(z × (p − o)) of each revolute joint's step,
+    from a recorded undeflected walk `w0`."""
+    g = gravity(robot, vals)
+    return {k: np.sum(g * np.cross(w0.step_axis[k], w0.origin - w0.step_origin[k]), axis=1)
+            for k, s in enumerate(robot.steps) if s.stiff >= 0}
+
+
+def deflections(robot: Robot, w0: Walk, vals: np.ndarray) -> dict[int, np.ndarray]:
+    """Step index -> Δθ (N,) = c·τ for the compliant joints."""
+    return {k: vals[robot.steps[k].stiff] * tau for k, tau in levers(robot, w0, vals).items()}
+
+
+def _walk(robot: Robot, Q: np.ndarray, vals: np.ndarray, record: bool, deflection) -> Walk:
     cols = [np.eye(3)[k][None, :] for k in range(3)]
     origin = np.zeros((1, 3))
     s_axis, s_origin = [], []
-    for s in robot.steps:
+    for k, s in enumerate(robot.steps):
         amount = vals[s.param]
         if s.joint >= 0:
             qj = Q[:, s.joint]
             amount = amount + (qj if s.gain < 0 else vals[s.gain] * qj)
+        if deflection is not None and k in deflection:
+            amount = amount + deflection[k]
         if record:
             s_axis.append(cols[s.axis])
             s_origin.append(origin)
@@ -93,4 +138,4 @@ def frames_to_matrix(axes, origin) -> np.ndarray:
     return T
 
 
-__all__ = ["Walk", "as_poses", "fk", "frames_to_matrix", "walk"]
+__all__ = ["Walk", "as_poses", "deflections", "fk", "frames_to_matrix", "gravity", "levers", "walk"]

@@ -9,9 +9,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model import Robot
+from ..model import Family, Robot
 from ..model.rotations import rotation_log
-from .fk import fk, walk
+from .fk import _inputs, _walk, fk, gravity, levers
 
 MEASURES = ("position", "pose")
 
@@ -19,22 +19,87 @@ MEASURES = ("position", "pose")
 def jacobian_blocks(robot: Robot, Q, values: np.ndarray | None = None, names=None, rotation: bool = True):
     """Return (p_tip (N,3), J_pos (N,3,p), J_rot (N,3,p) or None, walk) for the given parameter
     names (default `robot.parameter_names`)."""
-    w = walk(robot, Q, values, record=True)
-    names = robot.parameter_names if names is None else names
+    names = robot.parameter_names if names is None else tuple(names)
+    Q, vals = _inputs(robot, Q, values)
     index = {nm: k for k, nm in enumerate(robot.all_parameter_names)}
+    stiff = {s.stiff for s in robot.steps if s.stiff >= 0}
+    compliant = any(np.any(vals[k]) for k in stiff) or any(index[nm] in stiff for nm in names)
+    if not compliant:
+        w = _walk(robot, Q, vals, True, None)
+        Jp, Jr = _columns(robot, w, names, index, rotation)
+        return w.origin, Jp, Jr, w
+    # Compliant joints: Δθ_i = c_i·τ_i(φ) with τ from the undeflected walk w0 (fk.py). The
+    # derivative is the deflected chain's column plus Σ_i (joint i's deflected column)·(c_i·∂τ_i
+    # + τ_i for c_i itself).
+    w0 = _walk(robot, Q, vals, True, None)
+    tau = levers(robot, w0, vals)
+    w = _walk(robot, Q, vals, True, {k: vals[robot.steps[k].stiff] * t for k, t in tau.items()})
+    Jp, Jr = _columns(robot, w, names, index, True)
+    Jp0, _ = _columns(robot, w0, names, index, False)
+    g = gravity(robot, vals)
+    p0 = w0.origin
+    owners = _owners(robot)
+    for k, t in tau.items():
+        st = robot.steps[k]
+        z, o = w0.step_axis[k], w0.step_origin[k]
+        lever = np.cross(z, p0 - o)  # joint k's undeflected point column: τ = ĝ·lever
+        zk = np.broadcast_to(w.step_axis[k], p0.shape)
+        jp_k, jr_k = np.cross(zk, w.origin - w.step_origin[k]), zk  # deflected column of the joint
+        c = vals[st.stiff]
+        for col, nm in enumerate(names):
+            at = index[nm]
+            if at == st.stiff:
+                dtau = t
+            else:
+                dtau = c * _dlever(robot, w0, g, lever, z, Jp0[:, :, col], owners.get(at), k)
+            if np.ndim(dtau) == 0 and dtau == 0.0:
+                continue
+            Jp[:, :, col] += jp_k * np.reshape(dtau, (-1, 1))
+            Jr[:, :, col] += jr_k * np.reshape(dtau, (-1, 1))
+    return w.origin, Jp, (Jr if rotation else None), w
+
+
+def _dlever(robot: Robot, w0, g, lever, z, dp0, owner, k: int):
+    """∂τ/∂φ of joint step k's lever τ = ĝ·(z × (p − o)) for the parameter whose step (or gain)
+    is `owner`. A step at or after k moves only p: z × ∂p. A step before k carries the whole
+    subchain: a shift changes nothing, a turn turns the lever (w × lever) — and a base rotation
+    turns ĝ with it, which cancels: ĝ·(w × l) + (w × ĝ)·l = 0."""
+    if owner is None:  # a compliance: τ does not depend on it
+        return 0.0
+    st, scale = owner
+    s = robot.steps[st]
+    if st >= k:  # dp0 is the column itself (a gain's already carries its q)
+        return np.sum(g * np.cross(z, dp0), axis=1)
+    if s.kind == "P" or robot.parameters[s.param].family is Family.BASE:
+        return 0.0
+    d = np.sum(g * np.cross(w0.step_axis[st], lever), axis=1)
+    return d if scale is None else d * w0.joint_values[:, s.joint]
+
+
+def _owners(robot: Robot) -> dict:
+    """Parameter position -> (its step, None), or (the step it multiplies q in, "q") for a gain."""
+    out = {s.gain: (st, "q") for st, s in enumerate(robot.steps) if s.gain >= 0}
+    out.update({s.param: (st, None) for st, s in enumerate(robot.steps)})
+    return out
+
+
+def _columns(robot: Robot, w, names, index, rotation: bool):
+    """The columns of `names` from the recorded walk `w`, holding any deflection fixed."""
     owner = {s.param: k for k, s in enumerate(robot.steps)}
     gain_of = {s.gain: k for k, s in enumerate(robot.steps) if s.gain >= 0}
     N = w.origin.shape[0]
     p = w.origin
-    Jp = np.empty((N, 3, len(names)))
-    Jr = np.empty((N, 3, len(names))) if rotation else None
+    Jp = np.zeros((N, 3, len(names)))
+    Jr = np.zeros((N, 3, len(names))) if rotation else None
     for c, nm in enumerate(names):
         k = index[nm]
         if k in owner:
             st, scale = owner[k], None
-        else:  # a gain: the column of the step it multiplies, times q
+        elif k in gain_of:  # a gain: the column of the step it multiplies, times q
             st = gain_of[k]
             scale = w.joint_values[:, robot.steps[st].joint][:, None]
+        else:  # a compliance: no step of its own (its column comes from the deflection)
+            continue
         s = robot.steps[st]
         axis = w.step_axis[st]
         if s.kind == "P":
@@ -46,7 +111,7 @@ def jacobian_blocks(robot: Robot, Q, values: np.ndarray | None = None, names=Non
         Jp[:, :, c] = col_p
         if rotation:
             Jr[:, :, c] = col_r
-    return p, Jp, Jr, w
+    return Jp, Jr
 
 
 def jacobian(robot: Robot, Q, measure: str = "position", values: np.ndarray | None = None,

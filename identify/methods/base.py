@@ -107,6 +107,16 @@ class Method:
         rows = self.tool_rows(exp, obs, values, unknowns, Jp, Jr, w)
         return MethodJacobian(rows, self.unknown_columns(exp, obs, values, unknowns, p), self.row_units(exp))
 
+    def user_robot(self, exp, values: np.ndarray) -> Robot:
+        """The user's robot (`exp.robot`) carrying the model parameter values `values`
+        (`exp.model.all_parameter_names` order): what the method added to the robot is taken
+        off again (a rod on d_n), what it switched on (a free base or tool) is kept."""
+        added = self.model(exp.robot, exp.options).robot.nominal()  # the method's model before --fix
+        own = exp.robot.nominal()
+        out = {nm: float(v) - (added[nm] - own[nm])
+               for nm, v in zip(exp.model.all_parameter_names, values) if nm in own}
+        return exp.robot.with_values(out)
+
     # -- poses-file labels: the group/rod columns as the file holds them ------------------
     def labels(self, exp, group, rod, at=lambda k: f"row {k + 1}") -> tuple[np.ndarray, np.ndarray]:
         """Internal (group, rod) arrays from the file's or caller's columns (None: absent);

@@ -100,6 +100,22 @@ class ClosedLoop(Method):
             J = np.concatenate([Jp, np.cross(Jr, walk.axes[2][:, :, None], axis=1)[:, :2, :]], axis=1)
         return J.reshape(J.shape[0] * J.shape[1], -1)
 
+    def user_robot(self, exp, values):
+        """The arm without the hinge row: rows 2..n and the rod's d_n map back; row 1 of the
+        model (α0, a0, θ1, d1) is the hinge placement, an unknown of the environment, so the
+        arm keeps its own; the handle replaces the arm's tool in the model, so the tool stays."""
+        if self.general(exp):
+            return super().user_robot(exp, values)
+        arm = convert(exp.robot, "mdh")
+        placement = {p.name for p in arm.parameters if p.joint == 1 and p.family in
+                     (Family.A, Family.ALPHA, Family.THETA, Family.D)}
+        rod = exp.settings["rod"]
+        dn = last_d(arm).name
+        own = set(arm.all_parameter_names) - placement
+        out = {nm: float(v) - (rod if nm == dn else 0.0) for nm, v in zip(exp.model.all_parameter_names, values)
+               if nm in own and exp.model.parameter(nm).family is not Family.TOOL}
+        return convert(arm.with_values(out), exp.robot.convention)
+
     def make_poses(self, exp, count: int, rng):
         model = exp.model
         zeros = (np.zeros(count, dtype=int), np.zeros(count))

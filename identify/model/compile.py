@@ -3,7 +3,8 @@
 Each step is a rotation ('R') or translation ('P') along one local axis whose amount is one
 parameter's value, plus gain·q for the step that carries a joint variable. The order of the
 parameters is the notes' table order: all a, all d, all alpha, all theta, then beta, gains,
-base and tool.
+base and tool, then the joint compliances (the non-geometric family, last: its step is the
+joint's own rotation, which `stiff` points from).
 """
 from __future__ import annotations
 
@@ -20,7 +21,8 @@ X, Y, Z = 0, 1, 2
 class Step:
     """An elementary transform: rotation ('R') or translation ('P') along local `axis`.
 
-    Its amount is values[param] (+ gain·q[joint] when it carries a joint variable).
+    Its amount is values[param] (+ gain·q[joint] when it carries a joint variable, + the
+    gravity deflection values[stiff]·τ(q) of a revolute joint: kinematics/fk.py).
     """
 
     kind: str
@@ -28,6 +30,7 @@ class Step:
     param: int
     joint: int = -1
     gain: int = -1
+    stiff: int = -1
 
 
 @dataclass(frozen=True)
@@ -68,6 +71,12 @@ def compile_robot(robot) -> Layout:
     tool_n = 3 if robot.tool_rpy is None else 6
     pv += [(frame_parameter(Family.TOOL, ax), v)
            for ax, v in zip(FRAME_AXES[:tool_n], (*robot.tool_xyz, *(robot.tool_rpy or ())))]
+    compliance = {i: link_parameter(Family.COMPLIANCE, i, i) for i, j in enumerate(robot.joints, start=1)
+                  if j.type == "R"}
+    pv += [(p, robot.joints[i - 1].compliance) for i, p in compliance.items()]
+    # The gravity deflection acts when the family is on or the robot gives a compliance; otherwise
+    # the records exist (stable value vectors) but no step reads them.
+    compliant = Family.COMPLIANCE in robot.families or any(j.compliance for j in robot.joints)
     params = tuple(p for p, _ in pv)
     values = np.array([v for _, v in pv], dtype=float)
     at = {p.name: k for k, p in enumerate(params)}
@@ -87,6 +96,8 @@ def compile_robot(robot) -> Layout:
         q, g = i - 1, at[row[Family.GAIN].name]
         revolute = j.type == "R"
         rot = R(row[Family.THETA].name, Z, q if revolute else -1, g if revolute else -1)
+        if revolute and compliant:
+            rot = Step("R", Z, rot.param, rot.joint, rot.gain, at[compliance[i].name])
         a, al = row[Family.A].name, row[Family.ALPHA].name
         if Family.D in row:
             tz = P(row[Family.D].name, Z, -1 if revolute else q, -1 if revolute else g)

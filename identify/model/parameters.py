@@ -19,6 +19,7 @@ class Family(Enum):
     THETA = "theta"  # joint angle offset
     BETA = "beta"  # Hayati's twist about y at parallel axes
     GAIN = "gain"  # joint transducer gain k_i (θ = k·q + offset)
+    COMPLIANCE = "compliance"  # joint compliance under gravity c_i (level 3, non-geometric; kinematics/fk.py)
     BASE = "base"  # base (or tracker) frame
     TOOL = "tool"  # tool point or frame on the last link
     METHOD = "method"  # an unknown of the measurement method (a point, a plane)
@@ -30,20 +31,21 @@ class Unit(Enum):
     LENGTH = "length"
     ANGLE = "angle"
     GAIN = "gain"  # dimensionless
+    COMPLIANCE = "compliance"  # rad of joint deflection per metre of gravity lever (kinematics/fk.py)
 
     @property
     def si(self) -> str:
-        return {"length": "m", "angle": "rad", "gain": ""}[self.value]
+        return {"length": "m", "angle": "rad", "gain": "", "compliance": "rad/m"}[self.value]
 
 
 # Families switched on beyond the four link families (and beta) of every robot.
-OPTIONAL_FAMILIES = (Family.GAIN, Family.BASE, Family.TOOL)
+OPTIONAL_FAMILIES = (Family.GAIN, Family.BASE, Family.TOOL, Family.COMPLIANCE)
 
 _GREEK = {Family.ALPHA: ("α", r"\alpha"), Family.THETA: ("θ", r"\theta"), Family.BETA: ("β", r"\beta")}
 _LINK_UNITS = {Family.A: Unit.LENGTH, Family.D: Unit.LENGTH, Family.ALPHA: Unit.ANGLE, Family.THETA: Unit.ANGLE,
-               Family.BETA: Unit.ANGLE, Family.GAIN: Unit.GAIN}
+               Family.BETA: Unit.ANGLE, Family.GAIN: Unit.GAIN, Family.COMPLIANCE: Unit.COMPLIANCE}
 _LINK_PREFIX = {Family.A: "a", Family.D: "d", Family.ALPHA: "alpha", Family.THETA: "theta", Family.BETA: "beta",
-                Family.GAIN: "k"}
+                Family.GAIN: "k", Family.COMPLIANCE: "c"}
 FRAME_AXES = ("x", "y", "z", "roll", "pitch", "yaw")
 
 

@@ -35,13 +35,16 @@ class Joint:
     limits: tuple[float, float] | None = None
     passive: bool = False
     gain: float = 1.0  # joint transducer gain k_i: θ_i = k_i·q_i + offset (a parameter when on)
+    compliance: float = 0.0  # c_i, rad per metre of gravity lever: the joint's deflection (kinematics/fk.py)
 
 
 @dataclass(frozen=True)
 class Robot:
     """A serial robot. `families` switches on parameter families beyond the link parameters:
     any of Family.GAIN (θ = k·q + offset), Family.BASE (6) and Family.TOOL (3 for a point, 6
-    for a frame)."""
+    for a frame) and Family.COMPLIANCE (joint compliance under gravity, c_i per revolute joint).
+    `units` remembers the file's units ({"length": "mm", "angle": "deg"}), so that a robot
+    written back (identify.io.robot_writer) keeps them."""
 
     name: str
     convention: str
@@ -55,6 +58,7 @@ class Robot:
     source: str = ""
     configurations: dict = field(default_factory=dict, compare=False, hash=False)
     defaults: dict = field(default_factory=dict, compare=False, hash=False)  # method option defaults
+    units: dict = field(default_factory=dict, compare=False, hash=False)  # the file's units (writing back)
 
     def __post_init__(self) -> None:
         if self.convention not in CONVENTIONS:

@@ -3,11 +3,14 @@ from __future__ import annotations
 
 from ..analysis import Analysis
 from ..design import Selection
-from . import analysis_report, selection_report
+from ..estimation import Calibration, MonteCarlo
+from . import analysis_report, calibration_report, selection_report
 
 REGISTRY: dict[type, dict] = {
     Analysis: analysis_report.FORMATS,
     Selection: selection_report.FORMATS,
+    Calibration: calibration_report.CALIBRATION_FORMATS,
+    MonteCarlo: calibration_report.MONTE_CARLO_FORMATS,
 }
 
 

@@ -67,6 +67,17 @@ def to_markdown(sel: Selection) -> str:
                f"for any number of poses.")
     out.append(f"D-efficiency of the chosen poses: {_fmt(d['d_efficiency'])} (at least "
                f"{_fmt(d['d_efficiency_certified'])} with the bound's remaining gap).")
+    acc = d.get("predicted_accuracy")
+    if acc is not None:
+        frame = " up to a rigid motion (joint readings cannot see where the arm stands)" \
+            if acc["up_to_rigid_motion"] else ""
+        out += ["", f"Predicted accuracy after calibration (noise {_fmt(acc['noise_length'] * 1e6)} µm per length "
+                f"row; tool-position error at {acc['validation_poses']} random configurations{frame}; "
+                "docs/calibration.md):", "",
+                markdown_table(["poses", "RMS (µm)", "95th percentile (µm)"],
+                               [["chosen", _fmt(acc["chosen_rms"] * 1e6), _fmt(acc["chosen_p95"] * 1e6)],
+                                [f"random (median of {acc['random_sets']} sets)", _fmt(acc["random_rms"] * 1e6),
+                                 _fmt(acc["random_p95"] * 1e6)]])]
     for w in d["warnings"]:
         out += ["", f"Warning: {w}"]
     return "\n".join(out) + "\n"

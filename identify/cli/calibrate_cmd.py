@@ -1,0 +1,61 @@
+"""`identify calibrate ROBOT --method M --data CSV`: the calibrated robot and its report."""
+from __future__ import annotations
+
+import sys
+
+from ..estimation import LOSSES, SOLVERS, Calibration, calibrate
+from ..estimation.calibrate import K_SIGMA
+from ..io import check_output, check_robot_output, write_robot, write_text
+from ..report import formats, render
+from .arguments import add_experiment_arguments, experiment_kwargs
+from .progress import Progress
+
+
+def add_calibrate(sub) -> None:
+    p = sub.add_parser("calibrate", help="calibrate a robot from measured data",
+                       description="Estimate the parameters the analysis finds identifiable at the data's poses "
+                       "(◎ regrouped onto their kept partner, × nominal, ● with --include-weak, --fix known) and "
+                       "the method's unknowns, from a data CSV (q1..qn, the method's group/rod, and x,y,z[,qx,qy,qz,"
+                       "qw] for position/pose), SI units. See docs/calibration.md.")
+    add_experiment_arguments(p, poses=False)
+    p.add_argument("--compliance", action="store_true",
+                   help="add joint compliance under gravity c_i (rad per metre of gravity lever; docs/calibration.md)")
+    p.add_argument("--data", required=True, metavar="CSV", help="the measured data")
+    p.add_argument("--angles", choices=("rad", "deg"), default="rad", help="unit of the revolute joint columns")
+    p.add_argument("--solver", choices=SOLVERS, default="lm", help="lm (default), gn, sr-nakamura, sr-kelmar")
+    p.add_argument("--loss", choices=LOSSES, default="linear", help="robust loss (default linear)")
+    p.add_argument("--include-weak", action="store_true", help="also estimate the ● weak parameters")
+    v = p.add_mutually_exclusive_group()
+    v.add_argument("--holdout", type=float, metavar="F", help="hold out this fraction of the poses (e.g. 0.3)")
+    v.add_argument("--validate", metavar="CSV", help="separately measured validation data (same columns)")
+    p.add_argument("--k-sigma", type=float, default=K_SIGMA, metavar="K",
+                   help=f"poses whose residual exceeds K·σ are outliers (default {K_SIGMA:g})")
+    p.add_argument("--drop-outliers", action="store_true", help="remove the outliers and refit")
+    p.add_argument("--noise", metavar="SIZE", help="measurement noise, e.g. 20um or 20um,0.005deg: weights rotation "
+                   "against position rows and sets the robust loss's scale")
+    p.add_argument("--output-robot", metavar="YAML", help="write the calibrated robot (same schema and units)")
+    p.add_argument("--format", choices=formats(Calibration), default="md", help="report format (default md)")
+    p.add_argument("--output", metavar="FILE", help="write the report to this file instead of stdout")
+    p.add_argument("-v", "--verbose", action="store_true", help="print the solver's iteration log on stderr")
+    p.set_defaults(run=run_calibrate)
+
+
+def run_calibrate(args) -> int:
+    check_output(args.output)
+    check_robot_output(args.output_robot)
+    check_output(args.output_robot, "--output-robot")
+    log = (lambda line: print(line, file=sys.stderr)) if args.verbose else None
+    with Progress("identify calibrate") as progress:
+        cal = calibrate(args.robot, data=args.data, angles=args.angles, compliance=args.compliance,
+                        solver=args.solver, loss=args.loss, include_weak=args.include_weak, holdout=args.holdout,
+                        validate_data=args.validate, k_sigma=args.k_sigma, drop_outliers=args.drop_outliers,
+                        noise=args.noise, log=log, progress=progress, **experiment_kwargs(args))
+    text = render(cal, args.format)
+    if args.output_robot:
+        write_robot(cal.robot, args.output_robot, comment=f"calibrated by identify calibrate from {args.data} "
+                    f"({cal.experiment.method.name}, {cal.result.solver})")
+    write_text(text, args.output)
+    if args.format != "md":
+        for w in cal.warnings:
+            print(f"identify calibrate: warning: {w}", file=sys.stderr)
+    return 0

@@ -1,0 +1,115 @@
+"""`identify simulate ROBOT --method M`: simulated measurements of a perturbed robot, or, with
+--monte-carlo K, K trials of simulate → calibrate and their report."""
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+
+from ..design import select_poses
+from ..estimation import SOLVERS, MonteCarlo
+from ..estimation import montecarlo
+from ..estimation.data import data_text
+from ..io.quantities import noise_sizes, sizes
+from ..estimation.simulate import perturb, simulate
+from ..errors import InputError
+from ..io import check_output, check_robot_output, write_robot, write_text
+from ..methods import experiment, prepare_robot
+from ..model import Family
+from ..report import formats, render
+from .arguments import add_experiment_arguments, experiment_kwargs
+from .progress import Progress
+
+ERRORS = "1mm,0.1deg"
+NOISE = "20um"
+
+
+def add_simulate(sub) -> None:
+    p = sub.add_parser("simulate", help="simulate measurements of a perturbed robot (or Monte Carlo trials)",
+                       description="Perturb ROBOT (each free parameter off by N(0, e²), e from --errors) and write "
+                       "the data its method would measure, with --noise, in the format identify calibrate reads; "
+                       "or, with --monte-carlo K, run K trials of simulate → calibrate and report accuracy, "
+                       "convergence per solver and the predicted accuracy. See docs/calibration.md.")
+    add_experiment_arguments(p)
+    p.add_argument("--compliance", action="store_true", help="add joint compliance under gravity c_i")
+    p.add_argument("--errors", default=ERRORS, metavar="SIZES",
+                   help=f"parameter error sizes per unit kind, e.g. 1mm,0.1deg[,1e-4][,1urad/m] (default {ERRORS})")
+    p.add_argument("--noise", default=NOISE, metavar="SIZE",
+                   help=f"measurement noise per coordinate, e.g. 20um or 20um,0.005deg (default {NOISE})")
+    p.add_argument("--angles", choices=("rad", "deg"), default="rad", help="unit of the revolute joint columns written")
+    p.add_argument("--truth", metavar="YAML", help="also write the true (perturbed) robot")
+    p.add_argument("--monte-carlo", type=int, metavar="K", help="run K trials of simulate → calibrate")
+    p.add_argument("--solver", action="append", choices=SOLVERS, default=None,
+                   help="solvers compared in the trials (repeatable; default all four)")
+    p.add_argument("--chosen", action="store_true", help="also measure poses chosen by identify poses (same count) "
+                   "on the same trials")
+    p.add_argument("--candidates", type=int, metavar="N", help="candidates for --chosen (default 1000)")
+    p.add_argument("--format", choices=formats(MonteCarlo), default="md", help="Monte Carlo report format")
+    p.add_argument("--output", metavar="FILE", help="write the data (or the Monte Carlo report) to this file")
+    p.set_defaults(run=run_simulate)
+
+
+def _robot(args):
+    robot = prepare_robot(args.robot, args.convention, args.gains)
+    return robot.with_families(Family.COMPLIANCE) if args.compliance else robot
+
+
+def run_simulate(args) -> int:
+    check_output(args.output)
+    if args.truth:
+        check_robot_output(args.truth, "--truth")
+        check_output(args.truth, "--truth")
+    kw = experiment_kwargs(args)
+    kw.update(gains=False, convention=None)
+    exp = experiment(_robot(args), poses=args.poses, poses_file=args.poses_file, **kw)
+    errors = sizes(args.errors, "--errors")
+    noise = noise_sizes(args.noise, exp.model.reach)
+    if args.monte_carlo is not None:
+        return _monte_carlo(args, exp, errors, noise, kw)
+    for flag, name in ((args.solver, "--solver"), (args.chosen, "--chosen"), (args.candidates, "--candidates")):
+        if flag:
+            raise InputError("only with --monte-carlo", name)
+    rng = np.random.default_rng(np.random.SeedSequence([exp.seed, 6]))
+    truth = perturb(exp, errors, rng)
+    data_exp, obs = simulate(exp, truth, noise, rng, fixed_poses=args.poses_file is not None)
+    if args.angles == "deg":
+        data_exp = _degrees(data_exp)
+    text = data_text(data_exp, obs)
+    if args.truth:
+        write_robot(exp.method.user_robot(exp, truth), args.truth,
+                    comment=f"true robot of identify simulate (errors {args.errors}, seed {exp.seed})")
+    write_text(text, args.output)
+    return 0
+
+
+def _degrees(exp):
+    from dataclasses import replace
+
+    Q = exp.Q.copy()
+    rev = [i for i, j in enumerate(exp.model.joints) if j.type == "R"]
+    Q[:, rev] = np.degrees(Q[:, rev])
+    return replace(exp, Q=Q)
+
+
+def _monte_carlo(args, exp, errors, noise, kw) -> int:
+    K = args.monte_carlo
+    if K < 1 or K > 100_000:
+        raise InputError(f"must be between 1 and 100000, got {K}", "--monte-carlo")
+    if args.truth:
+        raise InputError("not with --monte-carlo (every trial has its own true robot)", "--truth")
+    solvers = args.solver or list(SOLVERS)
+    with Progress("identify simulate") as progress:
+        chosen = None
+        if args.chosen:
+            if args.poses_file:
+                raise InputError("give --chosen or a --poses-file of chosen poses, not both", "--chosen")
+            progress("choosing poses")
+            chosen = select_poses(_robot(args), count=exp.n_poses, candidates=args.candidates, progress=progress,
+                                  **kw).experiment
+        elif args.poses_file:
+            chosen, exp = exp, experiment(_robot(args), poses=exp.n_poses, **kw)
+        mc = montecarlo.run(exp, K, errors, noise, solvers, chosen, exp.seed, progress)
+    write_text(render(mc, args.format), args.output)
+    for w in mc.warnings[:5]:
+        print(f"identify simulate: warning: {w}", file=sys.stderr)
+    return 0

@@ -1,0 +1,265 @@
+"""`identify.calibrate`: measured data in, the calibrated robot out (the notes' identification
+step), for every measurement method.
+
+1. The experiment at the data's poses goes through the front door (identify.experiment), so
+   the API and `identify calibrate` accept and reject the same things.
+2. The analysis at the data's own poses decides what is estimated (parameter_set.py).
+3. The fit (fit.py): closed-form starts, a solver on the scaled problem, the covariance and
+   the outlier test; with `drop_outliers` the flagged poses leave and the fit is rerun
+   (after a fresh analysis of the poses that remain).
+4. Held-out poses (`holdout` fraction, or `validate` data) and the residual structure
+   (validation.py); the calibrated robot is the user's robot (Method.user_robot).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ..analysis import Analysis, Status, analyze
+from ..errors import InputError
+from ..methods import Experiment, JointReadings, build_options, experiment, get_method, prepare_robot
+from ..model import Family, Parameter, Robot
+from .data import read_measurements
+from .fit import Fit, correlations, covariance, fit, outliers, per_pose
+from .initial import start
+from .parameter_set import EstimatedSet, estimated_set
+from ..io.quantities import noise_sizes
+from .solvers import LOSSES, SOLVERS, SolveResult
+from .simulate import project
+from .summary import calibration_dict
+from .validation import Structure, Validation, at_values, structure, validate
+
+K_SIGMA = 3.0  # outlier threshold in robust σ (per pose RMS): p ≈ 1e-5 per 3-row pose under normal noise
+
+
+@dataclass
+class ParameterEstimate:
+    parameter: Parameter
+    status: Status | None  # the analysis status at the data's poses (None: a method unknown)
+    nominal: float  # SI; for a method unknown its closed-form start
+    estimate: float
+    sigma: float | None  # None when held at its value
+    estimated: bool
+    note: str = ""
+
+    @property
+    def delta(self) -> float:
+        return self.estimate - self.nominal
+
+
+@dataclass
+class Calibration:
+    """The result of a calibration. Arrays are per pose of the fit (in data order) unless said."""
+
+    robot: Robot  # the calibrated user robot (write it with identify.io.write_robot)
+    experiment: Experiment  # the fit's experiment
+    analysis: Analysis  # at the fit's poses
+    estimated: EstimatedSet
+    parameters: list[ParameterEstimate]  # the model's active parameters, table order
+    unknowns: list[ParameterEstimate]  # the method's own unknowns
+    result: SolveResult  # status, message, iterations, cost, optimality, jac (scaled)
+    values: np.ndarray  # calibrated model values (SI, model.all_parameter_names order)
+    unknown_values: np.ndarray
+    covariance: np.ndarray  # SI, [estimated robot parameters, unknowns]
+    noise: dict  # estimated from the residual: {"length": m, "angle": rad or None}
+    correlations: list  # (name, name, ρ) with |ρ| > 0.95
+    rows: np.ndarray  # data-file row of each fit pose (header = row 1), or pose number from 1
+    before: np.ndarray  # per-pose residual (length rows, m) at the start
+    after: np.ndarray
+    before_angle: np.ndarray | None = None
+    after_angle: np.ndarray | None = None
+    outliers: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))  # their rows
+    dropped: bool = False
+    validation: Validation | None = None
+    structure: list[Structure] = field(default_factory=list)
+    settings: dict = field(default_factory=dict)
+    notes: list = field(default_factory=list)
+    warnings: list = field(default_factory=list)
+
+    @property
+    def converged(self) -> bool:
+        return self.result.converged
+
+    def to_dict(self) -> dict:
+        """The JSON report (identify/estimation/summary.py)."""
+        return calibration_dict(self)
+
+    def parameter(self, name: str) -> ParameterEstimate:
+        for p in self.parameters + self.unknowns:
+            if name in (p.parameter.name, p.parameter.symbol):
+                return p
+        raise KeyError(name)
+
+
+def _probe_poses(exp_robot, method, opts) -> np.ndarray:
+    m = get_method(method if method is not None else ("closed-loop" if exp_robot.closed else "pose"))
+    model = m.model(exp_robot, build_options(m, opts)).robot
+    return np.tile(model.limits.mean(axis=1), (max(m.min_poses, 1), 1))
+
+
+def load_data(robot, method=None, options=None, data=None, *, angles: str = "rad", fix=None,
+              convention: str | None = None, gains: bool = False, compliance: bool = False, seed: int = 0,
+              option: str = "--data"):
+    """(experiment, observation) for a data file, validated through the front door."""
+    r = prepare_robot(robot, convention, gains)
+    if compliance:
+        r = r.with_families(Family.COMPLIANCE)
+    probe = experiment(r, method, options, fix=fix, poses=_probe_poses(r, method, options), seed=seed)
+    return read_measurements(probe, data, angles, option)
+
+
+def calibrate(robot, method=None, options=None, *, data=None, observation=None, angles: str = "rad", fix=None,
+              convention: str | None = None, gains: bool = False, compliance: bool = False, solver: str = "lm",
+              loss: str = "linear", include_weak: bool = False, holdout: float | None = None, validate_data=None,
+              k_sigma: float = K_SIGMA, drop_outliers: bool = False, noise=None, seed: int = 0, log=None,
+              progress=None) -> Calibration:
+    """Calibrate `robot` from measured data (see the module docstring).
+
+    `data` is a data file (README: Calibration), or give `robot` as an Experiment at the data's
+    poses with its `observation`. `validate_data`: a second data file (or (Experiment,
+    observation)) measured separately; `holdout`: the fraction of the data held out instead.
+    `noise`: the stated measurement noise ("20um" or "20um,0.01deg"); it weights rotation rows
+    against position rows and sets the robust losses' scale.
+    """
+    if solver not in SOLVERS:
+        raise InputError(f"unknown solver {solver!r}; choose from {', '.join(SOLVERS)}", "--solver")
+    if loss not in LOSSES:
+        raise InputError(f"unknown loss {loss!r}; choose from {', '.join(LOSSES)}", "--loss")
+    if not (isinstance(k_sigma, (int, float)) and np.isfinite(k_sigma) and k_sigma > 0):
+        raise InputError(f"must be a number above 0, got {k_sigma!r}", "--k-sigma")
+    if isinstance(robot, Experiment):
+        if observation is None:
+            raise InputError("an Experiment needs its observation (the measured data)", "observation")
+        exp, obs = robot, observation
+    else:
+        if data is None:
+            raise InputError("give the measured data (a data file)", "--data")
+        exp, obs = load_data(robot, method, options, data, angles=angles, fix=fix, convention=convention,
+                             gains=gains, compliance=compliance, seed=seed)
+    from_file = data is not None
+    rows = np.arange(exp.n_poses) + (2 if from_file else 1)
+    sigma = noise_sizes(noise, exp.model.reach) if noise is not None else None
+    val = None
+    if holdout is not None and validate_data is not None:
+        raise InputError("give either --holdout or --validate, not both", "--holdout")
+    if holdout is not None:
+        fit_rows, held = split(exp, holdout, seed)
+        val = (exp.subset(held), obs.subset(held), f"{len(held)} held-out poses ({holdout:g} of the data, "
+               f"seed {seed})", rows[held])
+        exp, obs, rows = exp.subset(fit_rows), obs.subset(fit_rows), rows[fit_rows]
+    elif validate_data is not None:
+        if isinstance(validate_data, tuple):
+            ve, vo = validate_data
+            vrows = np.arange(ve.n_poses) + 1
+            vsource = "separate validation poses"
+        else:
+            ve, vo = read_measurements(exp, validate_data, angles, "--validate")
+            vrows, vsource = np.arange(ve.n_poses) + 2, str(validate_data)
+        val = (ve, vo, vsource, vrows)
+    if progress:
+        progress(f"analysing the {exp.n_poses} data poses")
+    analysis = analysis_at(exp, obs)
+    est = estimated_set(analysis, include_weak)
+    if progress:
+        progress(f"fitting {len(est.names)} parameters ({solver})")
+    f = fit(exp, obs, est.names, solver, loss, sigma, log)
+    flagged = outliers(f, k_sigma)
+    dropped = False
+    if drop_outliers and flagged.size:
+        keep = np.setdiff1d(np.arange(exp.n_poses), flagged)
+        if keep.size < max(exp.method.min_poses, 1):
+            raise InputError(f"dropping {flagged.size} outliers leaves too few poses", "--drop-outliers")
+        flagged_rows = rows[flagged]
+        exp, obs, rows = exp.subset(keep), obs.subset(keep), rows[keep]
+        analysis = analysis_at(exp, obs)
+        est = estimated_set(analysis, include_weak)
+        f = fit(exp, obs, est.names, solver, loss, sigma, log)
+        dropped = True
+    else:
+        flagged_rows = rows[flagged]
+    return _result(f, analysis, est, obs, rows, flagged_rows, dropped, val, sigma,
+                   dict(solver=solver, loss=loss, include_weak=include_weak, holdout=holdout, k_sigma=k_sigma,
+                        seed=seed, data=str(data) if from_file else "arrays"))
+
+
+def analysis_at(exp, obs) -> Analysis:
+    """The analysis at the data's own poses. The analysis judges the nominal robot on data it
+    would give itself (zero residual), which for external measurements is `exp.simulate()` at
+    the data's poses. Joint readings are the data themselves and do not close the nominal
+    constraint (by the very errors calibrated), and away from zero residual exact dependencies
+    (the scale of a loop) look identifiable: so the readings are first carried onto the nominal
+    constraint (simulate.project, a move of the size of the errors), with the unknowns at their
+    closed-form starts."""
+    if obs.__class__ is not JointReadings:
+        return analyze(exp, profiles=False)
+    e, v0, u0, _ = start(exp, obs)
+    e = at_values(replace(e, unknown_values=u0), v0)
+    Q, ok = project(e, e.model.values, u0, np.zeros(e.n_poses * e.rows_per_pose))
+    e = replace(e, Q=Q).subset(np.flatnonzero(ok)) if ok.sum() >= max(e.method.min_poses, 1) else e
+    return analyze(e, profiles=False)
+
+
+def split(exp, fraction, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """(fit rows, held-out rows), drawn with np.random.SeedSequence([seed, 2])."""
+    if isinstance(fraction, bool) or not isinstance(fraction, (int, float)) or not 0 < fraction < 1:
+        raise InputError(f"must be a fraction between 0 and 1, got {fraction!r}", "--holdout")
+    k = int(round(fraction * exp.n_poses))
+    if k < 1 or exp.n_poses - k < max(exp.method.min_poses, 1):
+        raise InputError(f"holding out {fraction:g} of {exp.n_poses} poses leaves no poses to test or too few "
+                         "to fit", "--holdout")
+    rng = np.random.default_rng(np.random.SeedSequence([seed, 2]))
+    held = np.sort(rng.choice(exp.n_poses, size=k, replace=False))
+    return np.setdiff1d(np.arange(exp.n_poses), held), held
+
+
+def _result(f: Fit, analysis, est, obs, rows, flagged_rows, dropped, val, sigma, settings) -> Calibration:
+    exp, P, sol = f.exp, f.problem, f.solution
+    cov, s2 = covariance(f)
+    sd = np.sqrt(np.diag(cov))
+    L = exp.model.reach
+    names = list(est.names) + [p.name for p in exp.unknowns]
+    pos = {nm: k for k, nm in enumerate(names)}
+    relate = {g.carrier.name: g.text for g in est.regroupings}
+    start = P.v0
+    params = []
+    for p in exp.model.active_parameters:
+        k = exp.model.index(p.name)
+        on = p.name in pos
+        note = relate.get(p.name, "") if on else est.held.get(p.name, "")
+        params.append(ParameterEstimate(p, est.statuses.get(p.name), float(exp.model.values[k]), float(f.values[k]),
+                                        float(sd[pos[p.name]]) if on else None, on, note))
+    unknowns = [ParameterEstimate(p, None, float(P.u0[k]), float(f.unknowns[k]),
+                                  float(sd[len(est.names) + k]), True, "method unknown")
+                for k, p in enumerate(exp.unknowns)]
+    angle_rows = any(u.value == "angle" for u in exp.row_units)
+    noise = {"length": float(np.sqrt(s2) * L),
+             "angle": float(np.sqrt(s2) / P.angle_ratio) if angle_rows else None}
+    r0 = exp.residual(obs, P.v0, P.u0)
+    b, ba = per_pose(exp, r0)
+    a, aa = per_pose(exp, exp.residual(obs, f.values, f.unknowns))
+    symbols = {p.name: p.symbol for p in list(exp.model.parameters) + list(exp.unknowns)}
+    corr = [(symbols[i], symbols[j], rho) for i, j, rho in correlations(cov, names)]
+    validation = None
+    if val is not None:
+        ve, vo, source, vrows = val
+        validation = validate(ve, vo, start, f.values, f.unknowns, source, vrows)
+    warnings = []
+    if not sol.converged:
+        warnings.append(f"the {sol.solver} solver did not converge: {sol.message}")
+    if len(flagged_rows) and not dropped:
+        warnings.append(f"{len(flagged_rows)} outlier pose(s) above {settings['k_sigma']:g}σ (rows "
+                        f"{', '.join(str(int(r)) for r in flagged_rows[:12])}{'…' if len(flagged_rows) > 12 else ''}); "
+                        "--drop-outliers removes them and refits")
+    if any(p.estimated and p.status is Status.WEAK for p in params):
+        warnings.append("● weak parameters are estimated (--include-weak): their σ is large by nature")
+    robot = exp.method.user_robot(exp, f.values)
+    notes = list(f.notes) + list(exp.notes)
+    if any(p.family is Family.BASE for p in est.estimated):
+        notes.append("the calibrated robot's base frame is the measuring (tracker) frame's")
+    return Calibration(robot, exp, analysis, est, params, unknowns, sol, f.values, f.unknowns, cov, noise, corr,
+                       np.asarray(rows), b, a, ba, aa, np.asarray(flagged_rows, dtype=int), dropped, validation,
+                       structure(exp, obs, f.values, f.unknowns), settings, notes, warnings)
+
+
+__all__ = ["Calibration", "K_SIGMA", "ParameterEstimate", "calibrate", "load_data", "split"]

@@ -1,0 +1,125 @@
+"""Measured data as columns: what each observation type reads and writes.
+
+| observation | columns besides q1..qn and the method's group/rod |
+|---|---|
+| Points (position) | x, y, z in metres (only the coordinates `--measure` names are required) |
+| Poses (pose) | x, y, z, qx, qy, qz, qw (a unit quaternion, scalar last, Hamilton) |
+| JointReadings | none: the joint readings are the data |
+
+The plane method takes one plane: a `plane` column, if present, must hold one value.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import InputError
+from ..io import data_csv, read_data
+from ..methods import JointReadings, Points, Poses
+from ..methods.experiment import _attach
+from ..methods.plane import Plane
+from ..model import rotation_log
+
+QUAT = ("qx", "qy", "qz", "qw")
+XYZ = ("x", "y", "z")
+
+
+def measured_columns(exp) -> tuple[str, ...]:
+    """The measured columns a data file for `exp` must have."""
+    obs = exp.method.observes
+    if obs is Points:
+        return tuple(exp.settings.get("measure") or XYZ)
+    if obs is Poses:
+        return XYZ + QUAT
+    return ()
+
+
+def quaternion_to_matrix(q: np.ndarray) -> np.ndarray:
+    """(N, 4) qx, qy, qz, qw (normalised here) -> (N, 3, 3)."""
+    q = q / np.linalg.norm(q, axis=1, keepdims=True)
+    x, y, z, w = q.T
+    return np.stack([np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], axis=1),
+                     np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], axis=1),
+                     np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], axis=1)], axis=1)
+
+
+def matrix_to_quaternion(R: np.ndarray) -> np.ndarray:
+    """(N, 3, 3) -> (N, 4) qx, qy, qz, qw with qw >= 0 (from the rotation vector, stable everywhere)."""
+    r = rotation_log(R)
+    th = np.linalg.norm(r, axis=1)
+    s = np.where(th > 1e-12, np.sin(th / 2) / np.where(th > 1e-12, th, 1.0), 0.5)
+    return np.concatenate([r * s[:, None], np.cos(th / 2)[:, None]], axis=1)
+
+
+def observation_from_columns(exp, cols: dict, where: str):
+    """The typed observation from the columns read (measured values checked)."""
+    obs = exp.method.observes
+    N = exp.n_poses
+    if obs is Points:
+        xyz = np.full((N, 3), np.nan)  # coordinates not measured are never read (the residual skips them)
+        for c in measured_columns(exp):
+            xyz[:, XYZ.index(c)] = cols[c]
+        return Points(xyz)
+    if obs is Poses:
+        q = np.stack([cols[c] for c in QUAT], axis=1)
+        norm = np.linalg.norm(q, axis=1)
+        bad = np.flatnonzero(np.abs(norm - 1.0) > 1e-3)  # a unit quaternion, to 4 written digits
+        if bad.size:
+            raise InputError(f"qx, qy, qz, qw is not a unit quaternion (norm {norm[bad[0]]:.6g})",
+                             f"{where}: row {bad[0] + 2}")
+        T = np.zeros((N, 4, 4))
+        T[:, :3, :3] = quaternion_to_matrix(q)
+        T[:, :3, 3] = np.stack([cols[c] for c in XYZ], axis=1)
+        T[:, 3, 3] = 1.0
+        return Poses(T)
+    return JointReadings()
+
+
+def read_measurements(exp_template, path, angles: str = "rad", option: str = "--data"):
+    """(experiment at the file's poses, observation) for a data file, validated before use."""
+    m = exp_template.model
+    optional = tuple(i for i, j in enumerate(m.joints) if j.passive)
+    revolute = tuple(i for i, j in enumerate(m.joints) if j.type == "R")
+    labels = tuple(exp_template.method.pose_columns)
+    Q, cols = read_data(path, m.n, labels, measured_columns(exp_template), optional, revolute, angles)
+    if isinstance(exp_template.method, Plane):
+        _one_plane(path)
+    where = str(path)  # the front door validates the poses (limits, counts, labels) as for poses files
+    exp = _attach(exp_template, Q, cols.get("group"), cols.get("rod"), where, lambda k: f"{where}: row {k + 2}")
+    return exp, observation_from_columns(exp, cols, where)
+
+
+def _one_plane(path) -> None:
+    import csv
+
+    with open(path, newline="", encoding="utf-8-sig") as fh:
+        rows = list(csv.reader(fh))
+    head = [h.strip() for h in rows[0]] if rows else []
+    if "plane" in head:
+        k = head.index("plane")
+        values = sorted({r[k].strip() for r in rows[1:] if len(r) > k})
+        if len(values) > 1:
+            raise InputError(f"the plane column holds {len(values)} planes ({', '.join(values[:4])}); the plane "
+                             "method calibrates on one plane", f"{path}: plane")
+
+
+def data_columns(exp, obs) -> dict:
+    """The columns of a data file for `exp` and its observation (the inverse of read)."""
+    cols = dict(exp.file_columns())
+    if isinstance(obs, Points):
+        for c in measured_columns(exp):
+            cols[c] = obs.xyz[:, XYZ.index(c)]
+    elif isinstance(obs, Poses):
+        for k, c in enumerate(XYZ):
+            cols[c] = obs.T[:, k, 3]
+        q = matrix_to_quaternion(obs.T[:, :3, :3])
+        for k, c in enumerate(QUAT):
+            cols[c] = q[:, k]
+    return cols
+
+
+def data_text(exp, obs) -> str:
+    return data_csv(data_columns(exp, obs))
+
+
+__all__ = ["QUAT", "XYZ", "data_columns", "data_text", "matrix_to_quaternion", "measured_columns",
+           "observation_from_columns", "quaternion_to_matrix", "read_measurements"]

@@ -1,0 +1,140 @@
+"""One fit: closed-form starts (initial.py), the scaled problem (problem.py), a solver
+(solvers.py), then the covariance and the outlier test at the solution.
+
+Robust losses. huber and soft_l1 need the residual scale f at which they stop trusting a row:
+f = HUBER_K·σ, Huber's 95%-efficiency constant 1.345 (for both losses), with σ the stated noise
+or, without one, the robust scale 1.4826·median|r| of a plain fit (exact for Gaussian rows and
+untouched by a minority of outliers).
+
+Covariance. cov = s²·(JᵀWJ)⁻¹ at the solution, in scaled units, with s² = Σ w·r²/(M − q) the
+noise estimated from the residual (W the robust weights, 1 for the plain loss); σ in SI is
+col·√diag. Directions with a singular value below COV_RTOL·σ_max (a ● parameter estimated with
+--include-weak can come close) get σ = ∞ rather than a rounding-noise figure.
+
+Outliers. A pose is an outlier when the RMS of its weighted rows exceeds k·σ_robust, σ_robust
+= 1.4826·median|r| over all rows after the fit: the median, not the RMS, so the outliers do not
+hide themselves by inflating σ.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..model import Unit
+from .initial import start
+from .problem import Problem
+from .solvers import SolveResult, loss_rho, solve
+
+HUBER_K = 1.345
+MAD = 1.4826  # σ per median |r| of a normal distribution
+COV_RTOL = 1e-10
+CORRELATION = 0.95  # |ρ| above which a pair is listed
+
+
+@dataclass
+class Fit:
+    problem: Problem
+    solution: SolveResult
+    values: np.ndarray  # model values at the solution (SI)
+    unknowns: np.ndarray  # method unknowns at the solution (SI)
+    notes: list
+
+    @property
+    def exp(self):
+        return self.problem.exp
+
+
+def robust_scale(r: np.ndarray) -> float:
+    return MAD * float(np.median(np.abs(r))) if r.size else 0.0
+
+
+def fit(exp, obs, names, solver: str = "lm", loss: str = "linear", noise=None, log=None,
+        max_iter: int | None = None, at=None) -> Fit:
+    """Fit the robot parameters `names` and the method's unknowns to `obs`. `noise` is
+    (σ_length, σ_angle) when stated (it weights the angle rows and sets the robust scale).
+    `at` = (model values, unknowns) starts there instead of at the closed-form starts."""
+    if at is None:
+        exp, v0, u0, notes = start(exp, obs)
+    else:
+        v0, u0, notes = np.array(at[0], dtype=float), np.array(at[1], dtype=float), []
+    ratio = 1.0 if noise is None else noise[0] / (noise[1] * exp.model.reach)
+    P = Problem(exp, obs, tuple(names), v0, u0, ratio)
+    kw = {} if max_iter is None else {"max_iter": max_iter}
+    x0 = np.zeros(P.size)
+    f_scale = 1.0
+    if loss != "linear":
+        if noise is not None:
+            sigma = noise[0] / exp.model.reach  # a length row's noise in weighted units
+        else:
+            pre = solve(P.fun, P.jac, x0, solver, "linear", kelmar=P.kelmar_factors(), log=log, **kw)
+            x0, sigma = pre.x, robust_scale(pre.fun)
+        f_scale = HUBER_K * sigma if sigma > 0 else 1.0
+    sol = solve(P.fun, P.jac, x0, solver, loss, f_scale, kelmar=P.kelmar_factors(), log=log, **kw)
+    v, u = P.unpack(sol.x)
+    return Fit(P, sol, v, u, notes)
+
+
+def covariance(f: Fit) -> tuple[np.ndarray, float]:
+    """(covariance of [robot parameters, unknowns] in SI, s² in weighted units)."""
+    P, sol = f.problem, f.solution
+    r, J = sol.fun, sol.jac
+    w = np.ones_like(r)
+    if sol.loss != "linear":
+        w = loss_rho(r * r, sol.loss, sol.f_scale)[1]
+    dof = max(len(r) - P.size, 1)
+    s2 = float(np.sum(w * r * r)) / dof
+    U, sv, Vt = np.linalg.svd(J * np.sqrt(w)[:, None], full_matrices=False)
+    keep = sv > COV_RTOL * (sv[0] if sv.size else 0.0)
+    inv = np.where(keep, 1.0 / np.where(keep, sv, 1.0) ** 2, np.inf)
+    cov = (Vt.T * inv) @ Vt if np.all(keep) else _inf_cov(Vt, inv)
+    cov = cov * s2 * np.outer(P.col, P.col)
+    return cov, s2
+
+
+def _inf_cov(Vt, inv):
+    finite = np.isfinite(inv)
+    cov = (Vt[finite].T * inv[finite]) @ Vt[finite]
+    weak = np.abs(Vt[~finite]).max(axis=0) > 1e-6  # parameters touched by a singular direction
+    cov[weak, :] = np.inf
+    cov[:, weak] = np.inf
+    return cov
+
+
+def correlations(cov: np.ndarray, names: list[str], above: float = CORRELATION) -> list[tuple[str, str, float]]:
+    """Pairs with |ρ| > `above`, strongest first."""
+    sd = np.sqrt(np.diag(cov))
+    out = []
+    ok = np.isfinite(sd) & (sd > 0)
+    for i in range(len(names)):
+        for j in range(i + 1, len(names)):
+            if ok[i] and ok[j]:
+                rho = cov[i, j] / (sd[i] * sd[j])
+                if abs(rho) > above:
+                    out.append((names[i], names[j], float(rho)))
+    return sorted(out, key=lambda t: -abs(t[2]))
+
+
+def per_pose(exp, r: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+    """Per-pose norms of the residual's length rows (m) and angle rows (rad; None if none)."""
+    units = exp.row_units
+    R = r.reshape(exp.n_poses, len(units))
+    length = np.array([u is Unit.LENGTH for u in units])
+    lnorm = np.linalg.norm(R[:, length], axis=1)
+    anorm = np.linalg.norm(R[:, ~length], axis=1) if (~length).any() else None
+    return lnorm, anorm
+
+
+def outliers(f: Fit, k: float) -> np.ndarray:
+    """Indices of the fit's poses whose weighted RMS exceeds k·σ_robust."""
+    r = f.solution.fun
+    sigma = robust_scale(r)
+    if sigma <= 0:
+        return np.zeros(0, dtype=int)
+    per = r.reshape(f.exp.n_poses, -1)
+    rms = np.sqrt(np.mean(per ** 2, axis=1))
+    return np.flatnonzero(rms > k * sigma)
+
+
+__all__ = ["CORRELATION", "Fit", "HUBER_K", "correlations", "covariance", "fit", "outliers", "per_pose",
+           "robust_scale"]

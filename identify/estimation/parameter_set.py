@@ -1,0 +1,86 @@
+"""What a calibration estimates: ONE function, `estimated_set`, turns an analysis at the data's
+own poses into the parameters to estimate and the regroupings, so that the rule lives in one place.
+
+Written against the analysis statuses (identify.analysis.Status):
+- ○ identifiable: estimated.
+- ● weak (dependent at first order only): estimated only with `include_weak`; otherwise held
+  nominal, and its first-order effect is carried by the partners its relation names.
+- ◎ combination: held nominal; each kept partner j of its relation (column k = Σ b_j·column j)
+  carries it, since the data see φ_j + b_j·φ_k: "D2 carries D2 + D3". A scale relation (all
+  lengths) has no carrier: the parameter sets the scale and stays nominal.
+- × unidentifiable: held nominal. Known (`--fix`, the method's rod): at their values.
+  Computed (a passive joint's angle): not a parameter of the fit.
+The method's own unknowns (points, plane) are always estimated (the analysis projects them out).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..analysis import Status
+from ..analysis.relations import coefficient
+from ..model import Parameter
+
+
+@dataclass(frozen=True)
+class Regrouping:
+    """A kept parameter and the ◎ (or excluded ●) parameters whose effect it carries."""
+
+    carrier: Parameter
+    carried: tuple[tuple[Parameter, float], ...]  # (parameter, b): the data see carrier + b·parameter
+
+    @property
+    def text(self) -> str:
+        terms = "".join(_term(b, p.symbol) for p, b in self.carried)
+        return f"{self.carrier.symbol} carries {self.carrier.symbol}{terms}"
+
+
+def _term(b: float, symbol: str) -> str:
+    op = "+" if b >= 0 else "−"
+    c = abs(b)
+    return f" {op} {symbol}" if abs(c - 1.0) < 1e-9 else f" {op} {coefficient(c)}·{symbol}"
+
+
+@dataclass(frozen=True)
+class EstimatedSet:
+    estimated: tuple[Parameter, ...]  # robot parameters to estimate, table order
+    regroupings: tuple[Regrouping, ...]
+    held: dict  # name -> why it stays at its nominal or known value
+    statuses: dict  # name -> Status, for every row of the analysis
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(p.name for p in self.estimated)
+
+
+def estimated_set(analysis, include_weak: bool = False) -> EstimatedSet:
+    """The parameters to estimate and the regroupings, from `analysis` (identify.analyze at
+    the data's poses). This is the one place that decides; see the module docstring."""
+    estimated, held, statuses = [], {}, {}
+    carried: dict[str, list] = {}
+    records = {p.name: p.parameter for p in analysis.parameters}
+    for row in analysis.parameters:
+        p, st = row.parameter, row.status
+        statuses[p.name] = st
+        if st is Status.IDENTIFIABLE or (st is Status.WEAK and include_weak):
+            estimated.append(p)
+        elif st is Status.KNOWN:
+            held[p.name] = "known"
+        elif st is Status.COMPUTED:
+            held[p.name] = "computed by the method"
+        elif st is Status.UNIDENTIFIABLE:
+            held[p.name] = "× unidentifiable: stays nominal"
+        elif row.relation is not None and row.relation.kind == "scale":
+            held[p.name] = "◎ sets the scale of all lengths: stays nominal"
+        else:
+            mark = "◎" if st is Status.COMBINATION else "● weak (estimated with --include-weak)"
+            partners = row.relation.partners if row.relation is not None else {}
+            names = ", ".join(records[nm].symbol for nm in partners) if partners else "none"
+            held[p.name] = f"{mark}: stays nominal; carried by {names}"
+            for nm, b in partners.items():
+                carried.setdefault(nm, []).append((p, float(b)))
+    est_names = {p.name for p in estimated}
+    regroup = tuple(Regrouping(records[nm], tuple(items)) for nm, items in carried.items() if nm in est_names)
+    return EstimatedSet(tuple(estimated), regroup, held, statuses)
+
+
+__all__ = ["EstimatedSet", "Regrouping", "estimated_set"]

@@ -1,0 +1,84 @@
+"""The calibration as a scaled least-squares problem r(x) (solvers.py minimises it).
+
+Scaling (stated once, used by every solver and by the covariance):
+- columns: x holds corrections in scaled units, SI = start + x·col, with col = L (the robot's
+  reach, `Robot.reach`) for lengths, 1 for angles and gains, 1/L for compliances (rad/m). Every
+  column of the Jacobian is then an arc or a displacement at the scale of the arm, as in the
+  analysis (identify/analysis/rank.py), so the same step tolerances mean the same thing on a
+  SCARA and on a crane;
+- rows: residuals are divided by their noise: length rows by σ_length, angle rows by σ_angle.
+  Without a stated noise, σ_angle = σ_length / L (the analysis's own weighting). Only the ratio
+  matters to the estimate; the rows are further multiplied by σ_length / L, so that a residual
+  of one scaled unit is a miss of one reach.
+Kelmar & Khosla's coordinates (sr-kelmar) divide lengths by L_K, the largest |a| or |d| of the
+model, instead of by L: `kelmar_factors` gives the row and column factors between the two.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from ..design.accuracy import unit_scale
+from ..model import Unit
+
+
+@dataclass(eq=False)
+class Problem:
+    exp: object  # the Experiment at the fit poses
+    obs: object  # its observation
+    names: tuple  # robot parameters estimated (model names)
+    v0: np.ndarray  # start values of every model parameter (SI, all_parameter_names order)
+    u0: np.ndarray  # start values of the method's unknowns (SI)
+    angle_ratio: float = 1.0  # σ_length / (σ_angle·L): weight of the angle rows relative to lengths
+
+    @cached_property
+    def L(self) -> float:
+        return self.exp.model.reach
+
+    @cached_property
+    def idx(self) -> np.ndarray:
+        return np.array([self.exp.model.index(nm) for nm in self.names], dtype=int)
+
+    @cached_property
+    def col(self) -> np.ndarray:
+        units = [self.exp.model.parameter(nm).unit for nm in self.names] + [p.unit for p in self.exp.unknowns]
+        return np.array([unit_scale(u, self.L) for u in units])
+
+    @cached_property
+    def row(self) -> np.ndarray:
+        per_pose = np.array([1.0 / self.L if u is Unit.LENGTH else self.angle_ratio for u in self.exp.row_units])
+        return np.tile(per_pose, self.exp.n_poses)
+
+    @property
+    def size(self) -> int:
+        return len(self.names) + len(self.u0)
+
+    def unpack(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        si = x * self.col
+        v = self.v0.copy()
+        v[self.idx] += si[:len(self.names)]
+        return v, self.u0 + si[len(self.names):]
+
+    def fun(self, x: np.ndarray) -> np.ndarray:
+        v, u = self.unpack(x)
+        return self.exp.residual(self.obs, v, u) * self.row
+
+    def jac(self, x: np.ndarray) -> np.ndarray:
+        v, u = self.unpack(x)
+        MJ = self.exp.jacobian(self.obs, v, u, self.names)
+        return np.hstack([MJ.robot, MJ.unknowns]) * self.row[:, None] * self.col[None, :]
+
+    def kelmar_factors(self) -> tuple[np.ndarray, np.ndarray]:
+        """(row, column) factors from these scaled units to Kelmar's (lengths / L_K)."""
+        LK = max((abs(j.a) for j in self.exp.model.joints), default=0.0)
+        LK = max(LK, max((abs(j.d) for j in self.exp.model.joints), default=0.0)) or self.L
+        length_rows = np.tile(np.array([u is Unit.LENGTH for u in self.exp.row_units]), self.exp.n_poses)
+        units = [self.exp.model.parameter(nm).unit for nm in self.names] + [p.unit for p in self.exp.unknowns]
+        f = self.L / LK
+        cols = np.array([f if u is Unit.LENGTH else (1.0 / f if u is Unit.COMPLIANCE else 1.0) for u in units])
+        return np.where(length_rows, f, 1.0), cols
+
+
+__all__ = ["Problem", "unit_scale"]

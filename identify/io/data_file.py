@@ -1,0 +1,38 @@
+"""Measured-data files: CSV with the joint readings q1..qn, the method's labels (group, rod)
+and the measured values (x, y, z in metres; a unit quaternion qx, qy, qz, qw), SI units except
+that joint angles may be in degrees (`angles="deg"`: real logs use degrees). Extra columns are
+ignored. Every problem is an InputError naming the file and the row (header = row 1), before
+anything is computed or written.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..errors import InputError
+from .poses_file import poses_csv, read_poses
+
+ANGLE_UNITS = {"rad": 1.0, "deg": math.pi / 180.0}
+
+
+def read_data(path, n: int, labels: tuple[str, ...] = (), measured: tuple[str, ...] = (),
+              optional: tuple[int, ...] = (), revolute: tuple[int, ...] = (), angles: str = "rad"):
+    """(Q (N, n) in SI, {column: values}) from a data file. `labels` and `measured` are the
+    columns the method needs; `optional` joint indices (a passive hinge) may be absent;
+    `revolute` lists the joint indices that `angles="deg"` converts."""
+    if angles not in ANGLE_UNITS:
+        raise InputError(f"expected rad or deg, got {angles!r}", "--angles")
+    Q, cols = read_poses(str(path), n, tuple(labels) + tuple(measured), optional)
+    if angles != "rad":
+        Q = Q.copy()
+        Q[:, list(revolute)] *= ANGLE_UNITS[angles]
+    return Q, cols
+
+
+def data_csv(columns: dict) -> str:
+    """Data as CSV text (17 significant digits: reading it back gives the same floats)."""
+    return poses_csv(columns)
+
+
+__all__ = ["ANGLE_UNITS", "data_csv", "read_data"]

@@ -1,0 +1,108 @@
+"""Writing a robot back as a file, in the schema `robot_file.py` reads and in the units the
+robot was read in (`Robot.units`), so that a calibrated robot reads like its input.
+
+Numbers are written with 17 significant digits (Python's repr), so reading the file back gives
+the same SI values to rounding (one unit in the last place, ~1e-16 relative) and the same FK.
+The writer is chosen by the file's extension (`WRITERS`): a URDF writer plugs in there.
+"""
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+from ..errors import InputError
+from ..model import Robot
+from .output import write_text
+from .robot_file import ANGLE_UNITS, LENGTH_UNITS
+
+
+_PLAIN = re.compile(r"[A-Za-z][A-Za-z0-9_.+-]*")
+_YAML_WORDS = {"y", "n", "yes", "no", "on", "off", "true", "false", "null", "nan", "inf"}
+
+
+def _num(x: float) -> float | int:
+    x = float(x) + 0.0
+    return int(x) if x.is_integer() and abs(x) < 1e15 else x
+
+
+def _fmt(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        return repr(_num(v))
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_fmt(x) for x in v) + "]"
+    text = str(v)
+    if _PLAIN.fullmatch(text) and text.lower() not in _YAML_WORDS:
+        return text
+    return json.dumps(text, ensure_ascii=False)  # a JSON string is a YAML double-quoted scalar
+
+
+def _flow(d: dict) -> str:
+    return "{" + ", ".join(f"{k}: {_fmt(v)}" for k, v in d.items()) + "}"
+
+
+def robot_yaml(robot: Robot, comment: str = "") -> str:
+    """The robot as a YAML robot file (README: Robot files), in `robot.units` (default m, deg)."""
+    lu = robot.units.get("length", "m")
+    au = robot.units.get("angle", "deg")
+    L, A = LENGTH_UNITS[lu], ANGLE_UNITS[au]
+    out = [f"# {line}".rstrip() for line in comment.splitlines()] if comment else []
+    out += [f"name: {_fmt(robot.name)}", f"convention: {robot.convention}", f"units: {{length: {lu}, angle: {au}}}"]
+    if robot.source:
+        out.append(f"source: {_fmt(robot.source)}")
+    if robot.closed:
+        out.append("loop: closed")
+    out.append("joints:")
+    for j in robot.joints:
+        row = {"type": j.type, "a": j.a / L}
+        row.update({"beta": j.beta / A} if j.beta is not None else {"d": j.d / L})
+        row.update({"alpha": j.alpha / A, "theta": j.theta / A})
+        if j.limits is not None:
+            unit = A if j.type == "R" else L
+            row["limits"] = [j.limits[0] / unit, j.limits[1] / unit]
+        if j.passive:
+            row["passive"] = True
+        if j.gain != 1.0:
+            row["gain"] = j.gain
+        if j.compliance != 0.0:
+            row["compliance"] = j.compliance * L / A  # file units: angle per length
+        out.append(f"  - {_flow(row)}")
+    if any(robot.base_xyz) or any(robot.base_rpy):
+        out.append(f"base: {_flow({'xyz': [v / L for v in robot.base_xyz], 'rpy': [v / A for v in robot.base_rpy]})}")
+    tool = {}
+    if any(robot.tool_xyz) or robot.tool_rpy is not None:
+        tool["xyz"] = [v / L for v in robot.tool_xyz]
+    if robot.tool_rpy is not None:
+        tool["rpy"] = [v / A for v in robot.tool_rpy]
+    if tool:
+        out.append(f"tool: {_flow(tool)}")
+    if robot.configurations:
+        out.append("configurations:")
+        for name, q in robot.configurations.items():
+            vals = [v / (A if j.type == "R" else L) for v, j in zip(q, robot.joints)]
+            out.append(f"  {_fmt(str(name))}: {_fmt(vals)}")
+    return "\n".join(out) + "\n"
+
+
+WRITERS = {".yaml": robot_yaml, ".yml": robot_yaml}
+
+
+def write_robot(robot: Robot, path, comment: str = "", option: str = "--output-robot") -> None:
+    """Write `robot` to `path` (atomically), in the format its extension names."""
+    suffix = Path(str(path)).suffix.lower()
+    if suffix not in WRITERS:
+        raise InputError(f"cannot write a robot as {suffix or 'a file without extension'!r}; "
+                         f"use {' or '.join(WRITERS)}", f"{option} {path}")
+    write_text(WRITERS[suffix](robot, comment), str(path), option)
+
+
+def check_robot_output(path, option: str = "--output-robot") -> None:
+    """Fail early (before any fitting) on an output name no writer takes."""
+    if path is not None and Path(str(path)).suffix.lower() not in WRITERS:
+        raise InputError(f"cannot write a robot as {Path(str(path)).suffix or 'a file without extension'!r}; "
+                         f"use {' or '.join(WRITERS)}", f"{option} {path}")
+
+
+__all__ = ["WRITERS", "check_robot_output", "robot_yaml", "write_robot"]

@@ -1,0 +1,257 @@
+"""The calibration report (`identify calibrate`) and the Monte Carlo report (`identify
+simulate --monte-carlo`) in Markdown, CSV or JSON, drawn from their `to_dict()`.
+
+Display units: nominal values and estimates in the robot file's units (m or mm, deg or rad);
+corrections Δ ± σ in µm for lengths, in millidegrees (or µrad) for angles, in ppm for gains and
+in µrad/m for compliances, so that a calibration's small numbers read without exponents.
+"""
+from __future__ import annotations
+
+import json
+import math
+
+from ..estimation.calibrate import Calibration
+from ..estimation.montecarlo import MonteCarlo
+from .tables import csv_text, markdown_table
+
+_LEN = {"m": 1.0, "mm": 1e-3}
+_ANG = {"deg": math.pi / 180.0, "rad": 1.0}
+
+
+def _json_safe(value):
+    if isinstance(value, dict):
+        return {k: _json_safe(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_json_safe(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def _um(x) -> str:
+    return "-" if x is None else f"{x * 1e6:.1f}"
+
+
+def _len(x) -> str:
+    """A length in µm below 1 mm, else in mm."""
+    if x is None or not math.isfinite(x):
+        return "-"
+    return f"{x * 1e6:.3g} µm" if abs(x) < 1e-3 else f"{x * 1e3:.4g} mm"
+
+
+class _Units:
+    def __init__(self, robot):
+        self.lu = robot.units.get("length", "m")
+        self.au = robot.units.get("angle", "deg")
+
+    def value(self, x, unit: str) -> str:
+        if x is None:
+            return "-"
+        if unit == "length":
+            return f"{x / _LEN[self.lu]:.8g}"
+        if unit == "angle":
+            return f"{x / _ANG[self.au]:.8g}"
+        return f"{x:.8g}"
+
+    def small(self, x, unit: str) -> str:
+        if x is None:
+            return "-"
+        if not math.isfinite(x):
+            return "∞"
+        if unit == "length":
+            return f"{x * 1e6:.4g}"
+        if unit == "angle":
+            return f"{x / _ANG['deg'] * 1e3:.4g}" if self.au == "deg" else f"{x * 1e6:.4g}"
+        return f"{x * 1e6:.4g}"  # gain: ppm; compliance: µrad/m
+
+    def heads(self) -> tuple[str, str]:
+        return (f"{self.lu}, {self.au}", f"µm, {'mdeg' if self.au == 'deg' else 'µrad'}; ppm; µrad/m")
+
+
+def calibration_json(cal: Calibration) -> str:
+    return json.dumps(_json_safe(cal.to_dict()), indent=2, ensure_ascii=False) + "\n"
+
+
+def calibration_csv(cal: Calibration) -> str:
+    """Long format: section, item, field, value (every number of the JSON report, SI)."""
+    d = cal.to_dict()
+    rows = []
+
+    def put(section, item, field, value):
+        rows.append([section, item, field, "" if value is None else (f"{value:.10g}" if isinstance(value, float)
+                                                                     else value)])
+
+    for k in ("robot", "model", "method", "data", "poses"):
+        put("summary", "", k, d[k])
+    for k, v in d["solver"].items():
+        put("solver", "", k, v)
+    for k, v in d["noise_estimate"].items():
+        put("noise_estimate", "", k, v)
+    for part in ("parameters", "unknowns"):
+        for p in d[part]:
+            for k in ("symbol", "unit", "status", "estimated", "nominal", "estimate", "delta", "sigma", "note"):
+                put(part[:-1], p["name"], k, p[k])
+    for g in d["regroupings"]:
+        put("regrouping", "", "text", g)
+    for c in d["correlations"]:
+        put("correlation", f"{c['a']}~{c['b']}", "rho", c["rho"])
+    for when, st in d["residuals"].items():
+        for k, v in st.items():
+            put("residuals", when, k, v)
+    for p in d["per_pose"]:
+        for k, v in p.items():
+            if k != "row":
+                put("pose", str(p["row"]), k, v)
+    if d["validation"]:
+        for k, v in d["validation"].items():
+            if k != "per_pose":
+                put("validation", "", k, v)
+        for p in d["validation"]["per_pose"]:
+            put("validation_pose", str(p["row"]), "before", p["before"])
+            put("validation_pose", str(p["row"]), "after", p["after"])
+    for w in d["warnings"]:
+        put("warning", "", "text", w)
+    return csv_text(["section", "item", "field", "value"], rows)
+
+
+def calibration_markdown(cal: Calibration) -> str:
+    d = cal.to_dict()
+    e = cal.experiment
+    u = _Units(e.robot)
+    r = d["solver"]
+    out = [f"# Calibration of {d['robot']}: {d['method']}", ""]
+    out.append(f"Data: {d['data']} — {d['poses']} poses used in the fit, {d['rows_per_pose']} rows each. "
+               f"Estimated: {sum(p['estimated'] for p in d['parameters'])} robot parameters"
+               + (f" + {len(d['unknowns'])} of the method" if d["unknowns"] else "") + ".")
+    out.append("")
+    out.append(f"- Solver: {r['name']} (loss {r['loss']}): {r['message']}; {r['iterations']} iterations, "
+               f"{r['evaluations']} evaluations, cost {r['cost']:.6g}, optimality {r['optimality']:.3g}"
+               + ("" if r["converged"] else " — **not converged**"))
+    noise = f"{_len(d['noise_estimate']['length'])} per length row"
+    if d["noise_estimate"]["angle"] is not None:
+        noise += f", {d['noise_estimate']['angle'] * 1e6:.3g} µrad per angle row"
+    out.append(f"- Noise estimated from the residual: {noise} (σ below come from the covariance with it)")
+    res = d["residuals"]
+    out.append(f"- Residual per pose (length rows): RMS {_len(res['before']['rms'])} → {_len(res['after']['rms'])}, "
+               f"max {_len(res['before']['max'])} → {_len(res['after']['max'])}")
+    if "before_angle" in res:
+        out.append(f"- Rotation residual per pose: RMS {res['before_angle']['rms'] * 1e6:.3g} → "
+                   f"{res['after_angle']['rms'] * 1e6:.3g} µrad")
+    v = d["validation"]
+    if v:
+        out.append(f"- **Held out** ({v['source']}, {v['poses']} poses), {v['kind']}: RMS {_len(v['rms_before'])} → "
+                   f"**{_len(v['rms_after'])}**, max {_len(v['max_before'])} → {_len(v['max_after'])}")
+    o = d["outliers"]
+    if o["rows"]:
+        what = "dropped and the fit rerun" if o["dropped"] else "kept (--drop-outliers removes them)"
+        out.append(f"- Outliers above {o['k_sigma']:g}σ: rows {', '.join(map(str, o['rows']))}: {what}")
+    else:
+        out.append(f"- Outliers above {o['k_sigma']:g}σ: none")
+    out.append(f"- Scaling: columns with lengths in units of the reach L = {d['scaling']['reach_m']:.4g} m; rows "
+               "divided by their noise (docs/calibration.md)")
+    for g in d["regroupings"]:
+        out.append(f"- Regrouped: {g}")
+    out += ["", "## Parameters", ""]
+    head_v, head_s = u.heads()
+    rows = []
+    for p in d["parameters"] + d["unknowns"]:
+        mark = f"{_mark(p['status'])} {p['status']}" if p["status"] != "method unknown" else "+ method unknown"
+        delta = (f"{u.small(p['delta'], p['unit'])} ± {u.small(p['sigma'], p['unit'])}" if p["estimated"]
+                 else "")
+        rows.append([p["symbol"], mark, u.value(p["nominal"], p["unit"]), u.value(p["estimate"], p["unit"]), delta,
+                     p["note"]])
+    out.append(markdown_table(["Parameter", "Status", f"Nominal ({head_v})", "Estimate", f"Δ ± σ ({head_s})",
+                               "Note"], rows))
+    if d["correlations"]:
+        out += ["", "Correlations above 0.95: " + ", ".join(f"{c['a']}–{c['b']} {c['rho']:+.3f}"
+                                                          for c in d["correlations"][:20])
+                + (f" (and {len(d['correlations']) - 20} more)" if len(d["correlations"]) > 20 else "")]
+    if d["structure"]:
+        out += ["", "## Residual structure after the fit", "",
+                "RMS of the per-pose residual in five quantile bins of each quantity; correlation of the x, y, z "
+                "residuals with it. A trend is what a model term would have to explain.", ""]
+        srows = []
+        for s in d["structure"]:
+            bins = " · ".join(_um(x) for x in s["rms"])
+            unit = f" ({s['unit']})" if s["unit"] else ""
+            srows.append([s["quantity"] + unit, f"{s['edges'][0]:.3g} … {s['edges'][-1]:.3g}", bins,
+                          " ".join(f"{c:+.2f}" for c in s["correlation_xyz"])])
+        out.append(markdown_table(["quantity", "range", "RMS per bin (µm)", "corr x y z"], srows))
+    if d["notes"] or d["warnings"]:
+        out.append("")
+    for n in d["notes"]:
+        out.append(f"- {n}")
+    for w in d["warnings"]:
+        out.append(f"- **Warning:** {w}")
+    out += ["", "## Per-pose residuals", "", "Length rows, per pose (µm)" +
+            (" and rotation (µrad)" if "before_angle" in res else "") + "; rows as in the data file.", ""]
+    prow = []
+    for p in d["per_pose"]:
+        item = [p["row"], _um(p["before"]), _um(p["after"])]
+        if "before_angle" in p:
+            item += [f"{p['before_angle'] * 1e6:.3g}", f"{p['after_angle'] * 1e6:.3g}"]
+        prow.append(item + ["outlier" if p["outlier"] else ""])
+    heads = ["row", "before", "after"] + (["rot. before", "rot. after"] if "before_angle" in res else []) + [""]
+    out.append(markdown_table(heads, prow))
+    out += ["", "○ identifiable · ● weak · ◎ combination · × unidentifiable · # computed · = known · "
+            "+ method unknown", ""]
+    return "\n".join(out)
+
+
+def _mark(status: str) -> str:
+    return {"identifiable": "○", "weak": "●", "combination": "◎", "unidentifiable": "×", "computed": "#",
+            "known": "=", "method unknown": "+"}.get(status, status)
+
+
+def monte_carlo_json(mc: MonteCarlo) -> str:
+    return json.dumps(_json_safe(mc.to_dict()), indent=2, ensure_ascii=False) + "\n"
+
+
+_MC_COLS = ["poses", "count", "solver", "trials", "converged", "before_median", "before_p95", "after_median",
+            "after_p95", "after_rms", "predicted_rms", "predicted_over_observed", "iterations_median",
+            "seconds_median"]
+
+
+def monte_carlo_csv(mc: MonteCarlo) -> str:
+    rows = [[(f"{r[c]:.6g}" if isinstance(r[c], float) else r[c]) for c in _MC_COLS] for r in mc.summary()]
+    return csv_text(_MC_COLS, rows)
+
+
+def monte_carlo_markdown(mc: MonteCarlo) -> str:
+    d = mc.to_dict()
+    err = ", ".join(f"{k} {v:g}" for k, v in d["errors"].items() if v)
+    out = [f"# Monte Carlo: {d['robot']}, {d['method']}", "",
+           f"- {d['trials']} trials of simulate → calibrate; {d['poses']} poses; seed {d['seed']}",
+           f"- True robots: every free parameter off by N(0, e²), e = {err} (SI)",
+           f"- Noise: {_len(d['noise']['length'])} per length row"
+           + (f", {d['noise']['angle'] * 1e6:.3g} µrad per angle row" if d["noise"]["angle"] else ""),
+           f"- Accuracy: tool-position error against the true robot at {d['validation_poses']} random "
+           "configurations" + (", up to a rigid motion (joint readings cannot see where the arm stands)"
+                               if d["up_to_rigid_motion"] else ""),
+           f"- Estimated: {len(d['estimated'])} parameters" + (f"; {'; '.join(d['regroupings'])}" if d["regroupings"]
+                                                               else ""),
+           f"- Time: {d['seconds']:.3g} s", ""]
+    rows = []
+    for r in d["summary"]:
+        rows.append([r["poses"], r["count"], r["solver"], f"{100 * r['converged']:.1f}%",
+                     f"{_um(r['before_median'])} / {_um(r['before_p95'])}",
+                     f"{_um(r['after_median'])} / {_um(r['after_p95'])}", _um(r["predicted_rms"]), _um(r["after_rms"]),
+                     "-" if r["predicted_over_observed"] is None else f"{r['predicted_over_observed']:.3f}",
+                     f"{r['iterations_median']:g}", f"{1e3 * r['seconds_median']:.3g}"])
+    out.append(markdown_table(["poses", "N", "solver", "converged", "before median / p95 (µm)",
+                               "after median / p95 (µm)", "predicted RMS (µm)", "observed RMS (µm)",
+                               "predicted / observed", "iterations", "ms per fit"], rows))
+    out += ["", "Converged: the solver's own test, and the cost within 1e-6 of a fit started at the true "
+            "values. Observed RMS: root-mean-square over the converged trials of each trial's validation RMS; "
+            "predicted: the covariance prediction (docs/calibration.md) at each trial's poses, likewise "
+            "combined."]
+    for w in d["warnings"][:5]:
+        out.append(f"- **Warning:** {w}")
+    return "\n".join(out) + "\n"
+
+
+CALIBRATION_FORMATS = {"md": calibration_markdown, "csv": calibration_csv, "json": calibration_json}
+MONTE_CARLO_FORMATS = {"md": monte_carlo_markdown, "csv": monte_carlo_csv, "json": monte_carlo_json}
+
+__all__ = ["CALIBRATION_FORMATS", "MONTE_CARLO_FORMATS", "calibration_csv", "calibration_json",
+           "calibration_markdown", "monte_carlo_csv", "monte_carlo_json", "monte_carlo_markdown"]
