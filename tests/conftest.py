@@ -1,5 +1,6 @@
 """Shared test setup: make the repository importable without installing it, and find the data
 sets that no longer ship with the package."""
+import os
 import sys
 from pathlib import Path
 
@@ -9,8 +10,11 @@ ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-# The UR5 laser-tracker set (Jacobi 2025) lives beside the repository, not inside it.
-UR5_DATA_DIR = Path(__file__).resolve().parents[2] / "shared" / "data" / "ur5-lasertracker"
+# The UR5 laser-tracker set (Jacobi 2025) lives beside the repository, not inside it:
+# $IDENTIFY_DATA/ur5-lasertracker/ if set (as reports/generate.py and the README say), else
+# ../shared/data/ur5-lasertracker/.
+UR5_DATA_DIR = Path(os.environ.get("IDENTIFY_DATA", Path(__file__).resolve().parents[2] / "shared" / "data")) \
+    / "ur5-lasertracker"
 
 
 @pytest.fixture(scope="session")

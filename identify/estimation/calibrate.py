@@ -20,7 +20,7 @@ from ..analysis import Analysis, Status, analyze
 from ..errors import InputError
 from ..methods import Experiment, JointReadings, build_options, experiment, get_method, prepare_robot
 from ..model import Family, Parameter, Robot
-from .data import read_measurements
+from .data import observation_from_columns, read_columns, read_measurements
 from .fit import Fit, correlations, covariance, fit, outliers, per_pose
 from .initial import start
 from .parameter_set import EstimatedSet, estimated_set
@@ -92,21 +92,20 @@ class Calibration:
         raise KeyError(name)
 
 
-def _probe_poses(exp_robot, method, opts) -> np.ndarray:
-    m = get_method(method if method is not None else ("closed-loop" if exp_robot.closed else "pose"))
-    model = m.model(exp_robot, build_options(m, opts)).robot
-    return np.tile(model.limits.mean(axis=1), (max(m.min_poses, 1), 1))
-
-
 def load_data(robot, method=None, options=None, data=None, *, angles: str = "rad", fix=None,
-              convention: str | None = None, gains: bool = False, compliance: bool = False, seed: int = 0,
-              option: str = "--data"):
-    """(experiment, observation) for a data file, validated through the front door."""
+              convention: str | None = None, gains: bool = False, compliance: bool = False, seed: int = 0):
+    """(experiment, observation) for a data file: the columns are those of the method's model of
+    the robot, and the poses go through the front door (errors name the file's rows)."""
     r = prepare_robot(robot, convention, gains)
     if compliance:
         r = r.with_families(Family.COMPLIANCE)
-    probe = experiment(r, method, options, fix=fix, poses=_probe_poses(r, method, options), seed=seed)
-    return read_measurements(probe, data, angles, option)
+    m = get_method(method if method is not None else ("closed-loop" if r.closed else "pose"))
+    opts = build_options(m, options)
+    mm = m.model(r, opts)
+    Q, cols = read_columns(m, mm.robot, mm.settings, data, angles)
+    exp = experiment(r, m, opts, fix=fix, poses=Q, group=cols.get("group"), rod=cols.get("rod"), seed=seed,
+                     rows_of=str(data))
+    return exp, observation_from_columns(exp, cols, str(data))
 
 
 def calibrate(robot, method=None, options=None, *, data=None, observation=None, angles: str = "rad", fix=None,
@@ -154,7 +153,7 @@ def calibrate(robot, method=None, options=None, *, data=None, observation=None, 
             vrows = np.arange(ve.n_poses) + 1
             vsource = "separate validation poses"
         else:
-            ve, vo = read_measurements(exp, validate_data, angles, "--validate")
+            ve, vo = read_measurements(exp, validate_data, angles)
             vrows, vsource = np.arange(ve.n_poses) + 2, str(validate_data)
         val = (ve, vo, vsource, vrows)
     if progress:
@@ -163,7 +162,7 @@ def calibrate(robot, method=None, options=None, *, data=None, observation=None, 
     est = estimated_set(analysis, include_weak)
     if progress:
         progress(f"fitting {len(est.names)} parameters ({solver})")
-    f = fit(exp, obs, est.names, solver, loss, sigma, log)
+    f = fit(exp, obs, est.names, solver, loss, sigma, log, est=est)
     flagged = outliers(f, k_sigma)
     dropped = False
     if drop_outliers and flagged.size:
@@ -174,7 +173,7 @@ def calibrate(robot, method=None, options=None, *, data=None, observation=None, 
         exp, obs, rows = exp.subset(keep), obs.subset(keep), rows[keep]
         analysis = analysis_at(exp, obs)
         est = estimated_set(analysis, include_weak)
-        f = fit(exp, obs, est.names, solver, loss, sigma, log)
+        f = fit(exp, obs, est.names, solver, loss, sigma, log, est=est)
         dropped = True
     else:
         flagged_rows = rows[flagged]

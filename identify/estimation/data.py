@@ -23,11 +23,11 @@ QUAT = ("qx", "qy", "qz", "qw")
 XYZ = ("x", "y", "z")
 
 
-def measured_columns(exp) -> tuple[str, ...]:
-    """The measured columns a data file for `exp` must have."""
-    obs = exp.method.observes
+def measured_columns(method, settings: dict) -> tuple[str, ...]:
+    """The measured columns a data file for `method` (with its resolved settings) must have."""
+    obs = method.observes
     if obs is Points:
-        return tuple(exp.settings.get("measure") or XYZ)
+        return tuple(settings.get("measure") or XYZ)
     if obs is Poses:
         return XYZ + QUAT
     return ()
@@ -56,7 +56,7 @@ def observation_from_columns(exp, cols: dict, where: str):
     N = exp.n_poses
     if obs is Points:
         xyz = np.full((N, 3), np.nan)  # coordinates not measured are never read (the residual skips them)
-        for c in measured_columns(exp):
+        for c in measured_columns(exp.method, exp.settings):
             xyz[:, XYZ.index(c)] = cols[c]
         return Points(xyz)
     if obs is Poses:
@@ -74,16 +74,22 @@ def observation_from_columns(exp, cols: dict, where: str):
     return JointReadings()
 
 
-def read_measurements(exp_template, path, angles: str = "rad", option: str = "--data"):
-    """(experiment at the file's poses, observation) for a data file, validated before use."""
-    m = exp_template.model
-    optional = tuple(i for i, j in enumerate(m.joints) if j.passive)
-    revolute = tuple(i for i, j in enumerate(m.joints) if j.type == "R")
-    labels = tuple(exp_template.method.pose_columns)
-    Q, cols = read_data(path, m.n, labels, measured_columns(exp_template), optional, revolute, angles)
-    if isinstance(exp_template.method, Plane):
+def read_columns(method, model, settings: dict, path, angles: str = "rad"):
+    """(Q, columns) of a data file for a method whose model of the robot is `model`."""
+    optional = tuple(i for i, j in enumerate(model.joints) if j.passive)
+    revolute = tuple(i for i, j in enumerate(model.joints) if j.type == "R")
+    Q, cols = read_data(path, model.n, tuple(method.pose_columns), measured_columns(method, settings), optional,
+                        revolute, angles)
+    if isinstance(method, Plane):
         _one_plane(path)
-    where = str(path)  # the front door validates the poses (limits, counts, labels) as for poses files
+    return Q, cols
+
+
+def read_measurements(exp_template, path, angles: str = "rad"):
+    """(the experiment at a data file's poses, observation), for a second file (--validate)
+    of an experiment already built."""
+    Q, cols = read_columns(exp_template.method, exp_template.model, exp_template.settings, path, angles)
+    where = str(path)  # validated as the front door validates poses (limits, counts, labels)
     exp = _attach(exp_template, Q, cols.get("group"), cols.get("rod"), where, lambda k: f"{where}: row {k + 2}")
     return exp, observation_from_columns(exp, cols, where)
 
@@ -106,7 +112,7 @@ def data_columns(exp, obs) -> dict:
     """The columns of a data file for `exp` and its observation (the inverse of read)."""
     cols = dict(exp.file_columns())
     if isinstance(obs, Points):
-        for c in measured_columns(exp):
+        for c in measured_columns(exp.method, exp.settings):
             cols[c] = obs.xyz[:, XYZ.index(c)]
     elif isinstance(obs, Poses):
         for k, c in enumerate(XYZ):
@@ -122,4 +128,4 @@ def data_text(exp, obs) -> str:
 
 
 __all__ = ["QUAT", "XYZ", "data_columns", "data_text", "matrix_to_quaternion", "measured_columns",
-           "observation_from_columns", "quaternion_to_matrix", "read_measurements"]
+           "observation_from_columns", "quaternion_to_matrix", "read_columns", "read_measurements"]

@@ -49,13 +49,35 @@ def robust_scale(r: np.ndarray) -> float:
     return MAD * float(np.median(np.abs(r))) if r.size else 0.0
 
 
+def hold(exp, values: np.ndarray, est) -> np.ndarray:
+    """Start values with every held parameter back at its nominal (or known) value: what a
+    closed-form start put into a ◎ parameter (the Kabsch registration's z and yaw in base_z,
+    base_yaw) moves onto its carriers along the regrouping (D1 + base_z, θ1 + base_yaw), so the
+    held parameters mean what the report says and the fit does not depend on the start's split."""
+    v = values.copy()
+    nominal = exp.model.values
+    for g in est.regroupings:
+        c = exp.model.index(g.carrier.name)
+        for p, b in g.carried:
+            k = exp.model.index(p.name)
+            v[c] += b * (v[k] - nominal[k])
+    names = set(est.names)
+    for p in exp.model.active_parameters:
+        if p.name not in names:
+            v[exp.model.index(p.name)] = nominal[exp.model.index(p.name)]
+    return v
+
+
 def fit(exp, obs, names, solver: str = "lm", loss: str = "linear", noise=None, log=None,
-        max_iter: int | None = None, at=None) -> Fit:
+        max_iter: int | None = None, at=None, est=None) -> Fit:
     """Fit the robot parameters `names` and the method's unknowns to `obs`. `noise` is
     (σ_length, σ_angle) when stated (it weights the angle rows and sets the robust scale).
-    `at` = (model values, unknowns) starts there instead of at the closed-form starts."""
+    `at` = (model values, unknowns) starts there instead of at the closed-form starts; `est`
+    (the EstimatedSet `names` come from) puts the held parameters back (`hold`)."""
     if at is None:
         exp, v0, u0, notes = start(exp, obs)
+        if est is not None:
+            v0 = hold(exp, v0, est)
     else:
         v0, u0, notes = np.array(at[0], dtype=float), np.array(at[1], dtype=float), []
     ratio = 1.0 if noise is None else noise[0] / (noise[1] * exp.model.reach)

@@ -76,6 +76,7 @@ class MonteCarlo:
     sets: list[PoseSetTrials]
     seconds: float
     warnings: list = field(default_factory=list)
+    angle_rows: bool = False  # the method has rotation rows (pose, general loop)
 
     def to_dict(self) -> dict:
         """The JSON report (identify/estimation/summary.py)."""
@@ -149,9 +150,10 @@ def run(exp, trials: int, errors, noise, solvers, chosen=None, seed: int = 0, pr
         for name, fixed, sv in sets:
             base = exp.make_poses(N, rng) if fixed is None else fixed
             data_exp, obs = simulate(base, truth, noise, rng, fixed_poses=fixed is not None)
-            use = names
+            use, uset = names, est
             if not _full_rank(data_exp, obs, use):
-                use = estimated_set(analyze(base, profiles=False)).names
+                uset = estimated_set(analyze(base, profiles=False))
+                use = uset.names
                 warnings.append(f"trial {t + 1} ({name} poses): the estimated set lost rank and was reanalysed")
             pa = predict_accuracy(base, use, noise, QV, seed)
             rec = store[name]
@@ -164,7 +166,7 @@ def run(exp, trials: int, errors, noise, solvers, chosen=None, seed: int = 0, pr
             before = None
             for solver in sv:
                 s0 = time.perf_counter()
-                f = fit(data_exp, obs, use, solver, "linear", noise)
+                f = fit(data_exp, obs, use, solver, "linear", noise, est=uset)
                 sec = time.perf_counter() - s0
                 if before is None:
                     before = _rms(tool_error(f.exp, QV, f.problem.v0, truth, rigid))
@@ -187,7 +189,7 @@ def run(exp, trials: int, errors, noise, solvers, chosen=None, seed: int = 0, pr
                                       np.array(rec["pred"]), np.array(rec["p95"]), st))
     return MonteCarlo(exp.model.name, exp.method.name, trials, N, errors, tuple(noise), seed, validation_count,
                       rigid, names, tuple(g.text for g in est.regroupings), out_sets, time.perf_counter() - t0,
-                      warnings)
+                      warnings, any(u.value == "angle" for u in exp.row_units))
 
 
 __all__ = ["CONVERGED_COST", "MonteCarlo", "PoseSetTrials", "SolverTrials", "VALIDATION_POSES", "run", "tool_error"]

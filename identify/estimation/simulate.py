@@ -11,9 +11,11 @@ The data.
 - joint readings only (contact, plane, loop): the method's valid poses of the nominal robot are
   carried onto the true robot's constraint by Gauss–Newton on the sensed joints, so that the
   true robot's residual equals ε, ε ~ N(0, σ²) per length row (σ_a per angle row): the tip
-  misses the point (the plane, the loop) by the measurement noise. Where a constraint has more
-  rows than the joints can move (a one-degree-of-freedom loop), the readings realise the part
-  of ε they can, as a real loop would. A pose that does not converge or leaves the limits is
+  misses the point (the plane, the loop) by the measurement noise. Where a constraint has as
+  many rows as the joints (a one-degree-of-freedom loop such as a four-bar), the first joint is
+  the driven one and stays; the others close the loop in the least-squares sense, realising the
+  part of ε they can — a perturbed spatial four-bar cannot close exactly, as a real one closes
+  only by deforming. A pose that does not converge or leaves the limits is
   replaced by another valid pose.
 """
 from __future__ import annotations
@@ -69,23 +71,28 @@ def project(exp, values, unknowns, target: np.ndarray):
     Gauss–Newton on the sensed joints (minimum-norm steps). Returns (Q, converged per pose)."""
     m = exp.model
     sensed = np.array([not j.passive for j in m.joints])
+    if exp.rows_per_pose >= sensed.sum() and sensed.sum() > 1:  # an overconstrained loop (a four-bar):
+        sensed[np.flatnonzero(sensed)[0]] = False  # its first joint is the driven one, as in make_poses
     names = [m.joint_variable(i).name for i in range(m.n) if sensed[i]]
     gain = np.array([_gain(m, values, i) for i in range(m.n) if sensed[i]])  # ∂amount/∂q = k
     k = exp.rows_per_pose
     obs = JointReadings()
     e = exp
+    lim = m.limits[sensed]
     for it in range(PROJECT_ITER + 1):
         r = (e.residual(obs, values, unknowns) - target).reshape(-1, k)
         J = e.jacobian(obs, values, unknowns, names).robot.reshape(e.n_poses, k, -1) * gain[None, None, :]
         dq = -np.einsum("nij,nj->ni", np.linalg.pinv(J, rcond=1e-10), r)
+        q = e.Q[:, sensed]
+        stuck = ((q <= lim[:, 0]) & (dq < 0)) | ((q >= lim[:, 1]) & (dq > 0))
+        if stuck.any():  # a joint at its limit stays there; the others take its share
+            dq = -np.einsum("nij,nj->ni", np.linalg.pinv(J * ~stuck[:, None, :], rcond=1e-10), r)
         if it == PROJECT_ITER or np.abs(dq).max(initial=0.0) < PROJECT_TOL:
             break
         Q = e.Q.copy()
-        Q[:, sensed] += np.clip(dq, -0.5, 0.5)  # rad or m per step: keeps the linearisation honest
+        Q[:, sensed] = np.clip(q + np.clip(dq, -0.5, 0.5), lim[:, 0], lim[:, 1])  # ≤ 0.5 rad (or m) a step
         e = replace(e, Q=Q)
-    lim = m.limits
-    inside = np.all(((e.Q >= lim[:, 0]) & (e.Q <= lim[:, 1])) | ~sensed, axis=1)
-    return e.Q, (np.abs(dq).max(axis=1) < 1e3 * PROJECT_TOL) & inside
+    return e.Q, np.abs(dq).max(axis=1) < 1e3 * PROJECT_TOL
 
 
 def _gain(m, values, i: int) -> float:

@@ -78,7 +78,7 @@ def monte_carlo_dict(mc) -> dict:
         "robot": mc.robot, "method": mc.method, "trials": mc.trials, "poses": mc.poses, "seed": mc.seed,
         "errors": {"length": _f(mc.errors.length), "angle": _f(mc.errors.angle), "gain": _f(mc.errors.gain),
                    "compliance": _f(mc.errors.compliance)},
-        "noise": {"length": _f(mc.noise[0]), "angle": _f(mc.noise[1])},
+        "noise": {"length": _f(mc.noise[0]), "angle": _f(mc.noise[1]) if mc.angle_rows else None},
         "validation_poses": mc.validation_poses, "up_to_rigid_motion": bool(mc.rigid),
         "estimated": list(mc.estimated), "regroupings": list(mc.regroupings),
         "summary": [{k: (_f(v) if isinstance(v, float) else v) for k, v in row.items()} for row in mc.summary()],

@@ -107,7 +107,8 @@ class Experiment:
 
 
 def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=None, rod=None,
-               poses_file=None, seed: int = 0, convention: str | None = None, gains: bool = False) -> Experiment:
+               poses_file=None, seed: int = 0, convention: str | None = None, gains: bool = False,
+               rows_of: str | None = None) -> Experiment:
     """Build and validate an experiment.
 
     `robot`: a `Robot`, a built-in name or a YAML path. `method`: a method name (default
@@ -115,6 +116,7 @@ def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=
     mapping (text or numbers) or its Options instance. `fix`: known parameters, a mapping
     {name or symbol: SI value} or "NAME=VALUE" strings. `poses`: a count of random valid poses
     (default: the method's) or an (N, n) array with optional `group`/`rod`; or `poses_file`.
+    `rows_of`: the file an array of poses was read from, so that errors name its rows.
     """
     robot = prepare_robot(robot, convention, gains)
     if method is None:
@@ -148,6 +150,8 @@ def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=
         return replace(exp.make_poses(count, rng), source=f"{count} random valid poses (seed {seed})")
     if isinstance(poses, (bool, float, str)):
         raise InputError(f"expected a pose count or an (N, {model.n}) array, got {poses!r}", "--poses")
+    if rows_of is not None:
+        return _attach(exp, poses, group, rod, rows_of, lambda k: f"{rows_of}: row {k + 2}")
     return exp.with_poses(poses, group, rod, source="poses")
 
 

@@ -1,0 +1,114 @@
+"""Simulated experiments and the predicted accuracy: the simulated true robot misses its
+constraint by exactly the injected noise; data files round-trip; the covariance prediction
+obeys its exact invariants (linear in the noise, 1/√2 for every pose measured twice) and agrees
+with Monte Carlo trials within 20%."""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import identify
+from identify.cli import main
+from identify.design.accuracy import predict_accuracy, validation_poses
+from identify.estimation import montecarlo
+from identify.estimation.calibrate import load_data
+from identify.estimation.data import data_text
+from identify.estimation.simulate import perturb, simulate
+from identify.io.quantities import Sizes, sizes
+from identify.methods import Poses
+from identify.model import Unit
+
+ERR = Sizes(1e-3, np.radians(0.1))
+
+
+def test_errors_parse_by_unit():
+    s = sizes("1mm, 0.1deg,1e-4,2urad/m", "--errors")
+    assert s.length == pytest.approx(1e-3) and s.angle == pytest.approx(np.radians(0.1))
+    assert s.gain == pytest.approx(1e-4) and s.compliance == pytest.approx(2e-6)
+    assert sizes("20µm", "--noise").length == pytest.approx(2e-5)
+
+
+def test_perturb_leaves_known_and_computed_alone():
+    exp = identify.experiment("puma560", "closed-loop", poses=4)
+    v = perturb(exp, ERR, np.random.default_rng(0))
+    nominal = exp.model.values
+    moved = {exp.model.all_parameter_names[k] for k in np.flatnonzero(v != nominal)}
+    assert moved == {p.name for p in exp.free}
+    assert not moved & (set(exp.known) | set(exp.computed))
+    d = (v - nominal)[[exp.model.index(p.name) for p in exp.free if p.unit is Unit.LENGTH]]
+    assert 0.5e-3 < np.std(d) < 2e-3  # N(0, (1 mm)²)
+
+
+@pytest.mark.parametrize("method", ["fixed-point", "multi-point", "plane", "closed-loop"])
+def test_the_true_robot_misses_its_constraint_by_the_noise(method):
+    sigma = 3e-5
+    exp = identify.experiment("puma560", method, poses=60, seed=2)
+    rng = np.random.default_rng(4)
+    truth = perturb(exp, ERR, rng)
+    data_exp, obs = simulate(exp, truth, (sigma, sigma / exp.model.reach), rng)
+    r = data_exp.residual(obs, truth).reshape(data_exp.n_poses, -1)
+    length = np.array([u is Unit.LENGTH for u in data_exp.row_units])
+    assert np.std(r[:, length]) == pytest.approx(sigma, rel=0.15)  # 60·k rows: ±10%
+    assert np.abs(data_exp.residual(obs)).max() > 10 * sigma  # the nominal robot does not close it
+    assert np.abs(data_exp.Q - exp.Q).max() < 0.1  # readings moved by the errors' size, not re-drawn
+
+
+def test_pose_data_round_trip(tmp_path):
+    exp = identify.experiment("puma560", "pose", poses=10, seed=1)
+    rng = np.random.default_rng(0)
+    data_exp, obs = simulate(exp, perturb(exp, ERR, rng), (2e-5, 1e-5), rng)
+    path = tmp_path / "pose.csv"
+    path.write_text(data_text(data_exp, obs))
+    back_exp, back = load_data("puma560", "pose", data=str(path))
+    assert isinstance(back, Poses)
+    assert np.abs(back.T - obs.T).max() < 1e-15 and np.array_equal(back_exp.Q, data_exp.Q)
+
+
+def test_prediction_is_linear_in_the_noise_and_halves_its_variance_for_duplicated_poses():
+    exp = identify.experiment("puma560", "position", poses=40, seed=3)
+    names = identify.estimation.estimated_set(identify.analyze(exp, profiles=False)).names
+    QV = validation_poses(exp.model, 300, 0)
+    a = predict_accuracy(exp, names, (2e-5, 2e-5), QV)
+    b = predict_accuracy(exp, names, (4e-5, 4e-5), QV)
+    assert b.rms == pytest.approx(2 * a.rms, rel=1e-12)
+    twice = exp.subset(np.r_[np.arange(40), np.arange(40)])
+    c = predict_accuracy(twice, names, (2e-5, 2e-5), QV)
+    assert c.rms == pytest.approx(a.rms / np.sqrt(2), rel=1e-10)
+    assert a.p95 > a.rms  # the tail above the RMS
+
+
+def test_prediction_agrees_with_monte_carlo_within_20_percent():
+    # 40 trials of 60 poses: the RMS over trials is good to ~±3% here (16 estimated parameters).
+    exp = identify.experiment("puma560", "position", poses=60, seed=1)
+    mc = montecarlo.run(exp, 40, ERR, (2e-5, 2e-5), ["lm", "gn", "sr-nakamura", "sr-kelmar"], seed=0)
+    rows = mc.summary()
+    assert [r["solver"] for r in rows] == ["lm", "gn", "sr-nakamura", "sr-kelmar"]
+    for r in rows:
+        assert r["converged"] == 1.0
+        assert 0.8 < r["predicted_over_observed"] < 1.2, r
+        assert r["after_median"] < 0.02 * r["before_median"]
+    d = mc.to_dict()
+    assert len(d["trials_data"][0]["solvers"][0]["validation_rms"]) == 40  # the arrays a plot needs
+
+
+def test_monte_carlo_of_a_joint_readings_method_compares_chosen_poses(capsys):
+    code = main(["simulate", "puma560", "--method", "fixed-point", "--poses", "24", "--monte-carlo", "4",
+                 "--chosen", "--candidates", "120", "--solver", "lm", "--format", "json"])
+    out = capsys.readouterr().out
+    assert code == 0
+    d = json.loads(out)
+    assert [r["poses"] for r in d["summary"]] == ["random", "chosen"] and d["up_to_rigid_motion"]
+    assert all(r["converged"] == 1.0 for r in d["summary"])
+
+
+def test_poses_reports_the_predicted_accuracy(capsys):
+    code = main(["poses", "puma560", "--method", "position", "--count", "20", "--candidates", "150",
+                 "--noise", "20um", "--format", "json"])
+    d = json.loads(capsys.readouterr().out)
+    acc = d["predicted_accuracy"]
+    assert code == 0 and acc["noise_length"] == pytest.approx(2e-5)
+    assert 0 < acc["chosen_rms"] < acc["random_rms"] * 1.2 and acc["random_sets"] == 10
+    code = main(["poses", "puma560", "--method", "position", "--count", "20", "--candidates", "150"])
+    assert "Predicted accuracy" not in capsys.readouterr().out  # without --noise the summary is unchanged
