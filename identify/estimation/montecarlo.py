@@ -3,7 +3,8 @@ level buy, which solvers converge, whether the predicted accuracy holds, and wha
 buy over random ones.
 
 Each trial t draws, from np.random.SeedSequence([seed, 3, t]), a true robot (simulate.perturb),
-fresh random valid poses and the noise; a chosen pose set (if given) is measured on the same
+random valid poses — N drawn from a pool of POOL·N valid poses made once, since making valid poses
+on a constraint (inverse kinematics for a loop) costs more than a calibration — and the noise; a chosen pose set (if given) is measured on the same
 true robot. Every solver fits the same data. The accuracy is the tool-position error against
 the truth at VALIDATION_POSES random configurations (drawn once, SeedSequence([seed, 4])); for
 joint-readings-only methods up to a rigid motion (a Kabsch registration of the calibrated onto
@@ -37,6 +38,7 @@ from .simulate import perturb, simulate
 from .summary import monte_carlo_dict
 
 VALIDATION_POSES = 500
+POOL = 5  # the random poses of a trial are N of POOL·N valid poses, made once
 CONVERGED_COST = 1e-6  # relative excess over the reference fit's cost that still counts as the same minimum
 
 
@@ -139,6 +141,7 @@ def run(exp, trials: int, errors, noise, solvers, chosen=None, seed: int = 0, pr
     rigid = exp.method.observes is JointReadings
     est = estimated_set(analyze(exp, profiles=False))
     names = est.names
+    pool = exp.make_poses(POOL * N, np.random.default_rng(np.random.SeedSequence([seed, 8])))
     sets = [("random", None, list(solvers))] + ([("chosen", chosen, [solvers[0]])] if chosen is not None else [])
     store = {name: {"before": [], "pred": [], "p95": [], "solvers": {s: [] for s in sv}} for name, _, sv in sets}
     warnings = []
@@ -148,14 +151,14 @@ def run(exp, trials: int, errors, noise, solvers, chosen=None, seed: int = 0, pr
         rng = np.random.default_rng(np.random.SeedSequence([seed, 3, t]))
         truth = perturb(exp, errors, rng)
         for name, fixed, sv in sets:
-            base = exp.make_poses(N, rng) if fixed is None else fixed
+            base = pool.subset(np.sort(rng.choice(POOL * N, N, replace=False))) if fixed is None else fixed
             data_exp, obs = simulate(base, truth, noise, rng, fixed_poses=fixed is not None)
             use, uset = names, est
             if not _full_rank(data_exp, obs, use):
                 uset = estimated_set(analyze(base, profiles=False))
                 use = uset.names
                 warnings.append(f"trial {t + 1} ({name} poses): the estimated set lost rank and was reanalysed")
-            pa = predict_accuracy(base, use, noise, QV, seed)
+            pa = predict_accuracy(base, use, noise, QV, seed, samples=100)  # the p95 of each trial: ±2%
             rec = store[name]
             rec["pred"].append(pa.rms)
             rec["p95"].append(pa.p95)
@@ -192,4 +195,4 @@ def run(exp, trials: int, errors, noise, solvers, chosen=None, seed: int = 0, pr
                       warnings, any(u.value == "angle" for u in exp.row_units))
 
 
-__all__ = ["CONVERGED_COST", "MonteCarlo", "PoseSetTrials", "SolverTrials", "VALIDATION_POSES", "run", "tool_error"]
+__all__ = ["CONVERGED_COST", "MonteCarlo", "POOL", "PoseSetTrials", "SolverTrials", "VALIDATION_POSES", "run", "tool_error"]

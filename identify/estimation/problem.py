@@ -10,8 +10,8 @@ Scaling (stated once, used by every solver and by the covariance):
   Without a stated noise, σ_angle = σ_length / L (the analysis's own weighting). Only the ratio
   matters to the estimate; the rows are further multiplied by σ_length / L, so that a residual
   of one scaled unit is a miss of one reach.
-Kelmar & Khosla's coordinates (sr-kelmar) divide lengths by L_K, the largest |a| or |d| of the
-model, instead of by L: `kelmar_factors` gives the row and column factors between the two.
+Kelmar & Khosla's coordinates (sr-kelmar) divide the length parameters by L_K, the largest |a|
+or |d| of the model, instead of by L: `kelmar_factors` gives the column factors between the two.
 """
 from __future__ import annotations
 
@@ -71,14 +71,14 @@ class Problem:
         return np.hstack([MJ.robot, MJ.unknowns]) * self.row[:, None] * self.col[None, :]
 
     def kelmar_factors(self) -> tuple[np.ndarray, np.ndarray]:
-        """(row, column) factors from these scaled units to Kelmar's (lengths / L_K)."""
-        LK = max((abs(j.a) for j in self.exp.model.joints), default=0.0)
-        LK = max(LK, max((abs(j.d) for j in self.exp.model.joints), default=0.0)) or self.L
-        length_rows = np.tile(np.array([u is Unit.LENGTH for u in self.exp.row_units]), self.exp.n_poses)
+        """(row, column) factors from these scaled units to Kelmar's (lengths / L_K). The rows
+        keep their weights (factor 1): every solver minimises the same cost, and only the
+        coordinates in which sr-kelmar forms ω and its damping change."""
+        LK = max((max(abs(j.a), abs(j.d)) for j in self.exp.model.joints), default=0.0) or self.L
         units = [self.exp.model.parameter(nm).unit for nm in self.names] + [p.unit for p in self.exp.unknowns]
         f = self.L / LK
         cols = np.array([f if u is Unit.LENGTH else (1.0 / f if u is Unit.COMPLIANCE else 1.0) for u in units])
-        return np.where(length_rows, f, 1.0), cols
+        return np.ones(self.exp.n_poses * self.exp.rows_per_pose), cols
 
 
 __all__ = ["Problem", "unit_scale"]

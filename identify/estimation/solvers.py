@@ -18,8 +18,11 @@ point (the nominal robot at the data's poses, where the analysis checked the ran
 normal iteration from mm-level errors ω moves by some 10% (the product of ~30 slightly changed
 σ's); a transient singularity sends one σ towards 0 and ω down by orders of magnitude. So
 ω0 = NAKAMURA_OMEGA0·ω_s = ω_s/10 (Nakamura) and ω_K = ω_s with μ = 1/√10 (Kelmar: the damping
-starts when ω falls below 32% of ω_s), and λ0 = 1e-2 × the mean eigenvalue at the start damps
-only directions carrying less than ~1% of the average information. With λ > 0 the fixed
+starts when ω falls below 32% of ω_s). λ0 = 0.1 × the smallest eigenvalue of CᵀC/M at the start:
+where the iterate meets a transient singularity (an eigenvalue far below that) the step along it
+is bounded; elsewhere the damping costs at most a factor 1/1.1 of the step along the weakest
+direction, so convergence stays fast. (A λ0 scaled by the mean eigenvalue instead left 10⁴-
+conditioned problems, the closed loop, converging by 1% per iteration.) With λ > 0 the fixed
 point is unchanged (Δx = 0 ⇔ Cᵀr = 0): damping slows the iteration, it does not bias it.
 
 Stopping (gn, sr): the cost changed by less than FTOL of itself (status 2), the step is below
@@ -42,7 +45,7 @@ XTOL = 1e-8
 GTOL = 1e-10
 MAX_ITER = 100
 DIVERGED = 1e8  # cost growth that counts as divergence
-SR_LAMBDA0 = 1e-2  # × the mean eigenvalue of CᵀC/M at the start
+SR_LAMBDA0 = 0.1  # × the smallest eigenvalue of CᵀC/M at the start
 NAKAMURA_OMEGA0 = 0.1  # ω0 = this × ω at the start: the singular region is 10× less information
 KELMAR_MU = 1.0 / np.sqrt(10.0)
 
@@ -175,7 +178,7 @@ def _iterate(fun, jac, x0, solver, loss, f_scale, kelmar, max_iter, emit, lines)
             sign, logdet = np.linalg.slogdet(H)
             log_omega = 0.5 * logdet if sign > 0 else -np.inf
             if omega_ref is None:
-                omega_ref, lam0 = log_omega, SR_LAMBDA0 * float(np.trace(H)) / max(len(x), 1)
+                omega_ref, lam0 = log_omega, SR_LAMBDA0 * float(max(np.linalg.eigvalsh(H)[0], 0.0))
             ratio = float(np.exp(log_omega - omega_ref)) if np.isfinite(log_omega) else 0.0
             if solver == "sr-nakamura" and ratio < NAKAMURA_OMEGA0:
                 lam = lam0 * (1.0 - ratio / NAKAMURA_OMEGA0)
