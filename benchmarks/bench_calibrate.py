@@ -84,6 +84,9 @@ def bench_convergence(trials):
     for r in m.summary():
         print(row(r))
     print(f"  wall time {wall:.1f} s for {trials} trials × 4 solvers (+ 1 reference fit each); target ≤ 30 s for 200")
+    t0 = time.perf_counter()
+    mc("puma560", "position", {}, 100, CM, trials, ["lm"])
+    print(f"  wall time {time.perf_counter() - t0:.1f} s for {trials} trials, lm only (+ the reference fit)")
     for method, opts in (("pose", {}), ("fixed-point", {}), ("plane", {}), ("closed-loop", {})):
         t0 = time.perf_counter()
         mm = mc("puma560", method, opts, 100, CM, max(trials // 4, 10), SOLVERS)
@@ -148,8 +151,9 @@ def bench_prediction(trials):
              ("puma560", "plane", {}, 100), ("puma560", "closed-loop", {}, 100))
     for robot, method, opts, n in cases:
         r = mc(robot, method, opts, n, MM, trials, ["lm"]).summary()[0]
-        print(f"  {robot:8s} {method:12s} {str(opts):40s} predicted {um(r['predicted_rms'])} observed "
-              f"{um(r['after_rms'])} ratio {r['predicted_over_observed']:.3f}")
+        print(f"  {robot:8s} {method:12s} {str(opts):34s} predicted {um(r['predicted_rms'])} observed "
+              f"{um(r['after_rms'])} ratio {r['predicted_over_observed']:.3f} | held-parameter floor "
+              f"{um(r['floor_rms'])}, √(pred² + floor²)/observed {r['expected_over_observed']:.3f}")
 
 
 def bench_chosen(trials):

@@ -68,9 +68,9 @@ def test_deflection_by_hand():
     c = 0.05 * np.pi / 180.0  # file units: deg per m
     T = fk(r, np.zeros((1, 2)))[0]
     lever = -0.8  # the tool 0.8 m out along x; axis 2 is −y after α1 = 90°: ĝ·(z × p) = (0,0,−1)·(0,0,0.8)
-    angle = c * lever
+    angle = c * lever  # a turn about −y by −c·0.8 is a turn about +y by c·0.8: the tool goes down
     assert T[0, 3] == pytest.approx(0.8 * np.cos(angle), abs=1e-15)
-    assert abs(T[2, 3]) == pytest.approx(0.8 * np.sin(angle), abs=1e-15)
+    assert T[2, 3] == pytest.approx(-0.8 * np.sin(abs(angle)), abs=1e-15)
     stiff = dataclasses.replace(r, joints=tuple(dataclasses.replace(j, compliance=0.0) for j in r.joints))
     assert np.allclose(fk(stiff, np.zeros((1, 2)))[0][:3, 3], [0.8, 0, 0])
 

@@ -60,6 +60,7 @@ class PoseSetTrials:
     predicted_rms: np.ndarray  # (K,) m, design/accuracy.py at the trial's poses
     predicted_p95: np.ndarray
     solvers: list[SolverTrials]
+    floor_rms: np.ndarray = None  # (K,) m, the error of the true robot with its held parameters nominal
 
 
 @dataclass
@@ -92,6 +93,8 @@ class MonteCarlo:
                 v = st.validation_rms[st.converged]
                 obs_rms = float(np.sqrt(np.mean(v ** 2))) if v.size else float("nan")
                 pred = float(np.sqrt(np.mean(s.predicted_rms ** 2)))
+                floor = float(np.sqrt(np.mean(s.floor_rms ** 2)))
+                both = float(np.hypot(pred, floor))
                 rows.append({
                     "poses": s.name, "count": s.poses, "solver": st.solver, "trials": int(len(st.converged)),
                     "converged": float(np.mean(st.converged)),
@@ -101,6 +104,8 @@ class MonteCarlo:
                     "after_p95": float(np.percentile(v, 95)) if v.size else float("nan"),
                     "after_rms": obs_rms, "predicted_rms": pred,
                     "predicted_over_observed": pred / obs_rms if obs_rms > 0 else float("nan"),
+                    "floor_rms": floor, "expected_rms": both,
+                    "expected_over_observed": both / obs_rms if obs_rms > 0 else float("nan"),
                     "iterations_median": float(np.median(st.iterations)),
                     "seconds_median": float(np.median(st.seconds))})
         return rows
@@ -143,7 +148,8 @@ def run(exp, trials: int, errors, noise, solvers, chosen=None, seed: int = 0, pr
     names = est.names
     pool = exp.make_poses(POOL * N, np.random.default_rng(np.random.SeedSequence([seed, 8])))
     sets = [("random", None, list(solvers))] + ([("chosen", chosen, [solvers[0]])] if chosen is not None else [])
-    store = {name: {"before": [], "pred": [], "p95": [], "solvers": {s: [] for s in sv}} for name, _, sv in sets}
+    store = {name: {"before": [], "pred": [], "p95": [], "floor": [], "solvers": {s: [] for s in sv}}
+             for name, _, sv in sets}
     warnings = []
     for t in range(trials):
         if progress:
@@ -166,6 +172,9 @@ def run(exp, trials: int, errors, noise, solvers, chosen=None, seed: int = 0, pr
             near = data_exp.model.values  # the held parameters where every fit holds them, the others true
             near[idx] = truth[idx]
             ref = fit(data_exp, obs, use, "lm", "linear", noise, at=(near, data_exp.unknown_values)).solution.cost
+            clean_exp, clean = simulate(data_exp, truth, (0.0, 0.0), rng, fixed_poses=True)
+            fc = fit(clean_exp, clean, use, "lm", "linear", noise, at=(near, data_exp.unknown_values))
+            rec["floor"].append(_rms(tool_error(fc.exp, QV, fc.values, truth, rigid)))
             before = None
             for solver in sv:
                 s0 = time.perf_counter()
@@ -189,7 +198,7 @@ def run(exp, trials: int, errors, noise, solvers, chosen=None, seed: int = 0, pr
                                    np.array([x[2] for x in a]), np.array([x[3] for x in a]),
                                    np.array([x[4] for x in a])))
         out_sets.append(PoseSetTrials(name, N if fixed is None else fixed.n_poses, np.array(rec["before"]),
-                                      np.array(rec["pred"]), np.array(rec["p95"]), st))
+                                      np.array(rec["pred"]), np.array(rec["p95"]), st, np.array(rec["floor"])))
     return MonteCarlo(exp.model.name, exp.method.name, trials, N, errors, tuple(noise), seed, validation_count,
                       rigid, names, tuple(g.text for g in est.regroupings), out_sets, time.perf_counter() - t0,
                       warnings, any(u.value == "angle" for u in exp.row_units))

@@ -43,7 +43,7 @@ LOSSES = ("linear", "huber", "soft_l1")
 FTOL = 1e-10
 XTOL = 1e-8
 GTOL = 1e-10
-MAX_ITER = 100
+MAX_ITER = 200  # the SR rules converge linearly while damped: slow at the end, as the notes say
 DIVERGED = 1e8  # cost growth that counts as divergence
 SR_LAMBDA0 = 0.1  # × the smallest eigenvalue of CᵀC/M at the start
 NAKAMURA_OMEGA0 = 0.1  # ω0 = this × ω at the start: the singular region is 10× less information

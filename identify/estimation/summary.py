@@ -88,6 +88,7 @@ def monte_carlo_dict(mc) -> dict:
         out["trials_data"].append({
             "poses": s.name, "count": s.poses, "before_rms": [_f(x) for x in s.before_rms],
             "predicted_rms": [_f(x) for x in s.predicted_rms], "predicted_p95": [_f(x) for x in s.predicted_p95],
+            "floor_rms": [_f(x) for x in s.floor_rms],
             "solvers": [{"solver": t.solver, "converged": [bool(x) for x in t.converged],
                          "iterations": [int(x) for x in t.iterations], "fit_rms": [_f(x) for x in t.fit_rms],
                          "validation_rms": [_f(x) for x in t.validation_rms]} for t in s.solvers]})
