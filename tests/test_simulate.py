@@ -112,3 +112,14 @@ def test_poses_reports_the_predicted_accuracy(capsys):
     assert 0 < acc["chosen_rms"] < acc["random_rms"] * 1.2 and acc["random_sets"] == 10
     code = main(["poses", "puma560", "--method", "position", "--count", "20", "--candidates", "150"])
     assert "Predicted accuracy" not in capsys.readouterr().out  # without --noise the summary is unchanged
+
+
+def test_what_the_plane_cannot_see_is_the_floor_of_the_monte_carlo():
+    # A horizontal plane cannot see horizontal offsets (A1, D2, D3 are ×): their true errors stay
+    # in the tool position. The noise prediction misses them; the floor (a noise-free calibration
+    # on the same poses) measures them, and observed² ≈ predicted² + floor².
+    exp = identify.experiment("puma560", "plane", poses=60, seed=1)
+    mc = montecarlo.run(exp, 12, ERR, (2e-5, 2e-5), ["lm"], seed=0)
+    r = mc.summary()[0]
+    assert r["floor_rms"] > 10 * r["predicted_rms"]
+    assert 0.8 < r["expected_over_observed"] < 1.25
