@@ -89,8 +89,8 @@ def _columns(robot: Robot, w, names, index, rotation: bool):
     gain_of = {s.gain: k for k, s in enumerate(robot.steps) if s.gain >= 0}
     N = w.origin.shape[0]
     p = w.origin
-    Jp = np.zeros((N, 3, len(names)))
-    Jr = np.zeros((N, 3, len(names))) if rotation else None
+    Jp = np.empty((N, 3, len(names)))
+    Jr = np.empty((N, 3, len(names))) if rotation else None
     for c, nm in enumerate(names):
         k = index[nm]
         if k in owner:
@@ -99,6 +99,9 @@ def _columns(robot: Robot, w, names, index, rotation: bool):
             st = gain_of[k]
             scale = w.joint_values[:, robot.steps[st].joint][:, None]
         else:  # a compliance: no step of its own (its column comes from the deflection)
+            Jp[:, :, c] = 0.0
+            if rotation:
+                Jr[:, :, c] = 0.0
             continue
         s = robot.steps[st]
         axis = w.step_axis[st]
