@@ -44,7 +44,7 @@ def run_convert(args) -> int:
         text = robot_urdf(robot)
         written = convert(robot, "urdf")  # what the URDF holds (its text is this, printed exactly)
     else:
-        text = robot_yaml(convert(robot, args.to))
+        text = robot_yaml(convert(robot, args.to), tidy=True)
         written = robot_from_dict(yaml.safe_load(text), "converted")
     for w in _ill_conditioned(robot, args.to) + _fk_check(robot, written):
         print(f"identify convert: warning: {w}", file=sys.stderr)

@@ -108,7 +108,7 @@ class Experiment:
 
 def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=None, rod=None,
                poses_file=None, seed: int = 0, convention: str | None = None, gains: bool = False,
-               tip: str | None = None, root: str | None = None) -> Experiment:
+               tip: str | None = None, root: str | None = None, rows_of: str | None = None) -> Experiment:
     """Build and validate an experiment.
 
     `robot`: a `Robot`, a built-in name or a YAML path. `method`: a method name (default
@@ -116,7 +116,8 @@ def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=
     mapping (text or numbers) or its Options instance. `fix`: known parameters, a mapping
     {name or symbol: SI value} or "NAME=VALUE" strings. `poses`: a count of random valid poses
     (default: the method's) or an (N, n) array with optional `group`/`rod`; or `poses_file`.
-    `tip`, `root`: the chain of a URDF file (see `identify.io.load_urdf`).
+    `tip`, `root`: the chain of a URDF file (see `identify.io.load_urdf`). `rows_of`: the file an
+    array of poses was read from, so that errors name its rows.
     """
     robot = prepare_robot(robot, convention, gains, tip, root)
     if method is None:
@@ -150,6 +151,8 @@ def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=
         return replace(exp.make_poses(count, rng), source=f"{count} random valid poses (seed {seed})")
     if isinstance(poses, (bool, float, str)):
         raise InputError(f"expected a pose count or an (N, {model.n}) array, got {poses!r}", "--poses")
+    if rows_of is not None:
+        return _attach(exp, poses, group, rod, rows_of, lambda k: f"{rows_of}: row {k + 2}")
     return exp.with_poses(poses, group, rod, source="poses")
 
 

@@ -5,7 +5,9 @@ parameter's value, plus gain·q for the step that carries a joint variable; a co
 (param -1) has a fixed amount and no parameter (it turns a URDF joint's axis onto a local
 axis and back). The order of the parameters is the notes' table order: all a, all d, all
 alpha, all theta, then beta, gains, base and tool; a "urdf" robot has x, y, z, roll, pitch,
-yaw, d (prismatic offsets), theta (revolute offsets), then gains, base and tool.
+yaw, d (prismatic offsets), theta (revolute offsets), then gains, base and tool. The joint
+compliances (the non-geometric family) come last: their step is the joint's own rotation,
+which `stiff` points from.
 """
 from __future__ import annotations
 
@@ -23,7 +25,8 @@ X, Y, Z = 0, 1, 2
 class Step:
     """An elementary transform: rotation ('R') or translation ('P') along local `axis`.
 
-    Its amount is values[param] (+ gain·q[joint] when it carries a joint variable), or `const`
+    Its amount is values[param] (+ gain·q[joint] when it carries a joint variable, + the
+    gravity deflection values[stiff]·τ(q) of a revolute joint: kinematics/fk.py), or `const`
     for a constant step (param -1: no parameter, never a Jacobian column).
     """
 
@@ -32,6 +35,7 @@ class Step:
     param: int
     joint: int = -1
     gain: int = -1
+    stiff: int = -1
     const: float = 0.0
 
     @property
@@ -86,7 +90,7 @@ def compile_robot(robot) -> Layout:
         for fam, p in row.items():
             groups[fam].append((p, values[fam]))
         rec.append(row)
-    params, values, at, frame_slot, tool_n = _records(robot, groups)
+    params, values, at, frame_slot, tool_n, compliance, compliant = _records(robot, groups)
     P, R = _makers(at)
     steps: list[Step] = [P("base_x", X), P("base_y", Y), P("base_z", Z),
                          R("base_yaw", Z), R("base_pitch", Y), R("base_roll", X)]  # Txyz·Rz·Ry·Rx
@@ -95,6 +99,8 @@ def compile_robot(robot) -> Layout:
         q, g = i - 1, at[row[Family.GAIN].name]
         revolute = j.type == "R"
         rot = R(row[Family.THETA].name, Z, q if revolute else -1, g if revolute else -1)
+        if revolute and compliant:
+            rot = Step("R", Z, rot.param, rot.joint, rot.gain, at[compliance[i].name])
         a, al = row[Family.A].name, row[Family.ALPHA].name
         if Family.D in row:
             tz = P(row[Family.D].name, Z, -1 if revolute else q, -1 if revolute else g)
@@ -113,18 +119,24 @@ def compile_robot(robot) -> Layout:
 
 def _records(robot, groups):
     """Parameter records, nominal values, name -> index and frame slots: the link groups in
-    order, then base and tool."""
+    order, then base and tool, then the revolute joints' compliances; also {joint: compliance
+    record} and whether the gravity deflection acts (the family is on, or the robot gives a
+    compliance; otherwise the records exist, for stable value vectors, but no step reads them)."""
     pv = [pv for g in groups.values() for pv in g]
     pv += [(frame_parameter(Family.BASE, ax), v) for ax, v in zip(FRAME_AXES, (*robot.base_xyz, *robot.base_rpy))]
     tool_n = 3 if robot.tool_rpy is None else 6
     pv += [(frame_parameter(Family.TOOL, ax), v)
            for ax, v in zip(FRAME_AXES[:tool_n], (*robot.tool_xyz, *(robot.tool_rpy or ())))]
+    compliance = {i: link_parameter(Family.COMPLIANCE, i, i) for i, j in enumerate(robot.joints, start=1)
+                  if j.type == "R"}
+    pv += [(p, robot.joints[i - 1].compliance) for i, p in compliance.items()]
+    compliant = Family.COMPLIANCE in robot.families or any(j.compliance for j in robot.joints)
     params = tuple(p for p, _ in pv)
     values = np.array([v for _, v in pv], dtype=float)
     at = {p.name: k for k, p in enumerate(params)}
     frame_slot = {frame_parameter(fam, ax).name: k for fam in (Family.BASE, Family.TOOL)
                   for k, ax in enumerate(FRAME_AXES)}
-    return params, values, at, frame_slot, tool_n
+    return params, values, at, frame_slot, tool_n, compliance, compliant
 
 
 def _makers(at):
@@ -154,7 +166,7 @@ def _compile_urdf(robot) -> Layout:
         offset = Family.THETA if j.type == "R" else Family.D
         for fam in (*PLACEMENT_FAMILIES, offset, Family.GAIN):
             groups[fam].append((link_parameter(fam, i, i), getattr(j, fam.value)))
-    params, values, at, frame_slot, tool_n = _records(robot, groups)
+    params, values, at, frame_slot, tool_n, compliance, compliant = _records(robot, groups)
     P, R = _makers(at)
     steps: list[Step] = [P("base_x", X), P("base_y", Y), P("base_z", Z),
                          R("base_yaw", Z), R("base_pitch", Y), R("base_roll", X)]
@@ -168,6 +180,8 @@ def _compile_urdf(robot) -> Layout:
         steps += [Step("R", ax, -1, const=ang) for ax, ang in turn]
         make = R if j.type == "R" else P
         move = make(f"{'theta' if j.type == 'R' else 'd'}{i}", k, i - 1, at[f"k{i}"])
+        if j.type == "R" and compliant:
+            move = Step("R", k, move.param, move.joint, move.gain, at[compliance[i].name])
         joint_param.append(move.param)
         steps.append(move)
         steps += [Step("R", ax, -1, const=-ang) for ax, ang in reversed(turn)]

@@ -25,6 +25,7 @@ class Family(Enum):
     PITCH = "pitch"
     YAW = "yaw"
     GAIN = "gain"  # joint transducer gain k_i (θ = k·q + offset)
+    COMPLIANCE = "compliance"  # joint compliance under gravity c_i (level 3, non-geometric; kinematics/fk.py)
     BASE = "base"  # base (or tracker) frame
     TOOL = "tool"  # tool point or frame on the last link
     METHOD = "method"  # an unknown of the measurement method (a point, a plane)
@@ -36,23 +37,25 @@ class Unit(Enum):
     LENGTH = "length"
     ANGLE = "angle"
     GAIN = "gain"  # dimensionless
+    COMPLIANCE = "compliance"  # rad of joint deflection per metre of gravity lever (kinematics/fk.py)
 
     @property
     def si(self) -> str:
-        return {"length": "m", "angle": "rad", "gain": ""}[self.value]
+        return {"length": "m", "angle": "rad", "gain": "", "compliance": "rad/m"}[self.value]
 
 
 # Families switched on beyond the four link families (and beta) of every robot.
-OPTIONAL_FAMILIES = (Family.GAIN, Family.BASE, Family.TOOL)
+OPTIONAL_FAMILIES = (Family.GAIN, Family.BASE, Family.TOOL, Family.COMPLIANCE)
 
 _GREEK = {Family.ALPHA: ("α", r"\alpha"), Family.THETA: ("θ", r"\theta"), Family.BETA: ("β", r"\beta")}
 # The placement families of the "urdf" convention, in table order.
 PLACEMENT_FAMILIES = (Family.X, Family.Y, Family.Z, Family.ROLL, Family.PITCH, Family.YAW)
 _LINK_UNITS = {Family.A: Unit.LENGTH, Family.D: Unit.LENGTH, Family.ALPHA: Unit.ANGLE, Family.THETA: Unit.ANGLE,
-               Family.BETA: Unit.ANGLE, Family.GAIN: Unit.GAIN, Family.X: Unit.LENGTH, Family.Y: Unit.LENGTH,
-               Family.Z: Unit.LENGTH, Family.ROLL: Unit.ANGLE, Family.PITCH: Unit.ANGLE, Family.YAW: Unit.ANGLE}
+               Family.BETA: Unit.ANGLE, Family.GAIN: Unit.GAIN, Family.COMPLIANCE: Unit.COMPLIANCE,
+               Family.X: Unit.LENGTH, Family.Y: Unit.LENGTH, Family.Z: Unit.LENGTH, Family.ROLL: Unit.ANGLE,
+               Family.PITCH: Unit.ANGLE, Family.YAW: Unit.ANGLE}
 _LINK_PREFIX = {Family.A: "a", Family.D: "d", Family.ALPHA: "alpha", Family.THETA: "theta", Family.BETA: "beta",
-                Family.GAIN: "k", **{f: f.value for f in PLACEMENT_FAMILIES}}
+                Family.GAIN: "k", Family.COMPLIANCE: "c", **{f: f.value for f in PLACEMENT_FAMILIES}}
 FRAME_AXES = ("x", "y", "z", "roll", "pitch", "yaw")
 
 

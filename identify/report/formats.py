@@ -3,11 +3,14 @@ from __future__ import annotations
 
 from ..analysis import Analysis
 from ..design import Selection
-from . import analysis_report, html, selection_report
+from ..estimation import Calibration, MonteCarlo
+from . import analysis_report, calibration_report, html, selection_report
 
 REGISTRY: dict[type, dict] = {
     Analysis: {**analysis_report.FORMATS, "html": html.analysis_html},
     Selection: {**selection_report.FORMATS, "html": html.selection_html},
+    Calibration: calibration_report.CALIBRATION_FORMATS,
+    MonteCarlo: calibration_report.MONTE_CARLO_FORMATS,
 }
 
 
