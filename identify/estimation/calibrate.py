@@ -193,12 +193,12 @@ def analysis_at(exp, obs) -> Analysis:
     constraint (simulate.project, a move of the size of the errors), with the unknowns at their
     closed-form starts."""
     if obs.__class__ is not JointReadings:
-        return analyze(exp, profiles=False)
+        return analyze(exp)
     e, v0, u0, _ = start(exp, obs)
     e = at_values(replace(e, unknown_values=u0), v0)
     Q, ok = project(e, e.model.values, u0, np.zeros(e.n_poses * e.rows_per_pose))
     e = replace(e, Q=Q).subset(np.flatnonzero(ok)) if ok.sum() >= max(e.method.min_poses, 1) else e
-    return analyze(e, profiles=False)
+    return analyze(e)
 
 
 def split(exp, fraction, seed: int) -> tuple[np.ndarray, np.ndarray]:

@@ -144,7 +144,7 @@ def run(exp, trials: int, errors, noise, solvers, chosen=None, seed: int = 0, pr
     N = exp.n_poses
     QV = validation_poses(exp.model, validation_count, seed)
     rigid = exp.method.observes is JointReadings
-    est = estimated_set(analyze(exp, profiles=False))
+    est = estimated_set(analyze(exp))
     names = est.names
     pool = exp.make_poses(POOL * N, np.random.default_rng(np.random.SeedSequence([seed, 8])))
     sets = [("random", None, list(solvers))] + ([("chosen", chosen, [solvers[0]])] if chosen is not None else [])
@@ -161,7 +161,7 @@ def run(exp, trials: int, errors, noise, solvers, chosen=None, seed: int = 0, pr
             data_exp, obs = simulate(base, truth, noise, rng, fixed_poses=fixed is not None)
             use, uset = names, est
             if not _full_rank(data_exp, obs, use):
-                uset = estimated_set(analyze(base, profiles=False))
+                uset = estimated_set(analyze(base))
                 use = uset.names
                 warnings.append(f"trial {t + 1} ({name} poses): the estimated set lost rank and was reanalysed")
             pa = predict_accuracy(base, use, noise, QV, seed, samples=100)  # the p95 of each trial: ±2%

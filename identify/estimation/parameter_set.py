@@ -1,10 +1,14 @@
 """What a calibration estimates: ONE function, `estimated_set`, turns an analysis at the data's
 own poses into the parameters to estimate and the regroupings, so that the rule lives in one place.
 
-Written against the analysis statuses (identify.analysis.Status):
-- ○ identifiable: estimated.
-- ● weak (dependent at first order only): estimated only with `include_weak`; otherwise held
-  nominal, and its first-order effect is carried by the partners its relation names.
+From the analysis' two questions (docs/analysis.md):
+- ○ identifiable and in the analysis' estimated set (question 2: identified for finite moves,
+  with all the others of the set free): estimated. A ○ parameter that left that set (absorbed
+  exactly by the others for finite moves) is held nominal, and the report says what absorbs it.
+- ● weak (dependent at first order only): estimated only with `include_weak`, and then only
+  those the analysis found can be added alone; of a group that cannot be added together, the
+  first in table order is added and the others held. Otherwise held nominal, and its
+  first-order effect is carried by the partners its relation names.
 - ◎ combination: held nominal; each kept partner j of its relation (column k = Σ b_j·column j)
   carries it, since the data see φ_j + b_j·φ_k: "D2 carries D2 + D3". A scale relation (all
   lengths) has no carrier: the parameter sets the scale and stays nominal.
@@ -58,11 +62,21 @@ def estimated_set(analysis, include_weak: bool = False) -> EstimatedSet:
     estimated, held, statuses = [], {}, {}
     carried: dict[str, list] = {}
     records = {p.name: p.parameter for p in analysis.parameters}
+    q2 = analysis.estimated  # question 2; None when the analysis skipped the finite-move checks
+    left = set(q2.left) if q2 is not None else set()
+    weak_ok = _weak_to_add(q2) if (q2 is not None and include_weak) else None
     for row in analysis.parameters:
         p, st = row.parameter, row.status
         statuses[p.name] = st
-        if st is Status.IDENTIFIABLE or (st is Status.WEAK and include_weak):
+        if st is Status.IDENTIFIABLE and p.name in left:
+            movers = ", ".join(records[m].symbol if m in records else m
+                               for m in q2.verdicts[p.name].absorbed_by) if p.name in q2.verdicts else ""
+            held[p.name] = "○ but absorbed for finite moves" + (f" by {movers}" if movers else "") + ": stays nominal"
+        elif st is Status.IDENTIFIABLE or (st is Status.WEAK and include_weak and
+                                           (weak_ok is None or p.name in weak_ok)):
             estimated.append(p)
+        elif st is Status.WEAK and include_weak:
+            held[p.name] = _why_not_weak(q2, p.name, weak_ok, records)
         elif st is Status.KNOWN:
             held[p.name] = "known"
         elif st is Status.COMPUTED:
@@ -81,6 +95,26 @@ def estimated_set(analysis, include_weak: bool = False) -> EstimatedSet:
     est_names = {p.name for p in estimated}
     regroup = tuple(Regrouping(records[nm], tuple(items)) for nm, items in carried.items() if nm in est_names)
     return EstimatedSet(tuple(estimated), regroup, held, statuses)
+
+
+def _why_not_weak(q2, name: str, added: set[str], records: dict) -> str:
+    symbol = lambda nm: records[nm].symbol if nm in records else nm  # noqa: E731
+    v = q2.weak_alone.get(name)
+    if v is None or v.verdict != "identified":
+        by = ", ".join(symbol(m) for m in v.absorbed_by) if v is not None else ""
+        return "● absorbed for finite moves even alone" + (f" (by {by})" if by else "") + ": stays nominal"
+    partners = sorted({m for g in q2.weak_groups if name in g for m in g if m != name and m in added})
+    return f"● cannot be added together with {', '.join(symbol(m) for m in partners)}: stays nominal"
+
+
+def _weak_to_add(q2) -> set[str]:
+    """The ● parameters that can be added alone, less those that would complete a conflicting
+    group with one added before them (table order)."""
+    out: list[str] = []
+    for w in q2.can_add_alone():
+        if not any(set(g) <= {*out, w} for g in q2.weak_groups):
+            out.append(w)
+    return set(out)
 
 
 __all__ = ["EstimatedSet", "Regrouping", "estimated_set"]
