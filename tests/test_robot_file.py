@@ -2,6 +2,7 @@
 `identify robots` and `identify show` print what the notes expect."""
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -174,4 +175,7 @@ def test_show_puma560_prints_the_notes_table(capsys):
 def test_show_with_convention_conversion(capsys):
     code, out, err = run(["show", "ur5", "--convention", "hayati"], capsys)
     assert code == 0 and err == ""
-    assert "beta2" in out and "beta3" in out
+    assert "β2" in out and "β3" in out  # Markdown names parameters by their table symbols
+    code, out, err = run(["show", "ur5", "--convention", "hayati", "--format", "json"], capsys)
+    names = [p["name"] for p in json.loads(out)["parameters"]]
+    assert "beta2" in names and "beta3" in names and "d3" not in names  # JSON by their code names

@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 from dataclasses import fields
 
+from ..io import check_output, robot_path
 from ..methods import METHODS, cli_name
 from ..model import CONVENTIONS
 
@@ -55,6 +56,40 @@ def add_experiment_arguments(p: argparse.ArgumentParser, poses: bool = True) -> 
                               help=help_text)
 
 
+def add_output_arguments(p: argparse.ArgumentParser, formats=None, output_help: str | None = None) -> None:
+    """--format (the result type's formats, the first the default), --output and --ascii."""
+    if formats:
+        p.add_argument("--format", choices=formats, default=formats[0],
+                       help=f"output format (default {formats[0]})")
+    p.add_argument("--output", metavar="FILE", help=output_help or "write to this file (atomically; never over an "
+                   "input of the run) instead of stdout")
+    p.add_argument("--ascii", action="store_true", help="ASCII only: marks o * @ x # =, Greek letters spelled out "
+                   "(automatic on a terminal that cannot show ○ ● ◎ ×); JSON gets \\u escapes")
+
+
+def inputs(args) -> list[tuple[str, str]]:
+    """The files a run reads, as (option, path): the robot file (a built-in's too) and the poses
+    or candidates file. No output may name one of them."""
+    out = []
+    robot = getattr(args, "robot", None)
+    if robot is not None:
+        path = robot_path(robot)
+        if path is not None:
+            out.append(("ROBOT", str(path)))
+    for name in ("poses_file", "candidates_file"):
+        value = getattr(args, name, None)
+        if value is not None:
+            out.append(("--" + name.replace("_", "-"), value))
+    return out
+
+
+def checked_output(args, name: str = "output", others: tuple[str, ...] = ()):
+    """`check_output` for the option `--NAME`, with the run's inputs and its other outputs."""
+    option = "--" + name
+    other = [("--" + o, getattr(args, o, None)) for o in others]
+    return check_output(getattr(args, name, None), option, inputs=inputs(args), others=other)
+
+
 def method_options(args) -> dict:
     """The method options the user gave (only those)."""
     return {name: getattr(args, name) for name in OPTION_FIELDS if hasattr(args, name)}
@@ -66,5 +101,5 @@ def experiment_kwargs(args) -> dict:
                 convention=args.convention, gains=args.gains)
 
 
-__all__ = ["OPTION_FIELDS", "add_experiment_arguments", "add_robot_arguments", "experiment_kwargs",
-           "method_options"]
+__all__ = ["OPTION_FIELDS", "add_experiment_arguments", "add_output_arguments", "add_robot_arguments",
+           "checked_output", "experiment_kwargs", "inputs", "method_options"]

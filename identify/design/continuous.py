@@ -46,7 +46,10 @@ def _design_eval(cand: Candidates, iu, m_packed: np.ndarray) -> tuple[float, np.
     d, pb = cand.d, cand.pb
     M = np.zeros((d, d))
     M[iu] = m_packed
-    M = M + np.triu(M, 1).T
+    # The selection's ridge δ (RIDGE of the mean per-pose diagonal) keeps M positive definite
+    # when a nuisance group (an unknown point) has lost all its weight: its block is then δI
+    # in M and in M_nn alike, so it cancels in log det S and adds nothing to d_i.
+    M = M + np.triu(M, 1).T + cand.delta * np.eye(d)
     L = np.linalg.cholesky(M)
     Li = solve_triangular(L, np.eye(d), lower=True, check_finite=False)
     X = Li.T @ Li

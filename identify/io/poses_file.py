@@ -1,67 +1,148 @@
-"""Poses files: CSV with columns q1..qn (radians or metres), plus `group` and/or `rod`."""
+"""Poses files: CSV with columns q1..qn (radians or metres), plus `group` and/or `rod`.
+
+What a spreadsheet writes is accepted: UTF-8 with or without a byte-order mark, CRLF or LF
+line ends, quoted fields, spaces around numbers, trailing blank lines, and trailing columns
+without a name whose cells are empty. Anything ambiguous is an error naming the file and the
+row (1-based, the header is row 1): a column given twice, a column the method does not use, a
+blank line between poses, a semicolon-separated file (a spreadsheet in a locale with decimal
+commas), bytes that are not UTF-8. The file is read as a stream, so memory is the poses
+themselves (8 bytes per value), not the text.
+"""
 from __future__ import annotations
 
 import csv
-import io
 import math
-from pathlib import Path
 
 import numpy as np
 
 from ..errors import InputError
 
+PROGRESS_ROWS = 100_000  # report progress every so many rows
+_CHUNK = 65_536  # rows per block of the growing arrays
 
-def read_poses(path: str, n: int, extra: tuple[str, ...] = (), optional: tuple[int, ...] = ()):
-    """Read a poses file. Returns (Q (N, n), {column: values}). `optional` lists joint indices
-    (0-based) that may be absent, e.g. a passive hinge, and then read as 0.
 
-    Every problem is an InputError naming the file and the row (1-based, header = row 1).
+def read_poses(path: str, n: int, extra: tuple[str, ...] = (), optional: tuple[int, ...] = (),
+               allowed: tuple[str, ...] = (), max_rows: int | None = None, progress=None):
+    """Read a poses file. Returns (Q (N, n), {column: values}) for the columns in `extra`
+    (required) and `allowed` (read when present). `optional` lists joint indices (0-based)
+    that may be absent, e.g. a passive hinge, and then read as 0. `max_rows`: more poses are
+    an error (checked while reading, before the memory is spent).
+
+    Every problem is an InputError naming the file and the row.
     """
-    p = Path(path)
+    path = str(path)
     try:
-        text = p.read_text()
-    except (OSError, UnicodeDecodeError) as exc:
+        fh = open(path, newline="", encoding="utf-8-sig")
+    except OSError as exc:
         raise InputError(f"cannot read ({exc.strerror or exc})", path) from None
-    rows = list(csv.reader(io.StringIO(text)))
-    if not rows:
+    with fh:
+        reader = csv.reader(fh)
+        try:
+            return _read(reader, path, n, extra, optional, allowed, max_rows, progress)
+        except UnicodeDecodeError:
+            line, byte = _bad_utf8(path)
+            raise InputError(f"not UTF-8 text (byte {byte:#04x}); save the file as UTF-8 CSV",
+                             f"{path}: row {line}") from None
+        except csv.Error as exc:
+            raise InputError(f"not a CSV row ({exc})", f"{path}: row {reader.line_num}") from None
+        except OSError as exc:
+            raise InputError(f"cannot read ({exc.strerror or exc})", path) from None
+
+
+def _read(reader, path, n, extra, optional, allowed, max_rows, progress):
+    header = next(reader, None)
+    if header is None or not any(c.strip() for c in header):
         raise InputError("empty file (expected a header q1..qn)", path)
-    header = [h.strip() for h in rows[0]]
+    header = [h.strip() for h in header]
+    at1 = f"{path}: row {reader.line_num}"
     want = [f"q{i + 1}" for i in range(n)]
+    if len(header) == 1 and ";" in header[0]:
+        raise InputError("semicolon-separated; export the file as comma-separated with a decimal point", at1)
+    dup = sorted({h for h in header if h and header.count(h) > 1})
+    if dup:
+        raise InputError(f"column {dup[0]!r} is given twice", at1)
+    qcols = [c for c in header if c[:1] == "q" and c[1:].isdigit()]
+    if len(qcols) > n or any(not 1 <= int(c[1:]) <= n for c in qcols):
+        raise InputError(f"wrong joint columns: {', '.join(qcols)} for a {n}-joint model (expected q1..q{n})", at1)
     missing = [c for k, c in enumerate(want) if c not in header and k not in optional]
     if missing:
         raise InputError(f"missing column(s) {', '.join(missing)}; expected q1..q{n}"
-                         + (f" and {', '.join(extra)}" if extra else ""), f"{path}: row 1")
-    qcols = [c for c in header if c.startswith("q") and c[1:].isdigit()]
-    if len(qcols) > n or any(int(c[1:]) > n for c in qcols):
-        raise InputError(f"wrong number of joint columns: {len(qcols)} (q-columns) for a {n}-joint model",
-                         f"{path}: row 1")
+                         + (f" and {', '.join(extra)}" if extra else ""), at1)
     for c in extra:
         if c not in header:
-            raise InputError(f"missing column {c!r} (this method needs it)", f"{path}: row 1")
-    pos = {c: header.index(c) for c in header}
-    data = rows[1:]
-    if not data:
+            raise InputError(f"missing column {c!r} (this method needs it)", at1)
+    known = set(want) | set(extra) | set(allowed)
+    unnamed = [k for k, h in enumerate(header) if not h]
+    unknown = [h for h in header if h and h not in known]
+    if unknown:
+        cols = f"q1..q{n}" + "".join(f", {c}" for c in (*extra, *allowed))
+        raise InputError(f"column {unknown[0]!r} is not used here (the columns are {cols})", at1)
+    pos = {c: header.index(c) for c in header if c}
+    qpos = [(k, pos[c]) for k, c in enumerate(want) if c in pos]
+    cpos = [(c, pos[c]) for c in (*extra, *allowed) if c in pos]
+    width = len(header)
+
+    blocks, cblocks = [], {c: [] for c, _ in cpos}
+    Q = np.zeros((_CHUNK, n))
+    C = {c: np.zeros(_CHUNK) for c, _ in cpos}
+    fill, total, blank_at = 0, 0, None
+    for row in reader:
+        r = reader.line_num
+        if not any(f.strip() for f in row):
+            blank_at = blank_at or r  # trailing blank lines are fine; one before a pose is not
+            continue
+        if blank_at is not None:
+            raise InputError("blank line between poses", f"{path}: row {blank_at}")
+        if len(row) != width and not (len(row) < width and all(k >= len(row) for k in unnamed)):
+            raise InputError(f"{len(row)} fields, header has {width}", f"{path}: row {r}")
+        for k in unnamed:
+            if k < len(row) and row[k].strip():
+                raise InputError(f"a value ({_short(row[k])}) in a column without a name", f"{path}: row {r}")
+        if max_rows is not None and total >= max_rows:
+            raise InputError(f"more than {max_rows:,} poses; this tool takes at most {max_rows:,}", f"{path}: row {r}")
+        for k, j in qpos:
+            Q[fill, k] = _number(row[j], path, r, want[k])
+        for c, j in cpos:
+            C[c][fill] = _number(row[j], path, r, c)
+        fill += 1
+        total += 1
+        if fill == _CHUNK:
+            blocks.append(Q)
+            for c in C:
+                cblocks[c].append(C[c])
+            Q, C, fill = np.zeros((_CHUNK, n)), {c: np.zeros(_CHUNK) for c in C}, 0
+        if progress and total % PROGRESS_ROWS == 0:
+            progress(f"reading {path}: {total:,} poses")
+    if total == 0:
         raise InputError("no poses (only a header)", path)
-    Q = np.zeros((len(data), n))
-    cols = {c: np.zeros(len(data)) for c in extra}
-    for r, row in enumerate(data, start=2):
-        if len(row) != len(header):
-            raise InputError(f"{len(row)} fields, header has {len(header)}", f"{path}: row {r}")
-        for k, c in enumerate(want):
-            if c in pos:
-                Q[r - 2, k] = _number(row[pos[c]], path, r, c)
-        for c in extra:
-            cols[c][r - 2] = _number(row[pos[c]], path, r, c)
+    Q = np.concatenate([*blocks, Q[:fill]])
+    cols = {c: np.concatenate([*cblocks[c], C[c][:fill]]) for c in C}
     return Q, cols
+
+
+def _bad_utf8(path: str) -> tuple[int, int]:
+    """The line (1-based) and the first byte that is not UTF-8 (the decoder reads ahead in
+    blocks, so its own position says little)."""
+    with open(path, "rb") as fh:
+        for k, line in enumerate(fh, start=1):
+            try:
+                line.decode("utf-8-sig" if k == 1 else "utf-8")
+            except UnicodeDecodeError as exc:
+                return k, exc.object[exc.start]
+    return 0, 0
+
+
+def _short(text: str) -> str:
+    return repr(text) if len(text) <= 40 else repr(text[:37] + "...")
 
 
 def _number(text: str, path: str, row: int, col: str) -> float:
     try:
         v = float(text)
     except ValueError:
-        raise InputError(f"not a number ({text!r}) in column {col}", f"{path}: row {row}") from None
+        raise InputError(f"not a number ({_short(text)}) in column {col}", f"{path}: row {row}") from None
     if not math.isfinite(v):
-        raise InputError(f"{text!r} in column {col} (must be finite)", f"{path}: row {row}")
+        raise InputError(f"{_short(text)} in column {col} (must be finite)", f"{path}: row {row}")
     return v
 
 
@@ -76,5 +157,6 @@ def poses_csv(columns) -> str:
     n = len(next(iter(columns.values()))) if columns else 0
     out = [",".join(head)]
     for k in range(n):
-        out.append(",".join(str(int(columns[c][k])) if c == "group" else repr(float(columns[c][k])) for c in head))
+        out.append(",".join(str(int(columns[c][k])) if c == "group" else repr(float(columns[c][k]) + 0.0)
+                            for c in head))
     return "\n".join(out) + "\n"

@@ -1,7 +1,8 @@
 """Reading robot files (YAML) and the built-in models in `identify/models/`.
 
 The schema is documented in README.md. Every problem is an `InputError` naming the file and
-the field, e.g. ``my.yaml: joints[2].alpha: not a number``.
+the field, e.g. ``my.yaml: joints[2].alpha: not a number``. A key given twice is an error
+(YAML would silently keep the last), and so is a magnitude beyond the bounds of `bounds.py`.
 """
 from __future__ import annotations
 
@@ -12,16 +13,51 @@ import yaml
 
 from ..errors import InputError
 from ..model import CONVENTIONS, Joint, Robot
+from .bounds import MAX_ANGLE, MAX_GAIN, MAX_JOINTS, MAX_LENGTH, MAX_POINTS, MAX_ROBOT_FILE_BYTES
 
 MODELS_DIR = Path(__file__).resolve().parent.parent / "models"
 LENGTH_UNITS = {"m": 1.0, "mm": 1e-3}
 ANGLE_UNITS = {"deg": math.pi / 180.0, "rad": 1.0}
-TOP_KEYS = {"name", "convention", "units", "joints", "base", "tool", "source", "configurations", "loop"}
-JOINT_KEYS = {"type", "alpha", "a", "theta", "d", "beta", "limits", "passive"}
+TOP_KEYS = {"name", "convention", "units", "joints", "base", "tool", "source", "configurations", "loop", "defaults"}
+JOINT_KEYS = {"type", "alpha", "a", "theta", "d", "beta", "limits", "passive", "gain"}
+DEFAULT_KEYS = {"point", "points", "plane", "rod", "rods", "placement", "handle"}
+
+
+class _Loader(yaml.SafeLoader):
+    """SafeLoader that refuses a mapping key given twice."""
+
+
+def _mapping(loader: _Loader, node, deep: bool = False):
+    seen: dict = {}
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=True)
+        try:
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"key {key!r} is given twice (first on line {seen[key] + 1})", key_node.start_mark)
+            seen[key] = key_node.start_mark.line
+        except TypeError:  # an unhashable key: the standard constructor says so
+            break
+    return loader.construct_mapping(node, deep=deep)
+
+
+_Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _mapping)
 
 
 def builtin_names() -> list[str]:
     return sorted(p.stem for p in MODELS_DIR.glob("*.yaml"))
+
+
+def robot_path(name_or_path) -> Path | None:
+    """The file `load_robot` reads for this name or path (None for a `Robot` or nothing found)."""
+    if not isinstance(name_or_path, (str, Path)):
+        return None
+    key = str(name_or_path)
+    builtin = MODELS_DIR / f"{key}.yaml"
+    if "/" not in key and builtin.is_file():
+        return builtin
+    path = Path(key)
+    return path if path.exists() else None
 
 
 def load_robot(name_or_path) -> Robot:
@@ -33,21 +69,30 @@ def load_robot(name_or_path) -> Robot:
     path = Path(key)
     if path.is_file():
         return _load_file(path, label=key)
-    if path.suffix in (".yaml", ".yml") or "/" in key or path.exists():
+    if path.exists():
+        raise InputError("not a regular file", key)
+    if path.suffix in (".yaml", ".yml") or "/" in key:
         raise InputError("no such file", key)
     raise InputError(f"unknown robot; built-in robots are {', '.join(builtin_names())}, or give a YAML file", key)
 
 
 def _load_file(path: Path, label: str) -> Robot:
     try:
-        doc = yaml.safe_load(path.read_text())
+        if path.stat().st_size > MAX_ROBOT_FILE_BYTES:
+            raise InputError(f"{path.stat().st_size:,} bytes is no robot file (at most {MAX_ROBOT_FILE_BYTES:,})", label)
+        text = path.read_bytes().decode("utf-8-sig")
+        doc = yaml.load(text, Loader=_Loader)  # noqa: S506 (a SafeLoader)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"{label}: line {mark.line + 1}" if mark is not None else label
         problem = " ".join(str(getattr(exc, "problem", None) or exc).split())
         raise InputError(f"invalid YAML ({problem})", where) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"cannot read ({exc})", label) from None
+    except UnicodeDecodeError as exc:
+        raise InputError(f"not UTF-8 text (byte {exc.object[exc.start]:#04x} at offset {exc.start})", label) from None
+    except OSError as exc:
+        raise InputError(f"cannot read ({exc.strerror or exc})", label) from None
+    except RecursionError:
+        raise InputError("invalid YAML (nested too deeply)", label) from None
     return robot_from_dict(doc, label)
 
 
@@ -58,16 +103,33 @@ def _number(value, where: str) -> float:
         except ValueError:
             pass
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise InputError(f"not a number ({value!r})", where)
+        raise InputError(f"not a number ({_short(value)})", where)
+    try:
+        value = float(value)
+    except OverflowError:
+        raise InputError("must be finite, got a number too large for a float", where) from None
     if not math.isfinite(value):
         raise InputError(f"must be finite, got {value!r}", where)
-    return float(value)
+    return value
 
 
-def _vector(value, where: str, n: int = 3) -> tuple[float, ...]:
+def _short(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def _scaled(value, unit: float, bound: float, unit_name: str, where: str) -> float:
+    """A number in file units, converted to SI and bounded (|SI value| <= bound)."""
+    v = _number(value, where)
+    if abs(v * unit) > bound:
+        raise InputError(f"{v:g} {unit_name} is beyond ±{bound / unit:g} {unit_name}; is the unit right?", where)
+    return v * unit + 0.0
+
+
+def _vector(value, where: str, n: int = 3) -> tuple:
     if not isinstance(value, (list, tuple)) or len(value) != n:
-        raise InputError(f"expected a list of {n} numbers, got {value!r}", where)
-    return tuple(_number(v, f"{where}[{k}]") for k, v in enumerate(value))
+        raise InputError(f"expected a list of {n} numbers, got {_short(value)}", where)
+    return tuple(value)
 
 
 def _check_keys(d, allowed: set, where: str) -> None:
@@ -79,6 +141,20 @@ def _check_keys(d, allowed: set, where: str) -> None:
         raise InputError(f"unknown field {extra[0]!r} (allowed: {', '.join(sorted(allowed))})", at)
 
 
+class _Units:
+    def __init__(self, lu: str, au: str) -> None:
+        self.lu, self.au, self.L, self.A = lu, au, LENGTH_UNITS[lu], ANGLE_UNITS[au]
+
+    def length(self, v, where: str) -> float:
+        return _scaled(v, self.L, MAX_LENGTH, self.lu, where)
+
+    def angle(self, v, where: str) -> float:
+        return _scaled(v, self.A, MAX_ANGLE, self.au, where)
+
+    def lengths(self, v, where: str, n: int = 3) -> tuple[float, ...]:
+        return tuple(self.length(x, f"{where}[{k}]") for k, x in enumerate(_vector(v, where, n)))
+
+
 def robot_from_dict(doc, label: str = "<robot>") -> Robot:
     """Validate a parsed robot document and build the `Robot` (converting to SI)."""
     if not isinstance(doc, dict):
@@ -86,67 +162,39 @@ def robot_from_dict(doc, label: str = "<robot>") -> Robot:
     _check_keys(doc, TOP_KEYS, label)
     at = lambda field: f"{label}: {field}"  # noqa: E731
     name = doc.get("name", Path(label).stem)
-    if not isinstance(name, str) or not name:
+    if not isinstance(name, str) or not name.strip():
         raise InputError("must be a non-empty string", at("name"))
     conv = doc.get("convention", "mdh")
     if conv not in CONVENTIONS:
-        raise InputError(f"unknown convention {conv!r} (use {', '.join(CONVENTIONS)})", at("convention"))
+        raise InputError(f"unknown convention {_short(conv)} (use {', '.join(CONVENTIONS)})", at("convention"))
     units = doc.get("units") or {}
     _check_keys(units, {"length", "angle"}, at("units"))
     lu, au = units.get("length", "m"), units.get("angle", "deg")
     if lu not in LENGTH_UNITS:
-        raise InputError(f"unknown length unit {lu!r} (use m or mm)", at("units.length"))
+        raise InputError(f"unknown length unit {_short(lu)} (use m or mm)", at("units.length"))
     if au not in ANGLE_UNITS:
-        raise InputError(f"unknown angle unit {au!r} (use deg or rad)", at("units.angle"))
-    L, A = LENGTH_UNITS[lu], ANGLE_UNITS[au]
+        raise InputError(f"unknown angle unit {_short(au)} (use deg or rad)", at("units.angle"))
+    u = _Units(lu, au)
 
     rows = doc.get("joints")
     if rows is None:
         raise InputError("missing (a list of joint rows is required)", at("joints"))
     if not isinstance(rows, list) or not rows:
         raise InputError("must be a non-empty list of joint rows", at("joints"))
-    joints = []
-    for i, row in enumerate(rows):
-        w = f"joints[{i}]"
-        _check_keys(row, JOINT_KEYS, at(w))
-        jtype = row.get("type", "R")
-        if jtype not in ("R", "P"):
-            raise InputError(f"unknown joint type {jtype!r} (use R or P)", at(f"{w}.type"))
-        vals = {}
-        for key, unit in (("a", L), ("d", L), ("alpha", A), ("theta", A)):
-            if key not in row and not (key == "d" and "beta" in row):
-                raise InputError("missing", at(f"{w}.{key}"))
-            if key in row:
-                vals[key] = _number(row[key], at(f"{w}.{key}")) * unit
-        beta = None
-        if "beta" in row:
-            if conv != "hayati":
-                raise InputError("beta is only allowed with convention: hayati", at(f"{w}.beta"))
-            if "d" in row:
-                raise InputError("a Hayati row has beta instead of d, not both", at(f"{w}.d"))
-            if jtype != "R":
-                raise InputError("a Hayati row must be revolute", at(f"{w}.type"))
-            beta = _number(row["beta"], at(f"{w}.beta")) * A
-        limits = None
-        if "limits" in row:
-            lo, hi = _vector(row["limits"], at(f"{w}.limits"), 2)
-            if lo >= hi:
-                raise InputError(f"reversed or empty limits [{lo:g}, {hi:g}]", at(f"{w}.limits"))
-            unit = A if jtype == "R" else L
-            limits = (lo * unit, hi * unit)
-        passive = row.get("passive", False)
-        if not isinstance(passive, bool):
-            raise InputError("must be true or false", at(f"{w}.passive"))
-        joints.append(Joint(jtype, vals["a"], vals.get("d", 0.0), vals["alpha"], vals["theta"], beta, limits, passive))
+    if len(rows) > MAX_JOINTS:
+        raise InputError(f"{len(rows)} joints; at most {MAX_JOINTS} (the analysis is cubic in the parameters)",
+                         at("joints"))
+    joints = [_joint(row, i, conv, u, at) for i, row in enumerate(rows)]
 
     kw = {}
     for part in ("base", "tool"):
         if part in doc and doc[part] is not None:
             _check_keys(doc[part], {"xyz", "rpy"}, at(part))
             if "xyz" in doc[part]:
-                kw[f"{part}_xyz"] = tuple(v * L for v in _vector(doc[part]["xyz"], at(f"{part}.xyz")))
+                kw[f"{part}_xyz"] = u.lengths(doc[part]["xyz"], at(f"{part}.xyz"))
             if "rpy" in doc[part]:
-                kw[f"{part}_rpy"] = tuple(v * A for v in _vector(doc[part]["rpy"], at(f"{part}.rpy")))
+                rpy = _vector(doc[part]["rpy"], at(f"{part}.rpy"))
+                kw[f"{part}_rpy"] = tuple(u.angle(v, at(f"{part}.rpy[{k}]")) for k, v in enumerate(rpy))
     source = doc.get("source", "")
     if not isinstance(source, str):
         raise InputError("must be a string", at("source"))
@@ -155,10 +203,98 @@ def robot_from_dict(doc, label: str = "<robot>") -> Robot:
     if not isinstance(raw, dict):
         raise InputError("expected a mapping of name: [joint values]", at("configurations"))
     for cname, q in raw.items():
-        qv = _vector(q, at(f"configurations.{cname}"), len(joints))
-        configs[str(cname)] = tuple(v * (A if j.type == "R" else L) for v, j in zip(qv, joints))
+        w = at(f"configurations.{cname}")
+        qv = _vector(q, w, len(joints))
+        configs[str(cname)] = tuple((u.angle if j.type == "R" else u.length)(v, f"{w}[{k}]")
+                                    for k, (v, j) in enumerate(zip(qv, joints)))
     loop = doc.get("loop", None)
     if loop not in (None, "closed"):
         raise InputError("the only loop kind is 'closed' (the tool frame closes on the base frame)", at("loop"))
+    defaults = _defaults(doc.get("defaults"), u, at)
     return Robot(name=name, convention=conv, joints=tuple(joints), source=source, configurations=configs,
-                 closed=loop == "closed", **kw)
+                 closed=loop == "closed", defaults=defaults, **kw)
+
+
+def _joint(row, i: int, conv: str, u: _Units, at) -> Joint:
+    w = f"joints[{i}]"
+    _check_keys(row, JOINT_KEYS, at(w))
+    jtype = row.get("type", "R")
+    if jtype not in ("R", "P"):
+        raise InputError(f"unknown joint type {_short(jtype)} (use R or P)", at(f"{w}.type"))
+    vals = {}
+    for key in ("a", "d", "alpha", "theta"):
+        if key not in row and not (key == "d" and "beta" in row):
+            raise InputError("missing", at(f"{w}.{key}"))
+        if key in row:
+            vals[key] = (u.length if key in ("a", "d") else u.angle)(row[key], at(f"{w}.{key}"))
+    beta = None
+    if "beta" in row:
+        if conv != "hayati":
+            raise InputError("beta is only allowed with convention: hayati", at(f"{w}.beta"))
+        if "d" in row:
+            raise InputError("a Hayati row has beta instead of d, not both", at(f"{w}.d"))
+        if jtype != "R":
+            raise InputError("a Hayati row must be revolute", at(f"{w}.type"))
+        beta = u.angle(row["beta"], at(f"{w}.beta"))
+    limits = None
+    if "limits" in row:
+        conv_q = u.angle if jtype == "R" else u.length
+        lo, hi = (conv_q(v, at(f"{w}.limits[{k}]")) for k, v in enumerate(_vector(row["limits"], at(f"{w}.limits"), 2)))
+        if lo >= hi:
+            raise InputError(f"reversed or empty limits {list(row['limits'])}", at(f"{w}.limits"))
+        limits = (lo, hi)
+    passive = row.get("passive", False)
+    if not isinstance(passive, bool):
+        raise InputError("must be true or false", at(f"{w}.passive"))
+    gain = 1.0
+    if "gain" in row:
+        gain = _number(row["gain"], at(f"{w}.gain"))
+        if gain == 0.0 or abs(gain) > MAX_GAIN:
+            raise InputError(f"a gain must be nonzero and within ±{MAX_GAIN:g}, got {gain:g}", at(f"{w}.gain"))
+    return Joint(jtype, vals["a"], vals.get("d", 0.0), vals["alpha"], vals["theta"], beta, limits, passive, gain)
+
+
+def _defaults(raw, u: _Units, at) -> dict:
+    """The robot's own method defaults (`defaults:`), in file units, to SI. Each is what the
+    method option of the same name takes (README.md, "Robot files")."""
+    if raw is None:
+        return {}
+    w = "defaults"
+    _check_keys(raw, DEFAULT_KEYS, at(w))
+    out: dict = {}
+    if "point" in raw:
+        out["point"] = u.lengths(raw["point"], at(f"{w}.point"))
+    if "points" in raw:
+        pts = raw["points"]
+        if not isinstance(pts, list) or not pts or len(pts) > MAX_POINTS:
+            raise InputError(f"expected a list of 1 to {MAX_POINTS} points [x, y, z]", at(f"{w}.points"))
+        out["points"] = tuple(u.lengths(p, at(f"{w}.points[{k}]")) for k, p in enumerate(pts))
+    if "plane" in raw:
+        nx, ny, nz, h = _vector(raw["plane"], at(f"{w}.plane"), 4)
+        normal = tuple(_scaled(v, 1.0, MAX_LENGTH, "", at(f"{w}.plane[{k}]")) for k, v in enumerate((nx, ny, nz)))
+        if not any(normal):
+            raise InputError("the normal must not be zero", at(f"{w}.plane"))
+        out["plane"] = (*normal, u.length(h, at(f"{w}.plane[3]")))
+    for key in ("rod", "handle"):
+        if key in raw:
+            v = u.length(raw[key], at(f"{w}.{key}"))
+            if v < 0:
+                raise InputError("must not be negative", at(f"{w}.{key}"))
+            out[key] = v
+    if "rods" in raw:
+        rods = raw["rods"]
+        if not isinstance(rods, list) or len(rods) < 2:
+            raise InputError("expected a list of at least two rod lengths", at(f"{w}.rods"))
+        vals = tuple(u.length(v, at(f"{w}.rods[{k}]")) for k, v in enumerate(rods))
+        if min(vals) < 0 or len(set(vals)) != len(vals):
+            raise InputError("rod lengths must be different and not negative", at(f"{w}.rods"))
+        out["rods"] = vals
+    if "placement" in raw:
+        a0, l0, t1, d1 = _vector(raw["placement"], at(f"{w}.placement"), 4)
+        p = at(f"{w}.placement")
+        out["placement"] = (u.angle(a0, f"{p}[0]"), u.length(l0, f"{p}[1]"), u.angle(t1, f"{p}[2]"),
+                            u.length(d1, f"{p}[3]"))
+    return out
+
+
+__all__ = ["builtin_names", "load_robot", "robot_from_dict", "robot_path"]

@@ -60,6 +60,16 @@ def _solve(robot, target_p, target_R, Q, rod, active, iters=60):
     return Q, err
 
 
+def ik_attempts(robot: Robot, target_p: np.ndarray, target_R, Q0: np.ndarray, rod: np.ndarray,
+                active=None) -> tuple[np.ndarray, np.ndarray]:
+    """One IK attempt per row of Q0 towards its own target (p (N,3), R (N,3,3) or None):
+    (Q (N, n), converged (N,) bool: within TOL and inside the limits). For the callers that
+    need the success rate of a target, not only `count` solutions."""
+    active = np.ones(robot.n, dtype=bool) if active is None else np.asarray(active, dtype=bool)
+    Q, err = _solve(robot, target_p, target_R, Q0, rod, active)
+    return Q, err < TOL
+
+
 def solve_ik(robot: Robot, count: int, rng: np.random.Generator, target, rod: float = 0.0,
              active=None, what: str = "target", max_rounds: int = 12) -> np.ndarray:
     """`count` joint configurations reaching `target(k) -> (p (k,3), R (k,3,3) | None)`.
@@ -96,4 +106,4 @@ def reach(robot: Robot, rng: np.random.Generator, rod: float = 0.0) -> tuple[flo
     return float(dist.min()), float(dist.max())
 
 
-__all__ = ["joint_names", "random_configurations", "solve_ik", "reach"]
+__all__ = ["ik_attempts", "joint_names", "random_configurations", "solve_ik", "reach"]

@@ -75,6 +75,12 @@ class Method:
         """`count` valid random poses on the nominal model: (Q, group, rod)."""
         raise NotImplementedError
 
+    def check_poses(self, exp, source: str, strict: bool = True) -> list[str]:
+        """Given poses (a file or an array, named by `source`) against the method's constraint
+        on the nominal model: warnings for a small mismatch, an InputError for a gross one when
+        `strict` (`checks.py` has the thresholds). Free-space methods have nothing to check."""
+        return []
+
     def simulate(self, exp, values: np.ndarray, unknowns: np.ndarray):
         """The data a robot with these parameter values would give at the experiment's poses."""
         return JointReadings()

@@ -2,7 +2,9 @@
 passive joint (Bennett & Hollerbach 1991), or any robot file with `loop: closed`.
 
 Door-hinge loop (an open arm): the hinge frame is the world frame; the arm is placed by row 1
-(α0 = 90°, a0 = 0.5 m, θ1 = 0, d1 = 0.2 m by default) and a row n+1 is added for the handle
+(`--placement`, else the robot file's `defaults.placement`, else one derived from the arm's
+workspace: `derived_placement`; puma560 declares α0 = 90°, a0 = 0.5 m, θ1 = 0, d1 = 0.2 m, the
+reference loop) and a row n+1 is added for the handle
 (α_n = 0, a_n = 0.05 m, d_{n+1} = 0, θ_{n+1} = the hinge angle, passive). The loop closes
 when T_0^{n+1} = Rz(θ_hinge) with zero translation: 5 equations per pose, the translation and
 the tilt entries R[0,2], R[1,2]. The sixth, the hinge angle, is computed.
@@ -13,29 +15,113 @@ coincide with the base frame: 6 equations per pose, the translation and log(R).
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from functools import lru_cache
 
 import numpy as np
 
 from ..errors import InputError
-from ..kinematics import solve_ik, tool_pose
+from ..kinematics import random_configurations, solve_ik, tool_pose, walk
+from ..kinematics.ik import ik_attempts
 from ..model import Family, Joint, Unit, convert
 from ..model.rotations import left_jacobian_inverse, rotation_log
 from .base import Method, MethodModel
+from .checks import mismatch
 from .contact import NOTES_ROD, last_d, with_rod
+from .defaults import ATTEMPTS, DERIVE_SEED, LOOSE_RATE, SAMPLES
 from .options import Options, length, option, vector
 
-PLACEMENT = (90.0, 0.5, 0.0, 0.2)  # α0 (deg), a0 (m), θ1 (deg), d1 (m): the reference loop's row 1
 HANDLE = 0.05  # a_n, m: the handle offset from the hinge axis
+PLACEMENT_CANDIDATES = 12  # hinge placements tried when deriving one
 
 
 @dataclass(frozen=True)
 class ClosedLoopOptions(Options):
-    placement: tuple | None = option(help="row 1 of the hinge loop as alpha0_deg,a0,theta1_deg,d1 "
-                                     "(default 90,0.5,0,0.2)", parse=vector(4), metavar="A0,a0,T1,d1")
+    placement: tuple | None = option(help="row 1 of the hinge loop as alpha0_deg,a0,theta1_deg,d1 (default: the "
+                                     "robot's, else derived from its workspace)", parse=vector(4),
+                                     metavar="A0,a0,T1,d1")
     handle: float | None = option(help=f"handle offset a_n from the hinge axis, m (default {HANDLE})",
                                   parse=length, metavar="M")
     rod: float | None = option(help=f"rod along the last arm z axis, m (default {NOTES_ROD}); known: it is the "
                                "length reference", parse=length, metavar="M")
+
+
+def _hinge_target(rng):
+    """Targets of the hinge loop: T_0^{n+1} = Rz(h), zero translation, h uniform."""
+    def target(k):
+        h = rng.uniform(-np.pi, np.pi, k)
+        c, s = np.cos(h), np.sin(h)
+        R = np.zeros((k, 3, 3))
+        R[:, 0, 0], R[:, 0, 1], R[:, 1, 0], R[:, 1, 1], R[:, 2, 2] = c, -s, s, c, 1.0
+        return np.zeros((k, 3)), R
+    return target
+
+
+def hinge_model(arm, placement, handle: float, name: str):
+    """The loop's model: the arm (with its rod) placed by row 1 = `placement` (α0, a0, θ1, d1;
+    SI) relative to the hinge frame, and a passive row n+1 for the handle."""
+    a0, l0, t1, d1 = placement
+    first = replace(arm.joints[0], alpha=a0, a=l0, theta=t1, d=d1)
+    hinge = Joint("R", a=handle, d=0.0, alpha=0.0, theta=0.0, limits=(-np.pi, np.pi), passive=True)
+    return replace(arm, name=name, joints=(first, *arm.joints[1:], hinge), tool_xyz=(0.0, 0.0, 0.0), tool_rpy=None)
+
+
+def hinge_placement(arm, handle: float, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Row-1 placements (K, 4) that put the hinge axis on the handle's axis at configurations
+    Q (K, n) of the arm (q1 = 0), and how far (K,) the loop then is from closing there.
+
+    In frame 1 the handle frame H is F(q2..qn)·Tx(handle); its z axis is the hinge axis. The
+    MDH row 1 Rx(α0)·Tx(a0)·Rz(θ1)·Tz(d1) runs from the hinge (world) frame along the common
+    normal of the hinge axis and axis 1, so the world origin is the foot of that normal on the
+    hinge axis; the loop closes at Q when that foot is H's origin, and the distance along the
+    hinge axis between the two is returned (0 for parallel axes, where any foot will do)."""
+    zero = replace(arm.joints[0], alpha=0.0, a=0.0, theta=0.0, d=0.0)
+    bare = replace(arm, joints=(zero, *arm.joints[1:]), tool_xyz=(0.0, 0.0, 0.0), tool_rpy=None)
+    Q = Q.copy()
+    Q[:, 0] = 0.0
+    w = walk(bare, Q)
+    o = w.origin + handle * w.axes[0]
+    u = w.axes[2]
+    ez = np.array([0.0, 0.0, 1.0])
+    b = u[:, 2]
+    uo = np.einsum("ij,ij->i", u, o)
+    par = 1.0 - b * b < 1e-12  # parallel axes (|sin| < 1e-6)
+    den = np.where(par, 1.0, 1.0 - b * b)
+    s = np.where(par, o[:, 2], (o[:, 2] - b * uo) / den)
+    t = np.where(par, 0.0, s * b - uo)
+    pA = s[:, None] * ez
+    pB = o + t[:, None] * u
+    gap = pA - pB
+    a0 = np.linalg.norm(gap, axis=1)
+    cross = np.cross(u, ez)
+    cross_n = np.linalg.norm(cross, axis=1)
+    fallback = np.where(cross_n[:, None] > 1e-12, cross / np.maximum(cross_n, 1e-300)[:, None], np.array([1.0, 0, 0]))
+    xw = np.where(a0[:, None] > 1e-12, gap / np.maximum(a0, 1e-300)[:, None], fallback)
+    yw = np.cross(u, xw)
+    alpha0 = np.arctan2(-yw[:, 2], u[:, 2])
+    theta1 = np.arctan2(np.cross(xw, np.array([1.0, 0, 0]))[:, 2], xw[:, 0])
+    return np.stack([alpha0, a0, theta1, -s], axis=1), np.abs(t)
+
+
+@lru_cache(maxsize=32)
+def derived_placement(arm, handle: float, name: str) -> tuple[float, float, float, float] | None:
+    """A hinge placement (SI) whose loop IK closes most often from random starts, among the
+    PLACEMENT_CANDIDATES closest to closing of SAMPLES sampled arm configurations."""
+    rng = np.random.default_rng(DERIVE_SEED)
+    Q = random_configurations(arm, SAMPLES, rng)
+    pl, miss = hinge_placement(arm, handle, Q)
+    order = np.argsort(miss, kind="stable")[:PLACEMENT_CANDIDATES]
+    best, best_rate = None, LOOSE_RATE - 1e-12
+    for k in order:
+        cand = (round(float(np.degrees(pl[k, 0])), 2), round(float(pl[k, 1]), 4),
+                round(float(np.degrees(pl[k, 2])), 2), round(float(pl[k, 3]), 4))
+        si = (np.radians(cand[0]), cand[1], np.radians(cand[2]), cand[3])
+        model = hinge_model(arm, si, handle, name)
+        p_t, R_t = _hinge_target(rng)(ATTEMPTS)
+        active = np.r_[np.ones(model.n - 1, bool), False]
+        _, ok = ik_attempts(model, p_t, R_t, random_configurations(model, ATTEMPTS, rng), np.zeros(ATTEMPTS), active)
+        if ok.mean() > best_rate:
+            best, best_rate = si, float(ok.mean())
+    return None if best is None else tuple(float(v) + 0.0 for v in best)
 
 
 class ClosedLoop(Method):
@@ -55,23 +141,32 @@ class ClosedLoop(Method):
                 raise InputError("a closed loop needs a tool frame (xyz and rpy) that closes on the base", "tool")
             return MethodModel(robot.with_families(Family.TOOL), settings={"loop": "general"})
         arm = convert(robot, "mdh")
-        pl = options.placement or PLACEMENT
-        handle = HANDLE if options.handle is None else options.handle
-        rod = NOTES_ROD if options.rod is None else options.rod
+        handle = options.handle if options.handle is not None else robot.defaults.get("handle", HANDLE)
+        rod = options.rod if options.rod is not None else robot.defaults.get("rod", NOTES_ROD)
         arm = with_rod(arm, rod)
-        first = replace(arm.joints[0], alpha=np.radians(pl[0]), a=pl[1], theta=np.radians(pl[2]), d=pl[3])
-        hinge = Joint("R", a=handle, d=0.0, alpha=0.0, theta=0.0, limits=(-np.pi, np.pi), passive=True)
-        model = replace(arm, name=f"{robot.name}+hinge", joints=(first, *arm.joints[1:], hinge),
-                        tool_xyz=(0.0, 0.0, 0.0), tool_rpy=None)
+        notes = []
+        if options.placement is not None:
+            a, l0, t, d = options.placement
+            pl, origin = (float(np.radians(a)), l0, float(np.radians(t)), d), "--placement"
+        elif robot.defaults.get("placement") is not None:
+            pl, origin = tuple(robot.defaults["placement"]), "robot"
+        else:
+            pl, origin = derived_placement(arm, handle, f"{robot.name}+hinge"), "derived"
+            if pl is None:
+                raise InputError(f"found no hinge placement that {robot.name}'s arm can close a loop with (the "
+                                 f"handle {handle:g} m off the hinge axis); give --placement", "--placement")
+            notes.append(f"The hinge placement (α0, a0, θ1, d1) = ({_placement_text(pl)}) is derived from "
+                         f"{robot.name}'s workspace: neither --placement nor the robot file gives one.")
+        model = hinge_model(arm, pl, handle, f"{robot.name}+hinge")
         n = model.n
         rod_param = last_d(arm)
         hinge_angle = model.joint_variable(n - 1)
-        note = (f"{hinge_angle.symbol} is the hinge angle: computed from the loop, not measured. "
-                f"{rod_param.symbol} = {model.joints[n - 2].d:g} m (the rod) is the known length.")
-        settings = {"loop": "hinge", "placement": list(pl), "handle": handle, "rod": rod}
+        notes.insert(0, f"{hinge_angle.symbol} is the hinge angle: computed from the loop, not measured. "
+                        f"{rod_param.symbol} = {model.joints[n - 2].d:g} m (the rod) is the known length.")
+        settings = {"loop": "hinge", "placement": [float(v) for v in pl], "placement_from": origin,
+                    "handle": handle, "rod": rod}
         return MethodModel(model, known={rod_param.name: model.joints[n - 2].d}, computed=(hinge_angle.name,),
-                           settings=settings, notes=(note,))
-
+                           settings=settings, notes=tuple(notes))
     def general(self, exp) -> bool:
         return exp.settings["loop"] == "general"
 
@@ -112,14 +207,36 @@ class ClosedLoop(Method):
         # Close the loop: T_0^n · T_n^{n+1} = Rz(h) for a random hinge angle h, so the arm's end
         # frame must be at Rz(h)·(T_n^{n+1})⁻¹; full-pose IK for the arm's joints with the hinge at 0.
         arm_active = np.r_[np.ones(model.n - 1, bool), False]
-
-        def target(k):
-            h = rng.uniform(-np.pi, np.pi, k)
-            c, s = np.cos(h), np.sin(h)
-            R = np.zeros((k, 3, 3))
-            R[:, 0, 0], R[:, 0, 1], R[:, 1, 0], R[:, 1, 1], R[:, 2, 2] = c, -s, s, c, 1.0
-            return np.zeros((k, 3)), R
-
-        Q = solve_ik(model, count, rng, target, active=arm_active, what="the hinge loop (--placement)")
+        try:
+            Q = solve_ik(model, count, rng, _hinge_target(rng), active=arm_active, what="the hinge loop (--placement)")
+        except InputError:
+            raise InputError(self._unreachable(exp), "--placement") from None
         Q[:, -1] = 0.0  # the hinge is not sensed; any residual rotation about z is its angle
         return (Q, *zeros)
+
+    def _unreachable(self, exp) -> str:
+        s = exp.settings
+        text = (f"the arm cannot close the hinge loop placed at (α0, a0, θ1, d1) = ({_placement_text(s['placement'])}) "
+                f"with the handle {s['handle']:g} m off the hinge axis (IK from random starts within the joint "
+                "limits found too few closures)")
+        arm = replace(exp.model, joints=exp.model.joints[:-1])
+        other = derived_placement(arm, s["handle"], exp.model.name)
+        if other is not None and not np.allclose(other, s["placement"]):
+            text += f"; try --placement {_placement_option(other)}"
+        return text
+
+    def check_poses(self, exp, source: str, strict: bool = True) -> list[str]:
+        r = self.residual(exp, None, exp.model.values, exp.unknown_values).reshape(exp.n_poses, -1)
+        length = float(np.max(np.linalg.norm(r[:, :3], axis=1)))
+        angle = float(np.max(np.abs(r[:, 3:])))
+        return mismatch(exp, source, length, angle, what="the loop does not close",
+                        hint="are these poses of another loop, placement or robot?", strict=strict)
+
+
+def _placement_text(pl) -> str:
+    return f"{np.degrees(pl[0]):.6g}°, {pl[1]:.6g} m, {np.degrees(pl[2]):.6g}°, {pl[3]:.6g} m"
+
+
+def _placement_option(pl) -> str:
+    return f"{np.degrees(pl[0]):.6g},{pl[1]:.6g},{np.degrees(pl[2]):.6g},{pl[3]:.6g}"
+

@@ -14,6 +14,10 @@ from ..kinematics import solve_ik, tool_pose
 from ..model import Family, Unit
 from ..model.parameters import method_parameter
 from .base import Method, MethodModel
+from .checks import mismatch, point_spread
+from .defaults import point_for, points_for, workspace
+
+ROD_MATCH = 1e-9  # m: a poses file's rod equals a given rod within this (17-digit files are exact)
 
 NOTES_POINT = (0.6, -0.4, 0.3)  # the reference tables' point, metres (docs/reference-tables.md)
 NOTES_ROD = 0.1  # the reference tables' probe rod, d6 = 0.1 m along the last z axis
@@ -43,23 +47,43 @@ class PointContact(Method):
     measures = "joint readings while the tip touches unknown fixed points"
     default_poses = 32  # in all; the reference tables' 32 angle sets
 
+    point_option = "--point"  # the option that names the touched point(s)
+
     def contacts(self, robot, options) -> tuple[list, list, bool]:
-        """(points, rods, rod known) for these options on this robot."""
+        """(points, rods, rod known) for these options on this robot; points None when neither
+        the options nor the robot file give them (then they are derived from the workspace)."""
         raise NotImplementedError
 
     def model(self, robot, options) -> MethodModel:
         points, rods, rod_known = self.contacts(robot, options)
         model = with_rod(robot, rods[0])
+        derived = points is None
+        if derived:
+            deltas = tuple(float(r - rods[0]) for r in rods)
+            found = point_for(model, deltas) if self.point_option == "--point" else points_for(model)
+            if found is None:
+                with_rods = f"the rod {rods[0]:g} m" if len(rods) == 1 else \
+                    f"each of the rods {', '.join(f'{r:g}' for r in rods)} m (along the last joint axis)"
+                raise InputError(f"found no point that {robot.name}'s tip reaches with {with_rods}; give one",
+                                 self.point_option)
+            points = [found] if self.point_option == "--point" else list(found)
         unknowns = tuple(method_parameter(f"point{g + 1}_{c}", Unit.LENGTH)
                          for g in range(len(points)) for c in "xyz")
         dn = last_d(model)
-        known, notes = {}, ()
+        known, notes = {}, []
         if rod_known:
             known = {dn.name: model.joints[-1].d}
-            notes = (f"{dn.symbol} (the rod, {model.joints[-1].d:g} m) is known: it is the length reference "
-                     "(docs/reference-tables.md).",)
-        settings = {"points": [list(p) for p in points], "rods": list(rods)}
-        return MethodModel(model, unknowns, np.array(points, dtype=float).reshape(-1), known, (), settings, notes)
+            notes.append(f"{dn.symbol} (the rod, {model.joints[-1].d:g} m) is known: it is the length reference "
+                         "(docs/reference-tables.md).")
+        if derived:
+            text = "; ".join(f"({', '.join(f'{v:g}' for v in p)})" for p in points)
+            notes.append(f"The touched point{'s' if len(points) > 1 else ''} {text} m "
+                         f"{'are' if len(points) > 1 else 'is'} derived from {robot.name}'s workspace: neither "
+                         f"{self.point_option} nor the robot file gives {'them' if len(points) > 1 else 'one'}.")
+        settings = {"points": [list(p) for p in points], "rods": list(rods),
+                    "points_from": "derived" if derived else "given"}
+        return MethodModel(model, unknowns, np.array(points, dtype=float).reshape(-1), known, (), settings,
+                           tuple(notes))
 
     def row_units(self, exp):
         return (Unit.LENGTH,) * 3
@@ -71,8 +95,11 @@ class PointContact(Method):
         for (g, r), k in zip(groups, split(count, len(groups))):
             P = np.array(points[g], dtype=float)
             delta = rods[r] - rods[0]
-            Q = solve_ik(exp.model, k, rng, lambda m, P=P: (np.tile(P, (m, 1)), None), rod=delta,
-                         what=f"point ({', '.join(f'{v:g}' for v in P)}) m with rod {rods[r]:g} m")
+            try:
+                Q = solve_ik(exp.model, k, rng, lambda m, P=P: (np.tile(P, (m, 1)), None), rod=delta,
+                             what=f"point ({', '.join(f'{v:g}' for v in P)}) m with rod {rods[r]:g} m")
+            except InputError:
+                raise InputError(self._unreachable(exp, P, rods[r], delta), self.point_option) from None
             Qs.append(Q)
             gs.append(np.full(k, g))
             rs.append(np.full(k, delta))
@@ -95,8 +122,38 @@ class PointContact(Method):
                              "must be touched", "group")
         r = np.zeros(N)
         if rod is not None:  # poses files hold absolute rod lengths; the model's d_n has the first
-            r = np.asarray(rod, dtype=float) - exp.settings["rods"][0]
+            rods = np.asarray(exp.settings["rods"], dtype=float)
+            rv = np.asarray(rod, dtype=float)
+            off = np.min(np.abs(rv[:, None] - rods[None, :]), axis=1) > ROD_MATCH
+            if off.any():
+                k = int(np.flatnonzero(off)[0])
+                raise InputError(f"rod {rv[k]:g} m is not one of the rods ({', '.join(f'{v:g}' for v in rods)}) m; "
+                                 "give the rods the poses were measured with (--rods)", at(k))
+            r = rv - rods[0]
         return g, r
+
+    def _unreachable(self, exp, P, rod: float, delta: float) -> str:
+        """How far the point is from the tip's sampled workspace, and a reachable one."""
+        tips = workspace(exp.model, delta)
+        dist = np.linalg.norm(tips - P, axis=1)
+        near, far = np.linalg.norm(tips, axis=1).min(), np.linalg.norm(tips, axis=1).max()
+        text = (f"({', '.join(f'{v:g}' for v in P)}) m is out of reach with the rod {rod:g} m: IK from random "
+                f"starts within the joint limits found too few poses; it is {dist.min():.3f} m from the nearest "
+                f"of {len(tips):,} sampled tip positions (the tip stays {near:.3f} to {far:.3f} m from the base "
+                "origin)")
+        rods = exp.settings["rods"]
+        other = point_for(exp.model, tuple(float(r - rods[0]) for r in rods))
+        if other is not None:
+            text += f"; try {self.point_option} {','.join(f'{v:g}' for v in other)}"
+        return text
+
+    def check_poses(self, exp, source: str, strict: bool = True) -> list[str]:
+        tips, _ = tool_pose(exp.model, exp.Q, exp.model.values, exp.rod)
+        n_points = len(exp.settings["points"])
+        spread = point_spread(tips, exp.group, n_points)
+        g = int(np.argmax(spread))
+        what = "the tips do not meet at one point" if n_points == 1 else f"the tips on point {g + 1} do not meet"
+        return mismatch(exp, source, float(spread[g]), what=what, strict=strict)
 
     def file_labels(self, exp):
         out = {}

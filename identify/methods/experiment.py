@@ -20,6 +20,7 @@ from .registry import build_options, get_method
 
 MAX_POSES = 10_000_000  # beyond this a count is a typo; the analysis streams, but the poses are held
 LIMIT_SLACK = 1e-9  # rad or m: readings this far outside a limit are rounding, not a mistake
+POSE_CHUNK = 8192  # poses made per IK batch: bounds its memory (~30 MB) and lets Ctrl-C and progress in
 
 
 @dataclass(frozen=True, eq=False)
@@ -92,11 +93,22 @@ class Experiment:
         return replace(self, Q=self.Q[rows], group=self.group[rows], rod=self.rod[rows])
 
     def with_poses(self, Q, group=None, rod=None, source: str = "poses") -> "Experiment":
-        """The same experiment at other poses (validated as the front door validates them)."""
-        return _attach(self, Q, group, rod, source, lambda k: f"{source}[{k}]")
+        """The same experiment at other poses (validated as the front door validates them; a
+        mismatch with the method's constraint is a warning, see `checks.py`)."""
+        return _attach(self, Q, group, rod, source, lambda k: f"{source}[{k}]", strict=False)
 
-    def make_poses(self, count: int, rng: np.random.Generator) -> "Experiment":
-        Q, g, r = self.method.make_poses(self, count, rng)
+    def make_poses(self, count: int, rng: np.random.Generator, progress=None) -> "Experiment":
+        """The experiment at `count` valid random poses, made by the method in batches of
+        POSE_CHUNK (the same poses as one batch when count <= POSE_CHUNK)."""
+        parts = []
+        for start in range(0, count, POSE_CHUNK):
+            k = min(POSE_CHUNK, count - start)
+            if progress and count > POSE_CHUNK:
+                progress(f"making poses: {start:,} of {count:,}")
+            parts.append(self.method.make_poses(self, k, rng))
+        if not parts:
+            return replace(self, Q=np.zeros((0, self.model.n)), group=np.zeros(0, dtype=int), rod=np.zeros(0))
+        Q, g, r = (np.concatenate([p[i] for p in parts]) for i in range(3))
         return replace(self, Q=Q, group=g, rod=r)
 
     def file_columns(self) -> dict[str, np.ndarray]:
@@ -106,16 +118,10 @@ class Experiment:
         return cols
 
 
-def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=None, rod=None,
-               poses_file=None, seed: int = 0, convention: str | None = None, gains: bool = False) -> Experiment:
-    """Build and validate an experiment.
-
-    `robot`: a `Robot`, a built-in name or a YAML path. `method`: a method name (default
-    "pose", or "closed-loop" for a `loop: closed` robot). `options`: the method's options, a
-    mapping (text or numbers) or its Options instance. `fix`: known parameters, a mapping
-    {name or symbol: SI value} or "NAME=VALUE" strings. `poses`: a count of random valid poses
-    (default: the method's) or an (N, n) array with optional `group`/`rod`; or `poses_file`.
-    """
+def plan(robot, method=None, options=None, *, fix=None, seed: int = 0, convention: str | None = None,
+         gains: bool = False) -> Experiment:
+    """The experiment before its poses (N = 0): robot, method, options, known parameters, the
+    model, the unknowns and the settings, all validated. `experiment` adds the poses."""
     robot = prepare_robot(robot, convention, gains)
     if method is None:
         method = "closed-loop" if robot.closed else "pose"
@@ -134,20 +140,37 @@ def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=
             notes.append(f"--fix changes the nominal {p.symbol} from {_si(old, p)} to {_si(value, p)}.")
     model = mm.robot.with_values(fixed) if fixed else mm.robot
     known = {**mm.known, **fixed}
-    exp = Experiment(m, opts, robot, model, mm.unknowns, np.asarray(mm.unknown_values, dtype=float), known, fixed,
-                     tuple(mm.computed), dict(mm.settings), np.zeros((0, model.n)), np.zeros(0, dtype=int),
-                     np.zeros(0), seed, notes=tuple(notes))
+    return Experiment(m, opts, robot, model, mm.unknowns, np.asarray(mm.unknown_values, dtype=float), known, fixed,
+                      tuple(mm.computed), dict(mm.settings), np.zeros((0, model.n)), np.zeros(0, dtype=int),
+                      np.zeros(0), seed, notes=tuple(notes))
+
+
+def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=None, rod=None,
+               poses_file=None, seed: int = 0, convention: str | None = None, gains: bool = False,
+               progress=None) -> Experiment:
+    """Build and validate an experiment.
+
+    `robot`: a `Robot`, a built-in name or a YAML path. `method`: a method name (default
+    "pose", or "closed-loop" for a `loop: closed` robot). `options`: the method's options, a
+    mapping (text or numbers) or its Options instance. `fix`: known parameters, a mapping
+    {name or symbol: SI value} or "NAME=VALUE" strings. `poses`: a count of random valid poses
+    (default: the method's) or an (N, n) array with optional `group`/`rod`; or `poses_file`.
+    Poses given are checked against the method (`Method.check_poses`): a gross mismatch in a
+    poses file is an error naming the file; anything less, or in an array, a warning. `progress`: a callable taking a short
+    message, called while the poses are made or read.
+    """
+    exp = plan(robot, method, options, fix=fix, seed=seed, convention=convention, gains=gains)
     if poses_file is not None:
         if poses is not None:
             raise InputError("give either a pose count/array or a poses file, not both", "--poses-file")
-        return attach_poses_file(exp, poses_file)
+        return attach_poses_file(exp, poses_file, progress)
     if poses is None or isinstance(poses, (int, np.integer)) and not isinstance(poses, bool):
-        count = m.default_poses if poses is None else int(poses)
-        _check_count(m, count, "--poses")
-        rng = np.random.default_rng(seed)
-        return replace(exp.make_poses(count, rng), source=f"{count} random valid poses (seed {seed})")
+        count = exp.method.default_poses if poses is None else int(poses)
+        _check_count(exp.method, count, "--poses")
+        rng = np.random.default_rng(exp.seed)
+        return replace(exp.make_poses(count, rng, progress), source=f"{count} random valid poses (seed {exp.seed})")
     if isinstance(poses, (bool, float, str)):
-        raise InputError(f"expected a pose count or an (N, {model.n}) array, got {poses!r}", "--poses")
+        raise InputError(f"expected a pose count or an (N, {exp.model.n}) array, got {poses!r}", "--poses")
     return exp.with_poses(poses, group, rod, source="poses")
 
 
@@ -163,15 +186,15 @@ def prepare_robot(robot, convention: str | None = None, gains: bool = False) -> 
     return robot
 
 
-def attach_poses_file(exp: Experiment, path) -> Experiment:
+def attach_poses_file(exp: Experiment, path, progress=None) -> Experiment:
     """The experiment at the poses of a poses file (q1..qn, plus the method's group/rod)."""
     path = str(path)
     optional = tuple(i for i, j in enumerate(exp.model.joints) if j.passive)
-    Q, cols = read_poses(path, exp.model.n, exp.method.pose_columns, optional)
-    return _attach(exp, Q, cols.get("group"), cols.get("rod"), path, lambda k: f"{path}: row {k + 2}")
+    Q, cols = read_poses(path, exp.model.n, exp.method.pose_columns, optional, max_rows=MAX_POSES, progress=progress)
+    return _attach(exp, Q, cols.get("group"), cols.get("rod"), path, lambda k: f"{path}: row {k + 2}", strict=True)
 
 
-def _attach(exp: Experiment, Q, group, rod, source: str, at) -> Experiment:
+def _attach(exp: Experiment, Q, group, rod, source: str, at, strict: bool) -> Experiment:
     try:
         Q = np.array(Q, dtype=float)
     except (TypeError, ValueError):
@@ -196,7 +219,11 @@ def _attach(exp: Experiment, Q, group, rod, source: str, at) -> Experiment:
             raise InputError(f"expected {Q.shape[0]} values, one per pose", f"{source}: {name}")
     staged = replace(exp, Q=Q, group=np.zeros(Q.shape[0], dtype=int), rod=np.zeros(Q.shape[0]))
     g, r = exp.method.labels(staged, group, rod, at)
-    return replace(staged, group=g, rod=r, source=source)
+    attached = replace(staged, group=g, rod=r, source=source)
+    found = exp.method.check_poses(attached, source, strict)
+    if found:
+        attached = replace(attached, warnings=(*attached.warnings, *found))
+    return attached
 
 
 def parse_fix(fix, robot: Robot, computed=()) -> dict[str, float]:
@@ -261,5 +288,5 @@ def _check_count(method: Method, count: int, where: str) -> None:
         raise InputError(f"{count} poses is more than the {MAX_POSES:,} this tool takes", where)
 
 
-__all__ = ["Experiment", "attach_poses_file", "check_seed", "experiment", "only_experiment", "parse_fix",
-           "prepare_robot"]
+__all__ = ["Experiment", "MAX_POSES", "attach_poses_file", "check_seed", "experiment", "only_experiment", "parse_fix",
+           "plan", "prepare_robot"]

@@ -10,15 +10,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .contact import NOTES_POINT, NOTES_ROD, PointContact
+from .contact import NOTES_ROD, PointContact
 from .options import Options, length, option, vector
 
 
 @dataclass(frozen=True)
 class FixedPointOptions(Options):
-    point: tuple | None = option(help="the touched point x,y,z in metres (default: the robot's, else "
-                                 f"{','.join(map(str, NOTES_POINT))}); unknown to the calibration, it is only "
-                                 "used to make poses", parse=vector(3), metavar="X,Y,Z")
+    point: tuple | None = option(help="the touched point x,y,z in metres (default: the robot file's, else derived "
+                                 "from the robot's workspace); unknown to the calibration, it is only used to "
+                                 "make poses", parse=vector(3), metavar="X,Y,Z")
     rod: float | None = option(help=f"probe rod length along the last z axis, m (default {NOTES_ROD}); "
                                "known: it is the length reference", parse=length, metavar="M")
 
@@ -29,6 +29,6 @@ class FixedPoint(PointContact):
     min_poses = 2
 
     def contacts(self, robot, options):
-        point = options.point or robot.defaults.get("point") or NOTES_POINT
-        rod = NOTES_ROD if options.rod is None else options.rod
-        return [tuple(point)], [rod], True
+        point = options.point or robot.defaults.get("point")
+        rod = options.rod if options.rod is not None else robot.defaults.get("rod", NOTES_ROD)
+        return None if point is None else [tuple(point)], [rod], True

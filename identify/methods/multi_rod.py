@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from .contact import NOTES_POINT, PointContact
+from .contact import PointContact
 from .options import Options, lengths, option, vector
 
 NOTES_RODS = (0.1, 0.07)  # the reference tables' two rods, metres
@@ -17,10 +17,10 @@ NOTES_RODS = (0.1, 0.07)  # the reference tables' two rods, metres
 
 @dataclass(frozen=True)
 class MultiRodOptions(Options):
-    point: tuple | None = option(help="the touched point x,y,z in metres (default: the robot's, else "
-                                 "0.6,-0.4,0.3)", parse=vector(3), metavar="X,Y,Z")
-    rods: tuple | None = option(help="known rod lengths, comma-separated, m (default 0.1,0.07)", parse=lengths,
-                                metavar="L1,L2,...")
+    point: tuple | None = option(help="the touched point x,y,z in metres (default: the robot file's, else derived "
+                                 "from the robot's workspace)", parse=vector(3), metavar="X,Y,Z")
+    rods: tuple | None = option(help="known rod lengths, comma-separated, m (default: the robot file's, else "
+                                "0.1,0.07)", parse=lengths, metavar="L1,L2,...")
 
     def check(self) -> None:
         if self.rods is not None and (len(self.rods) < 2 or len(set(self.rods)) != len(self.rods)):
@@ -35,8 +35,9 @@ class MultiRod(PointContact):
     default_poses = 64  # the reference tables' 32 angle sets per rod
 
     def contacts(self, robot, options):
-        point = options.point or robot.defaults.get("point") or NOTES_POINT
-        return [tuple(point)], list(options.rods or NOTES_RODS), False
+        point = options.point or robot.defaults.get("point")
+        rods = options.rods or robot.defaults.get("rods") or NOTES_RODS
+        return None if point is None else [tuple(point)], list(rods), False
 
     def labels(self, exp, group, rod, at=lambda k: f"row {k + 1}"):
         if rod is not None and np.unique(np.asarray(rod, dtype=float)).size < 2:

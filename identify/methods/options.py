@@ -12,10 +12,7 @@ from dataclasses import dataclass, field, fields
 from typing import Any, Callable
 
 from ..errors import InputError
-
-# Bound on any length a user gives (metres). No arm or fixture is a kilometre across; beyond
-# this a value is a unit mistake, and products of such values would overflow silently.
-MAX_LENGTH = 1e3
+from ..io.bounds import MAX_LENGTH, MAX_POINTS  # any length a user gives; the unknown points
 
 
 def option(default: Any = None, *, help: str, parse: Callable[[Any, str], Any] | None = None,
@@ -110,6 +107,8 @@ def points(value: Any, where: str) -> tuple[tuple[float, float, float], ...]:
     items = _items(value, ";")
     if not items:
         raise InputError("expected at least one point x,y,z", where)
+    if len(items) > MAX_POINTS:
+        raise InputError(f"{len(items)} points; at most {MAX_POINTS} (3 unknowns each)", where)
     return tuple(vector(3)(p, where) for p in items)
 
 
@@ -118,6 +117,8 @@ def lengths(value: Any, where: str) -> tuple[float, ...]:
     items = _items(value, ",")
     if not items:
         raise InputError("expected comma-separated lengths", where)
+    if len(items) > MAX_POINTS:
+        raise InputError(f"{len(items)} lengths; at most {MAX_POINTS}", where)
     return tuple(length(v, where) for v in items)
 
 

@@ -11,14 +11,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from ..kinematics import solve_ik, tool_pose
+from ..kinematics import random_configurations, solve_ik, tool_pose
 from ..model import Unit
 from ..model.parameters import method_parameter
 from .base import Method, MethodModel
+from .checks import mismatch, plane_fit
 from .contact import NOTES_ROD, last_d, with_rod
-from .options import MAX_LENGTH, Options, flag, length, option, vector
+from .defaults import plane_for, workspace
+from .options import Options, flag, length, option, vector
 
-DEFAULT_PLANE = (0.0, 0.0, 1.0, 0.3)  # z = 0.3 m, through the reference tables' point
 
 
 def _plane(value, where: str) -> tuple[float, float, float, float]:
@@ -32,11 +33,19 @@ def _plane(value, where: str) -> tuple[float, float, float, float]:
 
 @dataclass(frozen=True)
 class PlaneOptions(Options):
-    plane: tuple | None = option(help="the plane as nx,ny,nz,h with n·p = h (metres; default: the robot's, "
-                                 "else 0,0,1,0.3)", parse=_plane, metavar="NX,NY,NZ,H")
+    plane: tuple | None = option(help="the plane as nx,ny,nz,h with n·p = h (metres; default: the robot file's, "
+                                 "else derived from the robot's workspace)", parse=_plane, metavar="NX,NY,NZ,H")
     plane_known: bool | None = option(help="the plane is known (default: unknown)", parse=flag, flag=True)
     rod: float | None = option(help=f"probe rod length along the last z axis, m (default {NOTES_ROD}); "
                                "known: it is the length reference", parse=length, metavar="M")
+
+
+def targets(model, n: np.ndarray, h: float, k: int, rng: np.random.Generator) -> np.ndarray:
+    """k target points on the plane n·p = h where the tip can be: the tips of random
+    configurations projected onto the plane (a planar arm's tips stay on a line of a plane
+    across its own, which uniform targets would never meet)."""
+    p, _ = tool_pose(model, random_configurations(model, k, rng), model.values, np.zeros(k))
+    return p - (p @ n - h)[:, None] * n
 
 
 def tangents(n0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -54,19 +63,25 @@ class Plane(Method):
     default_poses = 32
 
     def model(self, robot, options) -> MethodModel:
-        plane = options.plane or robot.defaults.get("plane") or DEFAULT_PLANE
-        plane = _plane(plane, "--plane")
-        rod = NOTES_ROD if options.rod is None else options.rod
+        rod = options.rod if options.rod is not None else robot.defaults.get("rod", NOTES_ROD)
         known_plane = bool(options.plane_known)
         model = with_rod(robot, rod)
+        plane, origin, notes = options.plane or robot.defaults.get("plane"), "given", ()
+        if plane is None:
+            plane, origin = plane_for(model, targets), "derived"
+            if plane is None:
+                raise InputError(f"found no plane that {robot.name}'s tip reaches reliably; give one", "--plane")
+            notes = (f"The plane n·p = h with n = ({', '.join(f'{v:.4g}' for v in plane[:3])}), h = {plane[3]:g} m is "
+                     f"derived from {robot.name}'s workspace: neither --plane nor the robot file gives one.",)
+        plane = _plane(plane, "--plane")
         unknowns, values = (), np.zeros(0)
         if not known_plane:
             unknowns = (method_parameter("plane_u", Unit.ANGLE), method_parameter("plane_v", Unit.ANGLE),
                         method_parameter("plane_h", Unit.LENGTH))
             values = np.array([0.0, 0.0, plane[3]])
         dn = last_d(model)
-        settings = {"plane": list(plane), "plane_known": known_plane, "rod": rod}
-        return MethodModel(model, unknowns, values, {dn.name: model.joints[-1].d}, (), settings)
+        settings = {"plane": list(plane), "plane_known": known_plane, "rod": rod, "plane_from": origin}
+        return MethodModel(model, unknowns, values, {dn.name: model.joints[-1].d}, (), settings, notes)
 
     def row_units(self, exp):
         return (Unit.LENGTH,)
@@ -86,15 +101,31 @@ class Plane(Method):
 
     def make_poses(self, exp, count: int, rng):
         n, h, _ = self.normal(exp, exp.unknown_values)
-        t1, t2 = tangents(n)
-        R = min(0.8 * exp.model.reach, MAX_LENGTH)
-
-        def target(k):
-            a, b = rng.uniform(-R, R, (2, k))
-            return h * n + a[:, None] * t1 + b[:, None] * t2, None
-
-        Q = solve_ik(exp.model, count, rng, target, what="--plane")
+        try:
+            Q = solve_ik(exp.model, count, rng, lambda k: (targets(exp.model, n, h, k, rng), None), what="--plane")
+        except InputError:
+            raise InputError(self._unreachable(exp, n, h), "--plane") from None
         return Q, np.zeros(count, dtype=int), np.zeros(count)
+
+    def _unreachable(self, exp, n, h) -> str:
+        tips = workspace(exp.model)
+        dist = np.abs(tips @ n - h)
+        text = (f"the plane n·p = h with n = ({', '.join(f'{v:.4g}' for v in n)}), h = {h:g} m is out of reach: IK "
+                f"from random starts within the joint limits found too few poses on it; it is {dist.min():.3f} m "
+                f"from the nearest of {len(tips):,} sampled tip positions")
+        other = plane_for(exp.model, targets)
+        if other is not None:
+            text += f"; try --plane {','.join(f'{v:.6g}' for v in other)}"
+        return text
+
+    def check_poses(self, exp, source: str, strict: bool = True) -> list[str]:
+        tips, _ = tool_pose(exp.model, exp.Q, exp.model.values, exp.rod)
+        if exp.settings["plane_known"]:
+            n, h = np.array(exp.settings["plane"][:3]), exp.settings["plane"][3]
+            return mismatch(exp, source, float(np.max(np.abs(tips @ n - h))), what="the tips are not on the plane",
+                            strict=strict)
+        _, _, off = plane_fit(tips)
+        return mismatch(exp, source, off, what="the tips are not on one plane", strict=strict)
 
     def residual(self, exp, obs, values, unknowns):
         p, _ = tool_pose(exp.model, exp.Q, values, exp.rod)

@@ -17,3 +17,10 @@ joints:
 configurations:
   qz: [0, 0, 0, 0, 0, 0]
   ready: [0, -90, 90, 0, 0, 0]
+# The reference tables' settings (docs/reference-tables.md): the touched point(s) and the
+# hinge loop's placement of the arm. The plane z = 0.3 m passes through the point.
+defaults:
+  point: [0.6, -0.4, 0.3]
+  points: [[0.6, -0.4, 0.3], [0.5, 0.3, -0.2]]
+  plane: [0, 0, 1, 0.3]
+  placement: [90, 0.5, 0, 0.2]

@@ -3,11 +3,16 @@ from __future__ import annotations
 
 from ..analysis import Analysis
 from ..design import Selection
-from . import analysis_report, selection_report
+from ..model import Robot
+from . import analysis_report, jacobian_table, robot_table, selection_report
 
 REGISTRY: dict[type, dict] = {
     Analysis: analysis_report.FORMATS,
     Selection: selection_report.FORMATS,
+    Robot: robot_table.FORMATS,
+    robot_table.RobotList: robot_table.LIST_FORMATS,
+    jacobian_table.JacobianTable: jacobian_table.FORMATS,
+    jacobian_table.SymbolicJacobian: jacobian_table.SYMBOLIC_FORMATS,
 }
 
 

@@ -1,0 +1,88 @@
+"""Text for outputs that cannot take Unicode: the ASCII spelling of the tool's characters.
+
+The marks follow `identify.analysis.Status.ascii_mark` (o * @ x # =); Greek letters are
+spelled out (α0 -> alpha0, the code names), mathematical signs get their usual ASCII forms.
+Markdown tables are re-aligned after the change of widths. JSON stays JSON: its non-ASCII
+characters become \\u escapes, so that the data are unchanged.
+"""
+from __future__ import annotations
+
+import codecs
+import json
+import re
+
+MARKS = "○●◎×"
+ASCII = {
+    "○": "o", "●": "*", "◎": "@", "×": "x",
+    "α": "alpha", "β": "beta", "γ": "gamma", "δ": "delta", "Δ": "Delta", "ε": "eps", "θ": "theta",
+    "λ": "lambda", "μ": "u", "µ": "u", "ν": "nu", "π": "pi", "ρ": "rho", "σ": "sigma", "Σ": "Sum", "τ": "tau",
+    "φ": "phi", "ϕ": "phi", "ψ": "psi", "ω": "omega", "Ω": "Omega", "η": "eta", "κ": "kappa",
+    "−": "-", "–": "-", "—": "--", "·": "*", "≈": "~", "≤": "<=", "≥": ">=", "≠": "!=", "±": "+/-",
+    "∞": "inf", "√": "sqrt", "∂": "d", "∈": " in ", "→": "->", "←": "<-", "↔": "<->", "⇒": "=>",
+    "…": "...", "‖": "||", "°": " deg", "’": "'", "‘": "'", "“": '"', "”": '"', "ᵀ": "^T",
+    "²": "^2", "³": "^3", "¹": "^1", "⁻": "^-", "⁰": "0", "⁴": "4", "⁵": "5", "⁶": "6", "⁷": "7", "⁸": "8",
+    "⁹": "9", "₀": "_0", "₁": "_1", "₂": "_2", "₃": "_3", "₄": "_4", "₅": "_5", "₆": "_6", "₇": "_7",
+    "₈": "_8", "₉": "_9", "ᵢ": "_i", "ₙ": "_n", "\u00a0": " ", "\ufeff": "",
+}
+_TABLE_LINE = re.compile(r"^\|.*\|\s*$")
+_CELL_SPLIT = re.compile(r"(?<!\\)\|")
+
+
+def encodable(text: str, encoding: str) -> bool:
+    try:
+        codecs.encode(text, encoding)
+        return True
+    except (UnicodeEncodeError, LookupError):
+        return False
+
+
+def _char(c: str, keep: str | None) -> str:
+    if ord(c) < 128 or (keep is not None and encodable(c, keep)):
+        return c
+    return ASCII.get(c, "?")
+
+
+def to_ascii(text: str, keep: str | None = None) -> str:
+    """`text` in ASCII (or, with `keep`, only the characters that encoding cannot take are
+    changed); Markdown tables are re-aligned where their cells changed width."""
+    if text.isascii():
+        return text
+    lines = text.split("\n")
+    out = ["".join(_char(c, keep) for c in line) for line in lines]
+    k = 0
+    while k < len(out):
+        if not _TABLE_LINE.match(out[k]):
+            k += 1
+            continue
+        end = k
+        while end < len(out) and _TABLE_LINE.match(out[end]):
+            end += 1
+        if out[k:end] != lines[k:end]:
+            out[k:end] = _realign(out[k:end])
+        k = end
+    return "\n".join(out)
+
+
+def _realign(rows: list[str]) -> list[str]:
+    cells = [[c.strip() for c in _CELL_SPLIT.split(r.strip())[1:-1]] for r in rows]
+    width = max(len(r) for r in cells)
+    cells = [r + [""] * (width - len(r)) for r in cells]
+    rule = [all(set(c) <= set("-:") and c for c in r) for r in cells]
+    w = [max([len(r[j]) for r, is_rule in zip(cells, rule) if not is_rule] + [3]) for j in range(width)]
+    out = []
+    for r, is_rule in zip(cells, rule):
+        if is_rule:
+            out.append("|" + "|".join("-" * (w[j] + 2) for j in range(width)) + "|")
+        else:
+            out.append("| " + " | ".join(r[j].ljust(w[j]) for j in range(width)) + " |")
+    return out
+
+
+def ascii_json(text: str) -> str:
+    """JSON text with every non-ASCII character as a \\u escape (the same data)."""
+    if text.isascii():
+        return text
+    return json.dumps(json.loads(text), indent=2, ensure_ascii=True) + "\n"
+
+
+__all__ = ["ASCII", "MARKS", "ascii_json", "encodable", "to_ascii"]
