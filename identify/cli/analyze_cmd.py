@@ -1,13 +1,18 @@
 """`identify analyze ROBOT --method M`: the ○ ● ◎ × table."""
 from __future__ import annotations
 
-import sys
+import inspect
 
 from ..analysis import Analysis, analyze
-from ..io import check_output, write_text
+from ..io import emit
 from ..methods import experiment
 from ..report import formats, render
-from .arguments import add_experiment_arguments, experiment_kwargs
+from .arguments import add_experiment_arguments, add_output_arguments, checked_output, experiment_kwargs
+from .progress import Progress, warn
+
+# `analyze(progress=...)` lands with the analysis' chunked rewrite; until then the poses'
+# making and reading report progress, the analysis itself does not.
+_ANALYZE_TAKES_PROGRESS = "progress" in inspect.signature(analyze).parameters
 
 
 def add_analyze(sub) -> None:
@@ -18,19 +23,20 @@ def add_analyze(sub) -> None:
     add_experiment_arguments(p)
     p.add_argument("--order", help="incremental order: comma-separated parameter names (default table order)")
     p.add_argument("--no-profile", action="store_true", help="skip the nonlinear profile checks")
-    p.add_argument("--format", choices=formats(Analysis), default="md")
-    p.add_argument("--output", help="write the report to this file (atomically) instead of stdout")
+    add_output_arguments(p, formats(Analysis))
     p.set_defaults(run=run_analyze)
 
 
 def run_analyze(args) -> int:
-    check_output(args.output)
-    exp = experiment(args.robot, poses=args.poses, poses_file=args.poses_file, **experiment_kwargs(args))
-    if sys.stderr.isatty():
-        print(f"analysing {exp.model.name} / {exp.method.name} with {exp.n_poses} poses…", file=sys.stderr)
-    result = analyze(exp, order=args.order, profiles=not args.no_profile)
-    write_text(render(result, args.format), args.output)
-    if args.format != "md":
+    target = checked_output(args)
+    with Progress("identify analyze") as progress:
+        exp = experiment(args.robot, poses=args.poses, poses_file=args.poses_file, progress=progress,
+                         **experiment_kwargs(args))
+        progress(f"analysing {exp.model.name} / {exp.method.name} with {exp.n_poses:,} poses")
+        more = {"progress": progress} if _ANALYZE_TAKES_PROGRESS else {}
+        result = analyze(exp, order=args.order, profiles=not args.no_profile, **more)
+    emit([(render(result, args.format), target, args.format == "json")], args.ascii)
+    if args.format != "md":  # Markdown has them in the report
         for w in result.warnings:
-            print(f"identify analyze: warning: {w}", file=sys.stderr)
+            warn("analyze", w)
     return 0

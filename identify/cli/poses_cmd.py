@@ -3,50 +3,53 @@
 Candidates are random valid poses (`--candidates N`, made by the method: on the constraint
 manifold for contact and closed-loop methods) or a poses file (`--candidates-file`, used as
 given). The chosen poses (`--output`) are a poses file for `identify analyze --poses-file`;
-the summary (stdout or `--summary`) compares them with random sets and the continuous bound.
+without it the summary lists their joint values. The summary (stdout or `--summary`)
+compares them with random sets and the continuous bound. Both files are written together at
+the end, or not at all.
 """
 from __future__ import annotations
 
-import sys
-
 from ..design import CRITERIA, DEFAULT_CANDIDATES, Selection, select_poses
-from ..io import check_output, poses_csv, write_text
+from ..io import emit, poses_csv
 from ..report import formats, render
-from .arguments import add_experiment_arguments, experiment_kwargs
-from .progress import Progress
+from .arguments import add_experiment_arguments, add_output_arguments, checked_output, experiment_kwargs
+from .progress import Progress, warn
 
 
 def add_poses(sub) -> None:
     p = sub.add_parser("poses", help="choose an optimal set of poses (observability indices O1-O5)",
                        description="Choose --count poses of ROBOT for a measurement method from candidate "
                        "poses, maximising an observability index on the identifiable parameters; compare "
-                       "with random sets and the continuous D-optimal bound.")
+                       "with random sets and the continuous D-optimal bound (docs/observability.md).")
     add_experiment_arguments(p, poses=False)
     g = p.add_mutually_exclusive_group()
     g.add_argument("--candidates", type=int, metavar="N",
-                   help=f"number of random valid candidate poses (default {DEFAULT_CANDIDATES})")
+                   help=f"number of random valid candidate poses (default {DEFAULT_CANDIDATES}); refused when the "
+                   "machine has not the memory for them")
     g.add_argument("--candidates-file", metavar="CSV", help="candidate poses (a poses file), used as given")
     c = p.add_mutually_exclusive_group()
     c.add_argument("--count", type=int, metavar="M", help="number of poses to choose (default: the method's)")
     c.add_argument("--min", action="store_true",
                    help="choose the smallest number of poses that gives the identifiable parameters full rank")
     p.add_argument("--criterion", choices=CRITERIA, default="O1", help="index to maximise (default O1)")
-    p.add_argument("--format", choices=formats(Selection), default="md", help="summary format (default md)")
-    p.add_argument("--output", metavar="CSV", help="write the chosen poses to this poses file")
+    add_output_arguments(p, formats(Selection), output_help="write the chosen poses to this poses file (CSV, SI)")
     p.add_argument("--summary", metavar="FILE", help="write the summary to this file instead of stdout")
     p.set_defaults(run=run_poses)
 
 
 def run_poses(args) -> int:
-    check_output(args.summary, "--summary")
-    check_output(args.output)
+    summary = checked_output(args, "summary", others=("output",))
+    output = checked_output(args, "output", others=("summary",))
     with Progress("identify poses") as progress:
         sel = select_poses(args.robot, count=args.count, minimum=args.min, candidates=args.candidates,
                            candidates_file=args.candidates_file, criterion=args.criterion, progress=progress,
                            **experiment_kwargs(args))
     for w in sel.warnings:
-        print(f"identify poses: warning: {w}", file=sys.stderr)
-    if args.output:
-        write_text(poses_csv(sel.experiment.file_columns()), args.output)
-    write_text(render(sel, args.format), args.summary, "--summary")
+        warn("poses", w)
+    outputs = []
+    if output is not None:
+        sel.poses_file = args.output
+        outputs.append((poses_csv(sel.experiment.file_columns()), output, False))
+    outputs.append((render(sel, args.format), summary, args.format == "json"))
+    emit(outputs, args.ascii)
     return 0

@@ -1,20 +1,33 @@
-"""Progress on stderr: one overwritten status line, shown only when stderr is a terminal."""
+"""Progress and warnings on stderr. Progress is one overwritten status line, shown only when
+stderr is a terminal, and at most every INTERVAL seconds (a terminal is slow to write to)."""
 from __future__ import annotations
 
 import sys
+import time
+
+from ..io import stdout_text
+
+INTERVAL = 0.1  # s between two updates of the status line
 
 
 class Progress:
     def __init__(self, prefix: str) -> None:
         self.prefix = prefix
-        self.on = bool(getattr(sys.stderr, "isatty", lambda: False)())
+        stream = sys.stderr
+        self.on = stream is not None and bool(getattr(stream, "isatty", lambda: False)())
         self.shown = False
+        self.last = 0.0
 
     def __call__(self, msg: str) -> None:
-        if self.on:
-            sys.stderr.write(f"\r{self.prefix}: {msg}\033[K")
-            sys.stderr.flush()
-            self.shown = True
+        if not self.on:
+            return
+        now = time.monotonic()
+        if now - self.last < INTERVAL and self.shown:
+            return
+        self.last = now
+        sys.stderr.write(stdout_text(f"\r{self.prefix}: {msg}\033[K", stream=sys.stderr))
+        sys.stderr.flush()
+        self.shown = True
 
     def done(self) -> None:
         if self.shown:
@@ -29,4 +42,10 @@ class Progress:
         self.done()
 
 
-__all__ = ["Progress"]
+def warn(command: str, message: str) -> None:
+    """One warning line on stderr, in what stderr can encode."""
+    if sys.stderr is not None:
+        sys.stderr.write(stdout_text(f"identify {command}: warning: {message}\n", stream=sys.stderr))
+
+
+__all__ = ["Progress", "warn"]

@@ -7,11 +7,12 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import solve_triangular
 
-from .exchange import Candidates
+from .exchange import Candidates, packed_information
 
 DESIGN_TOL = 1e-3  # stop the multiplicative algorithm when max d_i <= p·(1 + DESIGN_TOL)
 DESIGN_MAXIT = 5000
-PRUNE = 1e-7  # weights below this leave the working set of the multiplicative algorithm
+PRUNE = 1e-6  # weights below this leave the working set of the multiplicative algorithm
+SCREEN = 1000  # the working set starts with the candidates of the largest d_i at uniform weights
 
 
 @dataclass
@@ -30,15 +31,6 @@ class Design:
 
 # --------------------------------------------------------------------------------------------
 # Continuous (approximate) design
-
-
-def _packed_information(cand: Candidates):
-    """Per-candidate information matrices A_iᵀA_i, upper triangles packed: (N, d(d+1)/2),
-    with the index pairs, so that M(w) = unpack(Fᵀw) and tr(A_iᵀA_i X) = F_i · pack2(X)."""
-    d = cand.d
-    iu = np.triu_indices(d)
-    info = np.einsum("nka,nkb->nab", cand.A, cand.A)
-    return np.ascontiguousarray(info[:, iu[0], iu[1]]), iu
 
 
 def _design_eval(cand: Candidates, iu, m_packed: np.ndarray) -> tuple[float, np.ndarray]:
@@ -68,16 +60,20 @@ def continuous_design(cand: Candidates, tol: float = DESIGN_TOL, maxit: int = DE
 
     w_i ← w_i · (d_i(w)/p)^λ, d_i = tr(A_i M⁻¹ A_iᵀ) − tr(C_i M_nn⁻¹ C_iᵀ) (the variance
     function of the base parameters; Σ w_i d_i = p). λ = 4 (over-relaxed) while log det S
-    increases, halved at each decrease (λ = 1 is the classical step). Weights below PRUNE
-    leave the working set; every `check_every` iterations d_i is evaluated on all
-    candidates, poses with d_i > p re-enter, and the iteration stops once max_i d_i ≤ p(1 + tol):
+    increases, halved at each decrease (λ = 1 is the classical step). The working set starts
+    with the SCREEN candidates of the largest d_i at uniform weights; weights below PRUNE
+    leave it; every `check_every` iterations d_i is evaluated on all candidates, poses with
+    d_i > p (re-)enter, and the iteration stops once max_i d_i ≤ p(1 + tol):
     by the equivalence theorem (concavity of log det S) log det S* ≤ log det S(w) + (max_i d_i − p),
     so the bound is certified on all candidates, not only on the working set.
     """
     N, pb = cand.N, cand.pb
-    F, iu = _packed_information(cand)
+    F, iu = packed_information(cand)
     active = np.arange(N)
-    wa, Fa = np.full(N, 1.0 / N), F
+    if N > SCREEN:  # start on the most informative candidates; the full checks let others back in
+        _, x = _design_eval(cand, iu, F.mean(axis=0))
+        active = np.sort(np.argsort(-(F @ x), kind="stable")[:SCREEN])
+    wa, Fa = np.full(active.size, 1.0 / active.size), F[active]
     lam, prev_ld, prev = 4.0, -np.inf, None
     ld, gap, it = -np.inf, np.inf, 0
     while it < maxit:

@@ -1,6 +1,6 @@
 """Candidates prepared for selection, rank-k updates on the joint information matrix, and the
-discrete searches: greedy forward selection, DETMAX (Mitchell 1974) and Fedorov exchange.
-The reasoning is in `select.py`'s docstring and docs/observability.md."""
+discrete searches: greedy forward selection and DETMAX (Mitchell 1974); Fedorov's exchange
+is in `fedorov.py`. The reasoning is in `select.py`'s docstring and docs/observability.md."""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -34,6 +34,7 @@ class Candidates:
     rn: int
     delta: float
     c_min: int  # the smallest nuisance rank of a single pose (for the lower bound on poses)
+    packed: tuple | None = None  # (F, index pairs): see `packed_information`
 
     @property
     def d(self) -> int:
@@ -272,10 +273,15 @@ def min_full_rank(setup_or_cand, progress=None) -> MinRank:
     return MinRank(len(chosen), np.array(chosen, dtype=int), lower_bound(cand), cand.pb)
 
 
+LAZY_BATCH = 256  # candidates re-scored per step of the lazy greedy
+
+
 def _greedy_continue(cand: Candidates, chosen: list[int], count: int, crit: str, progress=None,
                      pool=None) -> list[int]:
     chosen = list(chosen)
     M = _info(cand, chosen)
+    if crit == "O1" and pool is None and not cand.rn:
+        return _lazy_greedy(cand, chosen, M, count, progress)
     while len(chosen) < count:
         if crit == "O1":
             g = _add_gains(cand, M, pool)
@@ -285,6 +291,35 @@ def _greedy_continue(cand: Candidates, chosen: list[int], count: int, crit: str,
             i, _ = criterion_values(cand, M, crit, exclude=chosen)
         chosen.append(i)
         M += cand.A[i].T @ cand.A[i]
+        if progress:
+            progress(f"greedy {len(chosen)}/{count}")
+    return chosen
+
+
+def _lazy_greedy(cand: Candidates, chosen: list[int], M: np.ndarray, count: int, progress=None) -> list[int]:
+    """Greedy log det M over all candidates, lazily: without nuisance unknowns the gain of a
+    candidate log det(I + A_c M⁻¹ A_cᵀ) only falls as M grows (log det is submodular in PSD
+    additions), so a stale gain bounds the fresh one. Each step re-scores the LAZY_BATCH
+    candidates of the highest stale gains and takes the best fresh one once it is at least
+    every remaining stale gain: the same choice as scoring all candidates."""
+    stale = d_gains(cand, M)
+    stale[chosen] = -np.inf
+    while len(chosen) < count:
+        while True:
+            top = np.argsort(-stale, kind="stable")[:LAZY_BATCH]
+            fresh = d_gains(cand, M, which=top)
+            stale[top] = fresh
+            rest = stale.copy()
+            rest[top] = -np.inf
+            k = int(np.argmax(fresh))
+            if fresh[k] >= rest.max() or top.size == cand.N:
+                break
+        i = int(top[k])
+        best = np.flatnonzero(stale == stale[i])  # the first of equal gains, as a full scan takes
+        i = int(best.min())
+        chosen.append(i)
+        stale[i] = -np.inf
+        M = M + cand.A[i].T @ cand.A[i]
         if progress:
             progress(f"greedy {len(chosen)}/{count}")
     return chosen
@@ -328,37 +363,12 @@ def detmax(cand: Candidates, chosen: list[int], max_excursion: int = 3, max_iter
     return chosen
 
 
-def fedorov(cand: Candidates, chosen: list[int], crit: str = "O1", max_passes: int = MAX_PASSES,
-            progress=None, pool=None) -> list[int]:
-    """Fedorov exchange in Cook & Nachtsheim's modified form: for each chosen pose in turn,
-    the best swap with any candidate outside the set (all candidates scored at once: determinant
-    lemma for O1, first-order estimate + exact shortlist otherwise); passes until none improves.
-    `pool` (O1 only): the candidates that may enter (default all)."""
-    chosen = list(chosen)
-    for pas in range(max_passes):
-        M = _info(cand, chosen)
-        current = criterion_of(cand, M, crit)
-        swapped = False
-        for pos in range(len(chosen)):
-            out = chosen[pos]
-            Mj = M - cand.A[out].T @ cand.A[out]
-            others = chosen[:pos] + chosen[pos + 1:]
-            if crit == "O1":
-                g = _add_gains(cand, Mj, pool)
-                g[others] = -np.inf
-                i = int(np.argmax(g))
-                value = _logdet_schur(cand, Mj) + float(g[i])
-            else:
-                i, value = criterion_values(cand, Mj, crit, exclude=others)
-            if i >= 0 and i != out and value > current + _tol(current):
-                chosen[pos] = i
-                M = Mj + cand.A[i].T @ cand.A[i]
-                current = criterion_of(cand, M, crit)
-                swapped = True
-        if progress:
-            progress(f"exchange pass {pas + 1}")
-        if not swapped:
-            break
-    return chosen
-
-
+def packed_information(cand: Candidates):
+    """Per-candidate information matrices A_iᵀA_i, upper triangles packed: (N, d(d+1)/2),
+    with the index pairs, so that M(w) = unpack(Fᵀw) and tr(A_iᵀA_i X) = F_i · pack2(X).
+    Computed once per candidate set (the continuous design and the exchange share it)."""
+    if cand.packed is None:
+        iu = np.triu_indices(cand.d)
+        info = np.einsum("nka,nkb->nab", cand.A, cand.A)
+        cand.packed = (np.ascontiguousarray(info[:, iu[0], iu[1]]), iu)
+    return cand.packed

@@ -41,15 +41,20 @@ import numpy as np
 
 from ..blas import single_thread_blas
 from ..errors import InputError
-from ..methods import Experiment, check_seed, experiment, only_experiment
+from ..version import __version__
+from ..methods import Experiment, check_seed, experiment, only_experiment, plan
 from .continuous import DESIGN_TOL, Design, continuous_design
 from .exchange import (MAX_PASSES, Candidates, MinRank, _full_rank, _greedy_continue, _greedy_rank, _tol,
-                       d_gains, detmax, exact_sigma, exact_sigma_batch, fedorov, lower_bound, min_full_rank,
+                       d_gains, detmax, exact_sigma, exact_sigma_batch, lower_bound, min_full_rank,
                        prepare_candidates)
+from .fedorov import fedorov, steepest_fedorov
 from .indices import NAMES, criterion_from_eigenvalues, observability, observability_batch
+from .memory import check_candidates_memory
 
 CRITERIA = NAMES
 RANDOM_SETS = 100
+RESTARTS = 2  # kicks of the best set (iterated local search, O1), besides the fixed starts
+RESTART_SEED = 0  # the selection is deterministic and does not depend on --seed
 
 
 @dataclass
@@ -79,19 +84,38 @@ class Selection:
     seed: int = 0
     warnings: list = field(default_factory=list)
     source: str = ""  # where the candidates came from
+    poses_file: str | None = None  # where the CLI wrote the chosen poses (the summary then points there)
 
     @property
     def experiment(self) -> Experiment:
         """The experiment at the chosen poses."""
         return self.setup
 
+    def poses(self) -> list[dict]:
+        """The chosen poses as a poses file holds them (SI), with their candidate numbers."""
+        cols = self.setup.file_columns()
+        joints = [c for c in cols if c.startswith("q")]
+        out = []
+        for k, i in enumerate(self.indices):
+            row = {"candidate": int(i), "q": [float(cols[c][k]) + 0.0 for c in joints]}
+            row.update({c: (int(v[k]) if c == "group" else float(v[k])) for c, v in cols.items() if c not in joints})
+            out.append(row)
+        return out
+
     def to_dict(self) -> dict:
         """The summary as plain data (the JSON report; Markdown and CSV are drawn from it)."""
         e = self.setup
+        joints = [j for j in e.model.joints if not j.passive]
         return {
+            "tool": "identify",
+            "version": __version__,
             "robot": e.robot.name,
             "model": e.model.name,
             "method": e.method.name,
+            "options": {k: _plain(v) for k, v in e.options.given().items()},
+            "settings": {k: _plain(v) for k, v in e.settings.items()},
+            "known": dict(e.known),
+            "notes": list(e.notes),
             "candidates": self.source,
             "n_candidates": self.n_candidates,
             "count": self.count,
@@ -113,12 +137,23 @@ class Selection:
             "d_efficiency": self.d_efficiency,
             "d_efficiency_certified": self.d_efficiency_certified,
             "warnings": list(self.warnings),
+            "joint_units": ["rad" if j.type == "R" else "m" for j in joints],
+            "poses": self.poses(),
         }
 
 
 
 # --------------------------------------------------------------------------------------------
 # The whole selection
+
+
+def _plain(value):
+    """Settings and options as JSON takes them (tuples as lists, numpy numbers as floats)."""
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
 
 
 def random_sets(cand: Candidates, count: int, n_sets: int, rng: np.random.Generator) -> np.ndarray:
@@ -148,16 +183,19 @@ def select_poses(robot, method=None, options=None, *, count: int | None = None, 
                         fix=fix, convention=convention, gains=gains or None, seed=seed or None)
         cands = robot
     else:
+        base = plan(robot, method, options, fix=fix, seed=seed, convention=convention, gains=gains)
         if candidates_file is None:
             candidates = DEFAULT_CANDIDATES if candidates is None else candidates
             if isinstance(candidates, bool) or not isinstance(candidates, (int, np.integer)) or candidates < 1:
                 raise InputError(f"must be a whole number of at least 1, got {candidates!r}", "--candidates")
+            _check_memory(base, int(candidates), "--candidates")
             if progress:
-                progress(f"making {candidates} candidate poses")
+                progress(f"making {candidates:,} candidate poses")
         elif candidates is not None:
             raise InputError("give either a candidate count or a candidates file, not both", "--candidates-file")
         cands = experiment(robot, method, options, fix=fix, poses=candidates, poses_file=candidates_file, seed=seed,
-                           convention=convention, gains=gains)
+                           convention=convention, gains=gains, progress=progress)
+    _check_memory(cands, cands.n_poses, str(candidates_file) if candidates_file is not None else "--candidates")
     with single_thread_blas():
         if minimum:
             count = min_full_rank(cands, progress=progress).count
@@ -166,6 +204,10 @@ def select_poses(robot, method=None, options=None, *, count: int | None = None, 
         sel = choose(cands, count, criterion, cands.seed, n_random, progress, design)
     sel.source = cands.source
     return sel
+
+
+def _check_memory(exp: Experiment, n: int, where: str) -> None:
+    check_candidates_memory(n, exp.rows_per_pose, len(exp.names), len(exp.unknowns), where)
 
 
 def choose(setup: Experiment, count, criterion: str = "O1", seed: int = 0, n_random: int = RANDOM_SETS,
@@ -210,6 +252,66 @@ def _improve(cand: Candidates, chosen: list[int], criterion: str, full_rank: boo
     return fedorov(cand, chosen, criterion, progress=progress)
 
 
+def _best_of_starts(cand: Candidates, prefix: list[int], count: int, criterion: str, des, pool, progress) -> list[int]:
+    """The best local optimum over several starts (restarts, issue 8), each polished by the
+    exchange passes; kept by the exact criterion of the chosen poses:
+
+    1. greedy on the search pool, then DETMAX and Fedorov passes (pool, then all candidates);
+    2. (O1) the plain algorithm: greedy on all candidates, then Fedorov's exchange in its
+       original steepest form (the best swap over all pairs at each step), then the passes of 1.
+       So the selection is never worse than plain greedy + Fedorov from the same start;
+    3. (nuisance unknowns) the continuous design's heaviest poses: a single pose on a new
+       unknown point adds nothing until a second joins it, so one-at-a-time moves cannot open a
+       new group; a start from the continuous design can;
+    4. (O1) iterated local search: RESTARTS kicks of the best set so far (a sixth of its poses
+       replaced by draws from the continuous design's weights), each followed by the exchange;
+       a kick is kept when it ends higher. Other local optima than the greedy ones are found
+       this way (a plain algorithm from another start can land on one).
+    """
+    found = [_improve(cand, _greedy_continue(cand, prefix, count, criterion, progress, pool=pool), criterion, True,
+                      progress, pool=pool)]
+    if criterion == "O1":
+        if progress:
+            progress("exchange from the plain start")
+        plain = steepest_fedorov(cand, _greedy_continue(cand, prefix, count, criterion, progress), progress=progress)
+        found.append(_improve(cand, plain, criterion, True, progress))  # a local optimum over all already
+    if des is not None and cand.rn:
+        if progress:
+            progress("exchange from the continuous design")
+        start = [int(i) for i in np.argsort(-des.weights, kind="stable")[:count]]
+        found.append(_improve(cand, start, criterion, _full_rank(cand, start), progress, pool=pool))
+    values = [_exact_value(cand, chosen, criterion) for chosen in found]
+    best = 0
+    for k in range(1, len(found)):  # the first of equal values: deterministic
+        if values[k] > values[best] + _tol(values[best]):
+            best = k
+    chosen, value = found[best], values[best]
+    if des is not None and criterion == "O1" and cand.N > count:
+        rng = np.random.default_rng(RESTART_SEED)
+        p = _spread(des.weights / des.weights.sum())
+        kick = min(max(2, count // 6), cand.N - count)
+        for r in range(RESTARTS):
+            if progress:
+                progress(f"exchange from kick {r + 1} of {RESTARTS}")
+            start = list(chosen)
+            free = np.setdiff1d(np.arange(cand.N), start)
+            new = rng.choice(free, size=kick, replace=False, p=p[free] / p[free].sum())
+            for pos, i in zip(rng.choice(count, size=kick, replace=False), new):
+                start[int(pos)] = int(i)
+            trial = _improve(cand, steepest_fedorov(cand, start, progress=progress), criterion, True, progress)
+            v = _exact_value(cand, trial, criterion)
+            if v > value + _tol(value):
+                chosen, value = trial, v
+    return chosen
+
+
+def _spread(w: np.ndarray) -> np.ndarray:
+    """Sampling probabilities from design weights, with a little uniform mass so that every
+    candidate can be drawn."""
+    p = 0.9 * w + 0.1 / w.size
+    return p / p.sum()
+
+
 def _exact_value(cand: Candidates, idx, criterion: str) -> float:
     sigma, _ = exact_sigma(cand, idx)
     return float(criterion_from_eigenvalues(sigma ** 2, criterion))
@@ -245,17 +347,9 @@ def _select(setup, count, criterion, seed, n_random, progress, design) -> Select
         chosen = prefix[:count]
     pool = search_pool(cand, des, count, prefix) if des is not None and criterion == "O1" else None
     if full:
-        chosen = _greedy_continue(cand, prefix, count, criterion, progress, pool=pool)
-    chosen = _improve(cand, chosen, criterion, full, progress, pool=pool)
-    if des is not None and cand.rn and full:
-        # The nuisance couples poses: a single pose on a new point (or plane) adds nothing until a
-        # second joins it, so one-at-a-time moves cannot open a new group. A second start from the
-        # continuous design's heaviest poses can; the better of the two is kept.
-        other = [int(i) for i in np.argsort(-des.weights, kind="stable")[:count]]
-        other = _improve(cand, other, criterion, _full_rank(cand, other), progress, pool=pool)
-        if _exact_value(cand, other, criterion) > _exact_value(cand, chosen, criterion) + \
-                _tol(_exact_value(cand, chosen, criterion)):
-            chosen = other
+        chosen = _best_of_starts(cand, prefix, count, criterion, des, pool, progress)
+    else:
+        chosen = _improve(cand, chosen, criterion, full, progress, pool=pool)
     idx = np.array(sorted(chosen), dtype=int)
     sigma, r = exact_sigma(cand, idx)
     ind = observability(sigma, count)
@@ -282,12 +376,19 @@ def _select(setup, count, criterion, seed, n_random, progress, design) -> Select
             eff_cert = float(np.exp((ld_chosen - max(upper, b_ld)) / cand.pb))
         else:
             eff = eff_cert = 0.0
-    return Selection(idx, setup.subset(idx), criterion, count, N, cand.base_names, sigma, r, ind, med, best,
+    chosen_exp, dropped = setup.subset(idx).without_untouched_points()
+    if dropped:
+        pts = setup.settings["points"]
+        kept = ";".join(",".join(f"{v:g}" for v in p) for g, p in enumerate(pts) if g + 1 not in dropped)
+        warnings.append(f"the chosen poses touch no point {', '.join(map(str, dropped))} of the {len(pts)} given: the "
+                        f"optimal poses do not use {'it' if len(dropped) == 1 else 'them'}; the poses file and this summary "
+                        f"leave {'it' if len(dropped) == 1 else 'them'} out (analyse them with --points '{kept}')")
+    return Selection(idx, chosen_exp, criterion, count, N, cand.base_names, sigma, r, ind, med, best,
                      n_random, b_ld, float(np.exp(b_ld)), float(np.exp(b_ld / (2 * cand.pb))), b_gap, eff,
                      eff_cert, n_min, lower_bound(cand), seed, warnings)
 
 
 __all__ = ["CRITERIA", "DEFAULT_CANDIDATES", "DESIGN_TOL", "Candidates", "Design", "MinRank", "Selection", "choose",
            "continuous_design", "d_gains", "detmax", "exact_sigma", "exact_sigma_batch", "fedorov", "lower_bound",
-           "min_full_rank", "prepare_candidates", "search_pool", "select_poses"]
+           "min_full_rank", "prepare_candidates", "search_pool", "select_poses", "steepest_fedorov"]
 

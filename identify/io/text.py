@@ -48,7 +48,7 @@ def to_ascii(text: str, keep: str | None = None) -> str:
     if text.isascii():
         return text
     lines = text.split("\n")
-    out = ["".join(_char(c, keep) for c in line) for line in lines]
+    out = ["".join(_char(c, keep) for c in line.replace("(°)", "(deg)")) for line in lines]
     k = 0
     while k < len(out):
         if not _TABLE_LINE.match(out[k]):

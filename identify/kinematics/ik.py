@@ -28,23 +28,30 @@ def random_configurations(robot: Robot, count: int, rng: np.random.Generator) ->
 
 
 def _solve(robot, target_p, target_R, Q, rod, active, iters=60):
-    """Damped Gauss-Newton from Q towards the targets. Returns (Q, error per pose)."""
+    """Damped Gauss-Newton from Q towards the targets. Returns (Q, error per pose). A pose
+    leaves the iteration once it has converged (error below TOL), so the work follows the
+    poses still moving, not the batch."""
     names = joint_names(robot)
     lim = robot.limits
     vals = robot.values
+    Q = np.array(Q, dtype=float)
     err = np.full(Q.shape[0], np.inf)
     full = target_R is not None
+    todo = np.arange(Q.shape[0])
     for _ in range(iters):
-        p, J, Jr, w = tool_points(robot, Q, vals, rod, rotation=True, names=names)
-        e = target_p - p
+        Qt = Q[todo]
+        p, J, Jr, w = tool_points(robot, Qt, vals, rod[todo], rotation=True, names=names)
+        e = target_p[todo] - p
         if full:
             ax = w.axes
-            e_rot = 0.5 * sum(np.cross(ax[k], target_R[:, :, k]) for k in range(3))
+            e_rot = 0.5 * sum(np.cross(ax[k], target_R[todo][:, :, k]) for k in range(3))
             e = np.concatenate([e, e_rot], axis=1)
             J = np.concatenate([J, Jr], axis=1)
-        err = np.abs(e).max(axis=1)
-        if np.all(err < TOL):
+        err[todo] = np.abs(e).max(axis=1)
+        moving = err[todo] >= TOL
+        if not moving.any():
             break
+        todo, J, e = todo[moving], J[moving], e[moving]
         J = J[:, :, active]
         # dq = Jᵀ (J Jᵀ + λ²I)⁻¹ e, λ small: damped near singularities, Newton-like elsewhere.
         JJt = J @ np.swapaxes(J, 1, 2)
@@ -53,8 +60,7 @@ def _solve(robot, target_p, target_R, Q, rod, active, iters=60):
         y = np.linalg.solve(JJt + lam2 * np.eye(k), e[:, :, None])
         dq = (np.swapaxes(J, 1, 2) @ y)[:, :, 0]
         step = np.clip(dq, -0.5, 0.5)  # rad or m per iteration: keeps the linearisation honest
-        Q = Q.copy()
-        Q[:, active] += step
+        Q[np.ix_(todo, np.flatnonzero(active))] += step
     inside = np.all((Q >= lim[:, 0] - 1e-12) & (Q <= lim[:, 1] + 1e-12), axis=1)
     err = np.where(inside, err, np.inf)
     return Q, err

@@ -111,6 +111,24 @@ class Experiment:
         Q, g, r = (np.concatenate([p[i] for p in parts]) for i in range(3))
         return replace(self, Q=Q, group=g, rod=r)
 
+    def without_untouched_points(self) -> tuple["Experiment", list[int]]:
+        """The experiment without the unknown points that no pose touches (their unknowns leave
+        with them; groups renumbered), and the numbers (1-based) of the points dropped. A chosen
+        subset of poses may leave a point untouched; the front door refuses such a poses file,
+        so the selection hands back the experiment its poses file belongs to."""
+        pts = self.settings.get("points") or []
+        if len(pts) < 2 or "group" not in self.method.pose_columns:
+            return self, []
+        used = sorted(set(self.group.tolist()))
+        if len(used) == len(pts):
+            return self, []
+        options = replace(self.options, points=tuple(tuple(pts[g]) for g in used))
+        new = plan(self.robot, self.method, options, fix=self.fixed or None, seed=self.seed)
+        remap = np.full(len(pts), -1)
+        remap[used] = np.arange(len(used))
+        return (replace(new, Q=self.Q, group=remap[self.group], rod=self.rod, source=self.source,
+                        warnings=self.warnings), [g + 1 for g in range(len(pts)) if g not in used])
+
     def file_columns(self) -> dict[str, np.ndarray]:
         """The poses as a poses file holds them: q1..qn of the sensed joints, plus group/rod."""
         cols = {f"q{i + 1}": self.Q[:, i] for i, j in enumerate(self.model.joints) if not j.passive}

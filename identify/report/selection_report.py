@@ -1,5 +1,6 @@
 """The pose-selection summary (`identify poses`) in Markdown, CSV or JSON, drawn from
-`Selection.to_dict()`."""
+`Selection.to_dict()`. JSON and CSV are SI (radians, metres) with code names; Markdown shows
+the chosen joint values in degrees (metres for prismatic joints) and the table symbols."""
 from __future__ import annotations
 
 import json
@@ -11,6 +12,15 @@ from .tables import csv_text, markdown_table
 
 def _fmt(v) -> str:
     return "-" if v is None else f"{v:.6g}"
+
+
+def _value(v) -> str:
+    """A setting as text: numbers to 6 significant digits, lists in brackets."""
+    if isinstance(v, (list, tuple)):
+        return "(" + ", ".join(_value(x) for x in v) + ")"
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        return str(v)
+    return _fmt(v)
 
 
 def to_json(sel: Selection) -> str:
@@ -29,17 +39,45 @@ def _json_safe(value):
 
 
 def to_csv(sel: Selection) -> str:
+    """Key, value rows; a list is space-separated, a mapping gives one row per entry (key_entry),
+    and each chosen pose one row (pose_k: candidate, then the joint values, group/rod)."""
     rows = []
     for k, v in sel.to_dict().items():
-        if isinstance(v, dict):
-            rows += [[f"{k}_{kk}", "" if vv is None else _fmt(vv)] for kk, vv in v.items()]
-        elif isinstance(v, list):
-            rows.append([k, " ".join(str(x) for x in v)])
-        elif isinstance(v, float):
-            rows.append([k, _fmt(v)])
+        if k == "poses":
+            for n, pose in enumerate(v, start=1):
+                rest = [f"{c}={pose[c]}" for c in pose if c not in ("candidate", "q")]
+                rows.append([f"pose_{n}", " ".join([str(pose["candidate"]), *(repr(q) for q in pose["q"]), *rest])])
+        elif isinstance(v, dict):
+            rows += [[f"{k}_{kk}", _cell(vv)] for kk, vv in v.items()]
         else:
-            rows.append([k, v])
+            rows.append([k, _cell(v)])
     return csv_text(["key", "value"], rows)
+
+
+def _cell(v) -> str:
+    if v is None:
+        return ""
+    if isinstance(v, (list, tuple)):
+        return " ".join(_cell(x) for x in v)
+    if isinstance(v, float):
+        return _fmt(v)
+    return str(v)
+
+
+def poses_table(sel: Selection) -> str:
+    """The chosen joint values: degrees for revolute joints, metres for prismatic ones."""
+    e = sel.setup
+    joints = [(i, j) for i, j in enumerate(e.model.joints) if not j.passive]
+    head = ["#", "candidate"] + [f"q{i + 1} ({'°' if j.type == 'R' else 'm'})" for i, j in joints]
+    poses = sel.poses()
+    extra = [c for c in (poses[0] if poses else {}) if c not in ("candidate", "q")]
+    head += ["point" if c == "group" else "rod (m)" for c in extra]
+    rows = []
+    for n, pose in enumerate(poses, start=1):
+        q = [f"{math.degrees(v):.4f}" if j.type == "R" else f"{v:.6f}" for v, (_, j) in zip(pose["q"], joints)]
+        labels = [str(pose[c] + 1) if c == "group" else f"{pose[c]:.6g}" for c in extra]
+        rows.append([str(n), str(pose["candidate"]), *q, *labels])
+    return markdown_table(head, rows)
 
 
 def to_markdown(sel: Selection) -> str:
@@ -47,7 +85,10 @@ def to_markdown(sel: Selection) -> str:
     symbols = {p.name: p.symbol for p in sel.setup.model.parameters}
     out = [f"# Poses for {d['model']}, method {d['method']}", ""]
     out.append(f"- candidates: {d['candidates']}")
-    how = "greedy, DETMAX and Fedorov exchange" if d["criterion"] == "O1" else "greedy and exchange"
+    if d["settings"]:
+        out.append("- settings: " + "; ".join(f"{k} {_value(v)}" for k, v in d["settings"].items())
+                   + " (SI: m, rad)")
+    how = "greedy, DETMAX and Fedorov exchange from several starts" if d["criterion"] == "O1" else "greedy and exchange"
     out.append(f"- chosen: {d['count']} poses maximising {d['criterion']} ({how})")
     base = ", ".join(symbols.get(n, n) for n in d["base_parameters"])
     out.append(f"- identifiable (base) parameters: {len(d['base_parameters'])} ({base})")
@@ -56,6 +97,8 @@ def to_markdown(sel: Selection) -> str:
         f" (greedy; no fewer than {d['min_poses_lower_bound']} can)"
     out.append(f"- smallest number of poses for full rank: {d['min_poses']}{proved}")
     out.append(f"- chosen candidates (0-based): {' '.join(str(i) for i in d['chosen'])}")
+    if sel.poses_file:
+        out.append(f"- the chosen poses (a poses file for `identify analyze --poses-file`): {sel.poses_file}")
     out += ["", markdown_table(["index", "chosen", f"median of {d['random_sets']} random sets", "best random",
                                 "what it measures"],
                                [[k, _fmt(d["indices"][k]), _fmt(d["random_median"][k]), _fmt(d["random_best"][k]),
@@ -67,11 +110,16 @@ def to_markdown(sel: Selection) -> str:
                f"for any number of poses.")
     out.append(f"D-efficiency of the chosen poses: {_fmt(d['d_efficiency'])} (at least "
                f"{_fmt(d['d_efficiency_certified'])} with the bound's remaining gap).")
+    for n in d["notes"]:
+        out += ["", n]
     for w in d["warnings"]:
         out += ["", f"Warning: {w}"]
+    if not sel.poses_file:
+        out += ["", "## The chosen poses", "", poses_table(sel), "",
+                "Write them as a poses file with `--output FILE` (SI: radians or metres, 17 digits)."]
     return "\n".join(out) + "\n"
 
 
 FORMATS = {"md": to_markdown, "csv": to_csv, "json": to_json}
 
-__all__ = ["FORMATS", "to_csv", "to_json", "to_markdown"]
+__all__ = ["FORMATS", "poses_table", "to_csv", "to_json", "to_markdown"]
