@@ -13,15 +13,23 @@ Prints, for puma560:
     (interpreter start and imports included);
   * fixed-point, 32 poses: how far the chosen poses' tips are from the common point on the
     nominal model (target <= 1e-9 m);
+  * the exchange against the plain algorithm (greedy, then Fedorov's exchange taking the best
+    pair swap each step, written here independently with direct log-determinants), 30 of
+    1,000, seeds 0-4: the D-efficiency of both against the same continuous bound (issue 8:
+    the plain one must never be higher);
+  * the peak memory of a selection (a fresh process per size) against the estimate that
+    `identify poses --candidates N` checks before it starts;
   * the time of each stage for one 5,000-candidate run.
 
-Reports only; no assertions.
+Times are wall-clock and CPU (user + system): on a shared machine the wall time also counts
+the other processes, the CPU time does not. Reports only; no assertions.
 """
 from __future__ import annotations
 
 import argparse
 import os
 import platform
+import resource
 import subprocess
 import sys
 import tempfile
@@ -37,6 +45,7 @@ from identify import experiment  # noqa: E402
 from identify.blas import single_thread_blas  # noqa: E402
 from identify.cli import main as main_cli  # noqa: E402
 from identify.design import select as sel  # noqa: E402
+from identify.design.memory import bytes_per_candidate  # noqa: E402
 from identify.kinematics import tool_points  # noqa: E402
 
 TARGET_EFF = 0.97
@@ -87,11 +96,14 @@ def main(argv=None) -> None:
                 rc = run_cli(argv)
                 times.append(time.perf_counter() - t)
             t = time.perf_counter()
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
             proc = subprocess.run([sys.executable, "-c", CLI.format(root=str(ROOT)), *argv], capture_output=True)
             fresh = time.perf_counter() - t
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
             eff = next((ln for ln in Path(f"{tmp}/s.md").read_text().splitlines() if "D-efficiency" in ln), "")
             print(f"{method:12s} in-process median {np.median(times):5.2f} s (min {min(times):.2f}), fresh process "
-                  f"{fresh:5.2f} s, exit {rc}/{proc.returncode}; {eff.split(':')[-1].strip()}")
+                  f"{fresh:5.2f} s wall, {cpu:5.2f} s CPU, exit {rc}/{proc.returncode}; {eff.split(':')[-1].strip()}")
 
         print(f"\nfixed-point, 32 poses from 1,000 candidates (target <= {TARGET_POINT:g} m)")
         run_cli(["poses", "puma560", "--method", "fixed-point", "--count", "32", "--seed", str(args.seed),
@@ -101,13 +113,37 @@ def main(argv=None) -> None:
         print(f"{setup.n_poses} poses; largest tip distance from their mean {np.abs(p - p.mean(0)).max():.2e} m, "
               f"from the nominal point {np.abs(p - np.array([0.6, -0.4, 0.3])).max():.2e} m")
 
+    print("\nexchange against plain greedy + Fedorov (best pair swap), 30 of 1,000, D-efficiency to the same bound")
+    print(f"{'method':12s} {'seed':>4s} {'identify':>9s} {'plain':>9s} {'ratio':>8s}")
+    for method in ("position", "fixed-point", "pose"):
+        for seed in range(5):
+            c = cands(method, 1000, seed)
+            s = sel.choose(c, 30, "O1", seed=seed, n_random=0)
+            A, pb = plain_blocks(c, s.base_names)
+            ours, theirs = exact_logdet(A, pb, s.indices), exact_logdet(A, pb, plain_exchange(A, pb, 30))
+            ratio = float(np.exp((theirs - ours) / pb))
+            print(f"{method:12s} {seed:4d} {s.d_efficiency:9.4f} {s.d_efficiency * ratio:9.4f} {1 / ratio:8.5f}")
+
+    print("\npeak memory of a selection (fresh process; 30 poses) against the estimate checked before it starts")
+    for method in ("pose", "fixed-point"):
+        peaks = {}
+        for n in (2000, 16000):
+            code = MEM.format(root=str(ROOT), method=method, n=n)
+            out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True).stdout.split()
+            peaks[n] = (int(out[0]), int(out[1]))
+        per = (peaks[16000][1] - peaks[2000][1]) * 1024 / 14000
+        e = cands(method, 2, 0)
+        est = bytes_per_candidate(e.rows_per_pose, len(e.names), len(e.unknowns))
+        print(f"{method:12s} peak RSS {peaks[2000][1] / 1024:6.0f} MB (2,000), {peaks[16000][1] / 1024:6.0f} MB "
+              f"(16,000): {per / 1e3:5.1f} kB per candidate; estimate {est / 1e3:5.1f} kB ({est / per:.2f}x)")
+
     print("\nstages of one selection, pose, 5,000 candidates, 30 poses (the steps of select_poses)")
-    clock = [time.perf_counter()]
+    clock = [time.perf_counter(), time.process_time()]
 
     def lap(what):
-        now = time.perf_counter()
-        print(f"  {what:40s} {now - clock[0]:6.3f} s")
-        clock[0] = now
+        now, cpu = time.perf_counter(), time.process_time()
+        print(f"  {what:44s} {now - clock[0]:6.3f} s wall {cpu - clock[1]:6.3f} s CPU")
+        clock[:] = [now, cpu]
 
     c = cands("pose", 5000, args.seed)
     lap("candidates (experiment(..., poses=5000))")
@@ -118,13 +154,80 @@ def main(argv=None) -> None:
         lap("continuous design (Titterington)")
         prefix, _ = sel._greedy_rank(cand)
         pool = sel.search_pool(cand, des, 30, prefix)
-        chosen = sel._greedy_continue(cand, prefix, 30, "O1", pool=pool)
-        lap(f"greedy forward selection (pool {pool.size})")
-        sel._improve(cand, chosen, "O1", True, pool=pool)
-        lap("DETMAX + Fedorov exchange")
+        sel._best_of_starts(cand, prefix, 30, "O1", des, pool, None)
+        lap(f"greedy + exchange from every start (pool {pool.size})")
         rng = np.random.default_rng(np.random.SeedSequence([args.seed, 1]))
         sel.exact_sigma_batch(cand, sel.random_sets(cand, 30, sel.RANDOM_SETS, rng))
         lap("100 random sets")
+
+
+MEM = ("import sys, resource; sys.path.insert(0, {root!r}); from identify.design import select_poses; "
+       "b = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss; "
+       "select_poses('puma560', {method!r}, count=30, candidates={n}, n_random=0); "
+       "print(b, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
+
+
+# -- the plain algorithm, independent of identify.design (as in tests/test_select_exchange.py) --
+RIDGE = 1e-10
+
+
+def plain_blocks(exp, base_names):
+    MJ = exp.jacobian(exp.simulate())
+    L = exp.model.reach
+    row = np.where(MJ.row_is_length, 1.0 / L, 1.0)
+    col = np.array([L if p.is_length else 1.0 for p in exp.free])
+    ncol = np.array([L if p.is_length else 1.0 for p in exp.unknowns])
+    idx = [list(exp.names).index(b) for b in base_names]
+    J = np.concatenate([(MJ.robot * row[:, None] * col[None, :])[:, idx], MJ.unknowns * row[:, None] * ncol[None, :]],
+                       axis=1)
+    return J.reshape(exp.n_poses, MJ.rows // exp.n_poses, -1), len(idx)
+
+
+def _logdet_s(M, pb):
+    s1, l1 = np.linalg.slogdet(M)
+    if M.shape[-1] == pb:
+        return np.where(s1 > 0, l1, -np.inf)
+    s2, l2 = np.linalg.slogdet(M[..., pb:, pb:])
+    ok = (s1 > 0) & (s2 > 0)
+    return np.where(ok, np.where(ok, l1, 0.0) - np.where(ok, l2, 0.0), -np.inf)
+
+
+def plain_exchange(A, pb, m):
+    N, k, d = A.shape
+    info = np.einsum("nka,nkb->nab", A, A)
+    M = RIDGE * np.trace(info.sum(axis=0)) / (N * d) * np.eye(d)
+    chosen = []
+    for _ in range(m):
+        v = _logdet_s(M[None] + info, pb)
+        v[chosen] = -np.inf
+        chosen.append(int(np.argmax(v)))
+        M = M + info[chosen[-1]]
+    current = float(_logdet_s(M, pb))
+    while True:
+        best, swap = current + 1e-10 * max(1.0, abs(current)), None
+        for pos, out in enumerate(chosen):
+            v = _logdet_s((M - info[out])[None] + info, pb)
+            v[chosen] = -np.inf
+            j = int(np.argmax(v))
+            if v[j] > best:
+                best, swap = float(v[j]), (pos, j)
+        if swap is None:
+            return chosen
+        pos, j = swap
+        M = M - info[chosen[pos]] + info[j]
+        chosen[pos] = j
+        current = float(_logdet_s(M, pb))
+
+
+def exact_logdet(A, pb, idx):
+    J = A[np.asarray(idx)].reshape(-1, A.shape[2])
+    Jb, Jn = J[:, :pb], J[:, pb:]
+    if Jn.shape[1]:
+        U, s, _ = np.linalg.svd(Jn, full_matrices=False)
+        U = U[:, s > 1e-8 * s[0]]
+        Jb = Jb - U @ (U.T @ Jb)
+    return 2.0 * float(np.sum(np.log(np.linalg.svd(Jb, compute_uv=False))))
+
 
 if __name__ == "__main__":
     main()

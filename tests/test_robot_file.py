@@ -51,6 +51,32 @@ BAD_FILES = [
                  id="configurations-not-a-mapping"),
     pytest.param("control-character", "name: t\x07\njoints: []\n", ["invalid YAML"],
                  id="control-character"),
+    # Ambiguity: a key given twice (YAML would keep the last one quietly).
+    ("duplicate-top-key", doc(head="name: t\nconvention: mdh\nconvention: dh\n"), ["line 3", "'convention'", "twice"]),
+    ("duplicate-joint-key", doc(joints="  - {type: R, alpha: 0, a: 0.1, a: 0.2, d: 0, theta: 0}\n"), ["'a'", "twice"]),
+    ("duplicate-block-key", "name: t\njoints:\n  - type: R\n    alpha: 0\n    a: 0\n    d: 0\n    theta: 0\n"
+     "    theta: 5\n", ["line 8", "'theta'", "twice"]),
+    # Absurd magnitudes: refused with the bound, naming the field, without numpy warnings.
+    ("length-1e308", doc(joints="  - {type: R, alpha: 0, a: 1e308, d: 0, theta: 0}\n"), ["joints[0].a", "beyond"]),
+    ("length-huge-int", doc(joints=f"  - {{type: R, alpha: 0, a: {10 ** 400}, d: 0, theta: 0}}\n"), ["joints[0].a"]),
+    ("angle-1e308", doc(joints="  - {type: R, alpha: 1e308, a: 0, d: 0, theta: 0}\n"), ["joints[0].alpha", "beyond"]),
+    ("limits-1e308", doc(joints="  - {type: R, alpha: 0, a: 0, d: 0, theta: 0, limits: [-1e308, 1e308]}\n"),
+     ["joints[0].limits[0]", "beyond"]),
+    ("mm-beyond", doc(head="name: t\nunits: {length: mm}\n", joints="  - {type: R, alpha: 0, a: 2e6, d: 0, theta: 0}\n"),
+     ["joints[0].a", "mm"]),
+    ("tool-1e308", doc(tail="tool: {xyz: [0, 0, 1e308]}\n"), ["tool.xyz[2]", "beyond"]),
+    ("configuration-1e308", doc(tail="configurations: {a: [1e308, 0]}\n"), ["configurations.a[0]", "beyond"]),
+    ("gain-zero", doc(joints="  - {type: R, alpha: 0, a: 0, d: 0, theta: 0, gain: 0}\n"), ["joints[0].gain"]),
+    ("too-many-joints", "name: t\njoints:\n" + "  - {type: R, alpha: 0, a: 0.1, d: 0, theta: 0}\n" * 101,
+     ["joints", "at most 100"]),
+    # The defaults section.
+    ("defaults-unknown-key", doc(tail="defaults: {pint: [0, 0, 0]}\n"), ["pint", "unknown field"]),
+    ("defaults-point-short", doc(tail="defaults: {point: [0.1, 0.2]}\n"), ["defaults.point"]),
+    ("defaults-plane-zero-normal", doc(tail="defaults: {plane: [0, 0, 0, 0.3]}\n"), ["defaults.plane", "normal"]),
+    ("defaults-one-rod", doc(tail="defaults: {rods: [0.1]}\n"), ["defaults.rods"]),
+    ("defaults-equal-rods", doc(tail="defaults: {rods: [0.1, 0.1]}\n"), ["defaults.rods", "different"]),
+    ("defaults-negative-rod", doc(tail="defaults: {rod: -0.1}\n"), ["defaults.rod"]),
+    ("defaults-point-1e308", doc(tail="defaults: {point: [1e308, 0, 0]}\n"), ["defaults.point[0]", "beyond"]),
 ]
 
 
@@ -71,6 +97,7 @@ def assert_one_line_error(code, out, err, must_contain):
     assert out == ""
 
 
+@pytest.mark.filterwarnings("error")
 @pytest.mark.parametrize("name, text, must_contain",
                          [p if hasattr(p, "marks") else pytest.param(*p, id=p[0]) for p in BAD_FILES])
 def test_bad_file_exit_2_one_line(tmp_path, capsys, name, text, must_contain):
@@ -78,6 +105,42 @@ def test_bad_file_exit_2_one_line(tmp_path, capsys, name, text, must_contain):
     path.write_text(text)
     code, out, err = run(["show", str(path)], capsys)
     assert_one_line_error(code, out, err, [str(path), *must_contain])
+
+
+@pytest.mark.filterwarnings("error")
+def test_bytes_that_are_not_utf8(tmp_path, capsys):
+    path = tmp_path / "latin1.yaml"
+    path.write_bytes("name: t\u00e9\njoints:\n  - {type: R, alpha: 0, a: 0.1, d: 0, theta: 0}\n".encode("latin-1"))
+    code, out, err = run(["show", str(path)], capsys)
+    assert_one_line_error(code, out, err, [str(path), "not UTF-8"])
+
+
+def test_a_bom_is_accepted(tmp_path, capsys):
+    path = tmp_path / "bom.yaml"
+    path.write_bytes(b"\xef\xbb\xbf" + doc().encode())
+    code, out, err = run(["show", str(path)], capsys)
+    assert code == 0 and err == ""
+
+
+def test_defaults_are_read_in_the_file_units_and_used(tmp_path):
+    text = doc(head="name: t\nunits: {length: mm, angle: deg}\n",
+               tail="defaults: {point: [600, -400, 300], plane: [0, 0, 2, 300], rods: [100, 70], rod: 50,\n"
+                    "           placement: [90, 500, 0, 200], handle: 50, points: [[1, 2, 3], [4, 5, 6]]}\n")
+    (tmp_path / "d.yaml").write_text(text)
+    r = load_robot(str(tmp_path / "d.yaml"))
+    assert r.defaults["point"] == pytest.approx((0.6, -0.4, 0.3), abs=1e-15)
+    assert r.defaults["plane"] == pytest.approx((0.0, 0.0, 2.0, 0.3), abs=1e-15)  # the normal is unitless
+    assert r.defaults["rods"] == pytest.approx((0.1, 0.07)) and r.defaults["rod"] == pytest.approx(0.05)
+    assert r.defaults["placement"] == pytest.approx((math.pi / 2, 0.5, 0.0, 0.2))
+    assert r.defaults["handle"] == pytest.approx(0.05)
+    np.testing.assert_allclose(r.defaults["points"], [[1e-3, 2e-3, 3e-3], [4e-3, 5e-3, 6e-3]], rtol=1e-15)
+
+
+def test_puma560_declares_the_reference_settings():
+    d = load_robot("puma560").defaults
+    assert d["point"] == (0.6, -0.4, 0.3)
+    assert d["points"] == ((0.6, -0.4, 0.3), (0.5, 0.3, -0.2))
+    assert d["placement"] == pytest.approx((math.pi / 2, 0.5, 0.0, 0.2))
 
 
 def test_unknown_robot_name(capsys):

@@ -157,6 +157,8 @@ def _plain(value):
 
 
 def random_sets(cand: Candidates, count: int, n_sets: int, rng: np.random.Generator) -> np.ndarray:
+    if n_sets < 1:
+        return np.zeros((0, count), dtype=int)
     return np.stack([np.sort(rng.choice(cand.N, size=count, replace=False)) for _ in range(n_sets)])
 
 

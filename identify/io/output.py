@@ -159,6 +159,9 @@ class Staged:
         self._temps.clear()
 
     def commit(self) -> None:
+        """Special files first (they are the ones that fail: /dev/full), then the renames."""
+        for text, target in self._special:
+            _write_special(text, target)
         with deferred_interrupt():
             try:
                 for tmp, target in self._temps:
@@ -167,8 +170,6 @@ class Staged:
                 self.discard()
                 raise InputError(f"cannot write ({_why(exc)})", f"{target.option} {target.path}") from None
             self._temps.clear()
-        for text, target in self._special:
-            _write_special(text, target)
 
     def __enter__(self) -> "Staged":
         return self

@@ -81,6 +81,7 @@ def _read(reader, path, n, extra, optional, allowed, max_rows, progress):
     qpos = [(k, pos[c]) for k, c in enumerate(want) if c in pos]
     cpos = [(c, pos[c]) for c in (*extra, *allowed) if c in pos]
     width = len(header)
+    named_width = max(k for k, h in enumerate(header) if h) + 1
 
     blocks, cblocks = [], {c: [] for c, _ in cpos}
     Q = np.zeros((_CHUNK, n))
@@ -93,7 +94,7 @@ def _read(reader, path, n, extra, optional, allowed, max_rows, progress):
             continue
         if blank_at is not None:
             raise InputError("blank line between poses", f"{path}: row {blank_at}")
-        if len(row) != width and not (len(row) < width and all(k >= len(row) for k in unnamed)):
+        if len(row) != width and not (named_width <= len(row) < width):  # only trailing unnamed cells may be absent
             raise InputError(f"{len(row)} fields, header has {width}", f"{path}: row {r}")
         for k in unnamed:
             if k < len(row) and row[k].strip():

@@ -41,8 +41,8 @@ class ClosedLoopOptions(Options):
                                      metavar="A0,a0,T1,d1")
     handle: float | None = option(help=f"handle offset a_n from the hinge axis, m (default {HANDLE})",
                                   parse=length, metavar="M")
-    rod: float | None = option(help=f"rod along the last arm z axis, m (default {NOTES_ROD}); known: it is the "
-                               "length reference", parse=length, metavar="M")
+    rod: float | None = option(help=f"rod along the last arm z axis, m (default {NOTES_ROD}); known (a known "
+                               "length can fix the scale)", parse=length, metavar="M")
 
 
 def _hinge_target(rng):

@@ -73,8 +73,7 @@ class PointContact(Method):
         known, notes = {}, []
         if rod_known:
             known = {dn.name: model.joints[-1].d}
-            notes.append(f"{dn.symbol} (the rod, {model.joints[-1].d:g} m) is known: it is the length reference "
-                         "(docs/reference-tables.md).")
+            notes.append(f"{dn.symbol} (the rod, {model.joints[-1].d:g} m) is known (docs/reference-tables.md).")
         if derived:
             text = "; ".join(f"({', '.join(f'{v:g}' for v in p)})" for p in points)
             notes.append(f"The touched point{'s' if len(points) > 1 else ''} {text} m "

@@ -20,7 +20,7 @@ class FixedPointOptions(Options):
                                  "from the robot's workspace); unknown to the calibration, it is only used to "
                                  "make poses", parse=vector(3), metavar="X,Y,Z")
     rod: float | None = option(help=f"probe rod length along the last z axis, m (default {NOTES_ROD}); "
-                               "known: it is the length reference", parse=length, metavar="M")
+                               "known (a known length can fix the scale)", parse=length, metavar="M")
 
 
 class FixedPoint(PointContact):

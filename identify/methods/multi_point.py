@@ -13,7 +13,7 @@ class MultiPointOptions(Options):
                                   "file's, else two derived from the robot's workspace)", parse=points,
                                   metavar="X,Y,Z;...")
     rod: float | None = option(help=f"probe rod length along the last z axis, m (default {NOTES_ROD}); "
-                               "known: it is the length reference", parse=length, metavar="M")
+                               "known (a known length can fix the scale)", parse=length, metavar="M")
 
 
 class MultiPoint(PointContact):

@@ -37,7 +37,7 @@ class PlaneOptions(Options):
                                  "else derived from the robot's workspace)", parse=_plane, metavar="NX,NY,NZ,H")
     plane_known: bool | None = option(help="the plane is known (default: unknown)", parse=flag, flag=True)
     rod: float | None = option(help=f"probe rod length along the last z axis, m (default {NOTES_ROD}); "
-                               "known: it is the length reference", parse=length, metavar="M")
+                               "known (a known length can fix the scale)", parse=length, metavar="M")
 
 
 def targets(model, n: np.ndarray, h: float, k: int, rng: np.random.Generator) -> np.ndarray:

@@ -1,4 +1,4 @@
-# A planar parallelogram four-bar linkage, all four joints sensed (the notes' section 5,
+# A planar parallelogram four-bar linkage, all four joints sensed (docs/reference-tables.md,
 # cause 3: "inherent mechanism singularities"). The chain runs crank (a1 = 0.3), coupler
 # (a2 = 0.5), rocker (a3 = 0.3) and the ground link, which is the tool frame: it closes the
 # loop on the base frame (0.5 m along x, turned 180 deg). Opposite links are equal.
@@ -7,7 +7,7 @@ name: fourbar
 convention: mdh
 units: {length: m, angle: deg}
 loop: closed
-source: "design notes, section 5, cause 3 (parallelogram four-bar); dimensions chosen here"
+source: "parallelogram four-bar of the reference tables, cause 3 (docs/reference-tables.md); dimensions chosen here"
 joints:
   - {type: R, alpha: 0, a: 0,   d: 0, theta: 0, limits: [20, 160]}
   - {type: R, alpha: 0, a: 0.3, d: 0, theta: 0, limits: [-160, -20]}

@@ -1,12 +1,12 @@
-# PUMA 560 exactly as in the design notes' identifiability tables (Craig's modified DH).
-# Source: the design notes (shared seed, section 6), which follow Craig, "Introduction to
-# Robotics", Fig. 3.21. Note: Craig's text has a3 and d3 the other way round
-# (a3 = 0.0203 m, d3 = 0.125 m); the notes use a3 = 0.1254, d3 = 0.0203. The rank structure is
-# the same either way. Joint limits: the PUMA 560 joint ranges Craig lists (J2 -225..45, J3 -45..225 in his signs).
+# PUMA 560 exactly as in the reference identifiability tables (docs/reference-tables.md), in
+# Craig's modified DH ("Introduction to Robotics", Fig. 3.21). Craig's text has a3 and d3 the
+# other way round (a3 = 0.0203 m, d3 = 0.125 m); the tables use a3 = 0.1254, d3 = 0.0203. The
+# rank structure is the same either way. Joint limits: the PUMA 560 joint ranges Craig lists
+# (J2 -225..45, J3 -45..225 in his signs).
 name: puma560
 convention: mdh
 units: {length: m, angle: deg}
-source: "design notes, section 6 (Craig modified DH); a3/d3 as in the notes, swapped w.r.t. Craig"
+source: "reference identifiability tables (docs/reference-tables.md): Craig modified DH, a3/d3 swapped w.r.t. Craig"
 joints:
   - {type: R, alpha: 0,   a: 0,      d: 0,      theta: 0, limits: [-160, 160]}
   - {type: R, alpha: -90, a: 0,      d: 0,      theta: 0, limits: [-225, 45]}
