@@ -120,6 +120,8 @@ def test_an_output_that_cannot_be_written_is_found_before_the_work(work, target,
 def test_character_devices_are_written_through_never_replaced(work):
     code, out, err = run(["robots", "--output", "/dev/null"], work)
     assert code == 0 and out == b"" and err == ""
+    code, out, err = run(["robots", "--format", "json", "--output", "/dev/stdout"], work)  # a pipe here
+    assert code == 0 and json.loads(out)[0]["name"] == "fourbar"
     assert stat.S_ISCHR(os.stat("/dev/null").st_mode)
     if os.path.exists("/dev/full"):
         code, _, err = run(["robots", "--output", "/dev/full"], work)
@@ -221,3 +223,29 @@ def test_ctrl_c_exits_130_with_one_line_and_writes_nothing(work):
     assert not (work / "int.csv").exists() and not (work / "int.md").exists()
     assert not [p for p in work.iterdir() if p.name.startswith(".int.")]
     assert latency < 10  # honoured at once (a second on an idle machine; generous for a shared one)
+
+
+BAD_INPUTS = {
+    "yaml-1e308": ("r.yaml", "name: t\njoints:\n  - {type: R, alpha: 0, a: 1e308, d: 0, theta: 0}\n",
+                   ["show", "r.yaml"], ["r.yaml: joints[0].a"]),
+    "yaml-twice": ("r.yaml", "name: t\nname: u\njoints:\n  - {type: R, alpha: 0, a: 1, d: 0, theta: 0}\n",
+                   ["show", "r.yaml"], ["line 2", "twice"]),
+    "csv-not-utf8": ("p.csv", b"q1,q2,q3,q4,q5,q6\n0,0,0,0,0,\xff\n", ["analyze", "puma560", "--poses-file", "p.csv"],
+                     ["p.csv: row 2", "UTF-8"]),
+    "csv-huge-field": ("p.csv", "q1,q2,q3,q4,q5,q6\n" + "9" * 2_000_000 + ",0,0,0,0,0\n",
+                       ["analyze", "puma560", "--poses-file", "p.csv"], ["p.csv: row 2"]),
+    "seed": (None, None, ["analyze", "puma560", "--seed", "-1"], ["--seed"]),
+    "length-option": (None, None, ["analyze", "puma560", "--method", "fixed-point", "--rod", "1e308"], ["--rod"]),
+    "candidates-memory": (None, None, ["poses", "puma560", "--candidates", "100000000"], ["--candidates", "available"]),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD_INPUTS))
+def test_bad_input_in_a_fresh_interpreter_with_warnings_as_errors(tmp_path, case):
+    name, data, args, needles = BAD_INPUTS[case]
+    if name:
+        (tmp_path / name).write_bytes(data if isinstance(data, bytes) else data.encode())
+    code, out, err = run([*args, "--output", "out.txt"], tmp_path)
+    assert code == 2, err
+    one_error_line(err, *needles)
+    assert out == b"" and not (tmp_path / "out.txt").exists()

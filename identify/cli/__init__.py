@@ -17,6 +17,7 @@ from ..errors import InputError
 from ..io import stdout_text
 from ..version import __version__
 from .commands import REGISTRY
+from .progress import say
 
 # argparse takes "-0.6,0.4,0.3" for an option name; any token that starts like a negative
 # number is a value here (no option of ours starts with a digit).
@@ -47,13 +48,6 @@ def build_parser() -> argparse.ArgumentParser:
     for register in REGISTRY:
         register(sub)
     return parser
-
-
-def say(command: str, kind: str, message: str) -> None:
-    """One line on stderr: `identify COMMAND: KIND: MESSAGE`, in what stderr can encode."""
-    if sys.stderr is not None:
-        sys.stderr.write(stdout_text(f"identify {command}: {kind}: {message}\n", stream=sys.stderr))
-        sys.stderr.flush()
 
 
 def _quiet_stdout() -> None:

@@ -42,10 +42,15 @@ class Progress:
         self.done()
 
 
-def warn(command: str, message: str) -> None:
-    """One warning line on stderr, in what stderr can encode."""
+def say(command: str, kind: str, message: str) -> None:
+    """One line on stderr, `identify COMMAND: KIND: MESSAGE`, in what stderr can encode."""
     if sys.stderr is not None:
-        sys.stderr.write(stdout_text(f"identify {command}: warning: {message}\n", stream=sys.stderr))
+        sys.stderr.write(stdout_text(f"identify {command}: {kind}: {message}\n", stream=sys.stderr))
+        sys.stderr.flush()
 
 
-__all__ = ["Progress", "warn"]
+def warn(command: str, message: str) -> None:
+    say(command, "warning", message)
+
+
+__all__ = ["Progress", "say", "warn"]

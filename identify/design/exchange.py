@@ -273,15 +273,10 @@ def min_full_rank(setup_or_cand, progress=None) -> MinRank:
     return MinRank(len(chosen), np.array(chosen, dtype=int), lower_bound(cand), cand.pb)
 
 
-LAZY_BATCH = 256  # candidates re-scored per step of the lazy greedy
-
-
 def _greedy_continue(cand: Candidates, chosen: list[int], count: int, crit: str, progress=None,
                      pool=None) -> list[int]:
     chosen = list(chosen)
     M = _info(cand, chosen)
-    if crit == "O1" and pool is None and not cand.rn:
-        return _lazy_greedy(cand, chosen, M, count, progress)
     while len(chosen) < count:
         if crit == "O1":
             g = _add_gains(cand, M, pool)
@@ -291,35 +286,6 @@ def _greedy_continue(cand: Candidates, chosen: list[int], count: int, crit: str,
             i, _ = criterion_values(cand, M, crit, exclude=chosen)
         chosen.append(i)
         M += cand.A[i].T @ cand.A[i]
-        if progress:
-            progress(f"greedy {len(chosen)}/{count}")
-    return chosen
-
-
-def _lazy_greedy(cand: Candidates, chosen: list[int], M: np.ndarray, count: int, progress=None) -> list[int]:
-    """Greedy log det M over all candidates, lazily: without nuisance unknowns the gain of a
-    candidate log det(I + A_c M⁻¹ A_cᵀ) only falls as M grows (log det is submodular in PSD
-    additions), so a stale gain bounds the fresh one. Each step re-scores the LAZY_BATCH
-    candidates of the highest stale gains and takes the best fresh one once it is at least
-    every remaining stale gain: the same choice as scoring all candidates."""
-    stale = d_gains(cand, M)
-    stale[chosen] = -np.inf
-    while len(chosen) < count:
-        while True:
-            top = np.argsort(-stale, kind="stable")[:LAZY_BATCH]
-            fresh = d_gains(cand, M, which=top)
-            stale[top] = fresh
-            rest = stale.copy()
-            rest[top] = -np.inf
-            k = int(np.argmax(fresh))
-            if fresh[k] >= rest.max() or top.size == cand.N:
-                break
-        i = int(top[k])
-        best = np.flatnonzero(stale == stale[i])  # the first of equal gains, as a full scan takes
-        i = int(best.min())
-        chosen.append(i)
-        stale[i] = -np.inf
-        M = M + cand.A[i].T @ cand.A[i]
         if progress:
             progress(f"greedy {len(chosen)}/{count}")
     return chosen

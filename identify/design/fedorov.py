@@ -93,15 +93,17 @@ class _Swaps:
         return rows[js], cs, np.where(np.isfinite(delta), delta, -np.inf)
 
 
-def steepest_fedorov(cand: Candidates, chosen: list[int], max_swaps: int = 10_000, progress=None) -> list[int]:
+def steepest_fedorov(cand: Candidates, chosen: list[int], max_swaps: int = 10_000, progress=None,
+                     pool=None) -> list[int]:
     """Fedorov's exchange in its original form (log det S): each step makes the best swap over
     all pairs (chosen pose out, candidate in); until none improves. This is the plain algorithm
-    the selection must never lose to (issue 8); `_Swaps.table` finds each step's best pair."""
+    the selection must never lose to (issue 8); `_Swaps.table` finds each step's best pair.
+    `pool`: the candidates that may enter (default all)."""
     chosen = list(chosen)
     M = _info(cand, chosen)
     current = _logdet_schur(cand, M)
     for it in range(max_swaps):
-        js, cs, delta = _Swaps(cand, M).table(chosen, floor=_tol(current))
+        js, cs, delta = _Swaps(cand, M, pool).table(chosen, floor=_tol(current))
         if delta.size == 0 or not delta.max() > _tol(current):
             break
         t = int(np.argmax(delta))

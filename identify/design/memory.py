@@ -3,11 +3,13 @@ cannot fit is refused before it starts (exit 2 with the figures), never killed b
 
 The selection holds, per candidate, copies of its scaled Jacobian rows (the method's
 Jacobian, the scaled and projected ones, the candidates' blocks, the whitened blocks of the
-exchange: about 20 copies of k·(p + m) numbers at the peak) and its d×d information (the
-packed and the unpacked form: about 4·d² numbers), with k rows per pose, p robot and m method
-unknowns, d = p + m. BYTES_PER_CANDIDATE is that count, checked against the peak resident
-memory measured for 2,000 and 16,000 candidates (puma560, pose and fixed-point:
-benchmarks/bench_select.py prints both), which it exceeds by 10 to 15 %.
+exchange) and its d×d information (packed and unpacked), with k rows per pose, p robot and m
+method unknowns, d = p + m. `bytes_per_candidate` counts JACOBIAN_COPIES of the k·(p + m)
+numbers and INFORMATION_COPIES of the d² ones. For puma560 that is 35 kB (pose) and 32 kB
+(fixed-point); the peak resident memory measured for 2,000 and 16,000 candidates
+(benchmarks/bench_select.py) grew by 11 to 28 kB and 4 to 9 kB per candidate, depending on the
+run. On the safe side on purpose: too high an estimate refuses a set that would fit, too low a
+one lets the kernel kill the run.
 """
 from __future__ import annotations
 
@@ -16,7 +18,7 @@ from pathlib import Path
 
 from ..errors import InputError
 
-JACOBIAN_COPIES = 20
+JACOBIAN_COPIES = 12
 INFORMATION_COPIES = 4
 OTHER_NUMBERS = 400  # joint values, kinematic walk, indices: per candidate
 HEADROOM = 0.9  # of the available memory: the interpreter and the other processes need the rest

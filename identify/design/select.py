@@ -23,12 +23,14 @@ an SVD of the chosen poses' projected Jacobian, as in the analysis).
 
 Selection: greedy forward selection (log det S until the base set has full rank — this also
 gives the smallest number of poses, `min_full_rank` — then the chosen criterion), then exchange
-passes: for O1 DETMAX excursions (Mitchell 1974) and Fedorov exchange (Fedorov 1972, in Cook &
-Nachtsheim's modified form), for O2..O5 the same exchange on that criterion (a first-order
-eigenvalue estimate over all candidates, then the exact value on a shortlist). Because a single
-pose on a new unknown point adds nothing until a second joins it, one-at-a-time moves cannot
-open a new point; methods with nuisance unknowns therefore get a second start from the
-continuous design's heaviest poses, and the better result is kept.
+passes: for O1 DETMAX excursions (Mitchell 1974) and Fedorov exchange (Fedorov 1972; in its
+original steepest form and in Cook & Nachtsheim's modified form, `fedorov.py`), for O2..O5 the
+modified exchange on that criterion (a first-order eigenvalue estimate over all candidates,
+then the exact value on a shortlist). For O1 several starts are run and the best kept
+(`_best_of_starts`): the greedy on the search pool, the plain algorithm (greedy on all
+candidates, then the steepest exchange), the continuous design's heaviest poses for methods
+with nuisance unknowns (one pose on a new point adds nothing until a second joins it, so
+one-at-a-time moves cannot open a new point), and kicks of the best set.
 Continuous bound: Titterington's multiplicative algorithm for the D_s-optimal weights, which
 also tells the O1 exchange where to search first (`search_pool`); a last pass over all
 candidates decides the final local optimum.
@@ -266,8 +268,8 @@ def _best_of_starts(cand: Candidates, prefix: list[int], count: int, criterion: 
        unknown point adds nothing until a second joins it, so one-at-a-time moves cannot open a
        new group; a start from the continuous design can;
     4. (O1) iterated local search: RESTARTS kicks of the best set so far (a sixth of its poses
-       replaced by draws from the continuous design's weights), each followed by the exchange;
-       a kick is kept when it ends higher. Other local optima than the greedy ones are found
+       replaced by draws from the continuous design's weights), each followed by the exchange
+       on the search pool, then on all candidates; a kick is kept when it ends higher. Other local optima than the greedy ones are found
        this way (a plain algorithm from another start can land on one).
     """
     found = [_improve(cand, _greedy_continue(cand, prefix, count, criterion, progress, pool=pool), criterion, True,
@@ -300,7 +302,8 @@ def _best_of_starts(cand: Candidates, prefix: list[int], count: int, criterion: 
             new = rng.choice(free, size=kick, replace=False, p=p[free] / p[free].sum())
             for pos, i in zip(rng.choice(count, size=kick, replace=False), new):
                 start[int(pos)] = int(i)
-            trial = _improve(cand, steepest_fedorov(cand, start, progress=progress), criterion, True, progress)
+            trial = steepest_fedorov(cand, start, progress=progress, pool=np.union1d(pool, start))
+            trial = _improve(cand, trial, criterion, True, progress, pool=pool)
             v = _exact_value(cand, trial, criterion)
             if v > value + _tol(value):
                 chosen, value = trial, v

@@ -69,7 +69,7 @@ def check_output(output: str | None, option: str = "--output", inputs=(), others
     path = Path(output)
     real = Path(os.path.realpath(path))  # through symlinks: the file that would change
     try:
-        st = os.stat(real)
+        st = os.stat(path)  # follows links, /dev/stdout's to a pipe too (its realpath does not exist)
     except FileNotFoundError:
         st = None
     except OSError as exc:
@@ -89,10 +89,10 @@ def check_output(output: str | None, option: str = "--output", inputs=(), others
                 other = Path(other)
                 if os.path.realpath(other) == str(real) or (st is not None and other.exists() and _same(real, other)):
                     raise InputError(f"is {kind} of this run ({opt} {other}); choose another file", where)
-    if special:
-        if not os.access(real, os.W_OK):
+    if special:  # opened by the name given: a FIFO, a device, /dev/stdout
+        if not os.access(path, os.W_OK):
             raise InputError("cannot write (permission denied)", where)
-        return Target(str(output), option, real, True)
+        return Target(str(output), option, path, True)
     folder = real.parent
     if not folder.is_dir():
         raise InputError("folder does not exist", where)

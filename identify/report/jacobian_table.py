@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model import Robot, Unit
+from ..version import __version__
 from .tables import markdown_table
 
 ZERO_TOL = 1e-12
@@ -79,7 +80,8 @@ def to_csv(t: JacobianTable) -> str:
 
 def to_json(t: JacobianTable) -> str:
     J = t.cleaned
-    doc = {"robot": t.robot.name, "convention": t.robot.convention, "measure": t.measure,
+    doc = {"tool": "identify", "version": __version__, "robot": t.robot.name, "convention": t.robot.convention,
+           "measure": t.measure,
            "q": [float(v) for v in t.q], "rows": list(t.rows),
            "parameters": [{"name": p.name, "symbol": p.symbol, "unit": p.unit.value}
                           for p in t.robot.active_parameters],
@@ -120,7 +122,8 @@ def symbolic_json(s: SymbolicJacobian) -> str:
         cols.append({"name": nm, "symbol": p.symbol, "latex_symbol": p.latex,
                      "expr": [sympy.sstr(e) for e in J[:, c]],
                      "latex": [sympy.latex(e, symbol_names=ln) for e in J[:, c]]})
-    doc = {"robot": robot.name, "convention": robot.convention, "measure": "position", "rows": list(POSITION_ROWS),
+    doc = {"tool": "identify", "version": __version__, "robot": robot.name, "convention": robot.convention,
+           "measure": "position", "rows": list(POSITION_ROWS),
            "joint_variables": [f"q{i}" for i in range(1, robot.n + 1)],
            "substitution": "nominal parameter values substituted exactly; joint variables symbolic (rad, or m)",
            "columns": cols}

@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass
 
 from ..model import Robot
+from ..version import __version__
 from .tables import csv_text, markdown_table
 
 CONVENTION_TEXT = {"dh": "Paul's standard DH", "mdh": "Craig's modified DH", "hayati": "Hayati (MDH with β)"}
@@ -103,6 +104,7 @@ def robot_dict(robot: Robot) -> dict:
         row.update(limits=list(j.limits) if j.limits is not None else None, passive=j.passive, gain=j.gain)
         joints.append(row)
     return {
+        "tool": "identify", "version": __version__,
         "name": robot.name, "convention": robot.convention, "units": {"length": "m", "angle": "rad"},
         "closed": robot.closed, "source": robot.source, "joints": joints,
         "base": {"xyz": list(robot.base_xyz), "rpy": list(robot.base_rpy)},
@@ -154,9 +156,4 @@ FORMATS = {"md": to_markdown, "csv": to_csv, "json": to_json}
 LIST_FORMATS = {"md": list_markdown, "csv": list_csv, "json": list_json}
 
 
-def robot_table(robot: Robot) -> str:
-    """The Markdown link table (kept for callers of the old name)."""
-    return to_markdown(robot)
-
-
-__all__ = ["FORMATS", "LIST_FORMATS", "RobotList", "robot_dict", "robot_table", "to_csv", "to_json", "to_markdown"]
+__all__ = ["FORMATS", "LIST_FORMATS", "RobotList", "robot_dict", "to_csv", "to_json", "to_markdown"]
