@@ -13,6 +13,8 @@ from identify.io import poses_csv, robot_from_dict
 from identify.kinematics import random_configurations, tool_pose
 from identify.methods.checks import GROSS, QUIET
 
+pytestmark = pytest.mark.filterwarnings("error")  # no numpy warning on the way
+
 CONSTRAINED = ["fixed-point", "multi-point", "multi-rod", "plane", "closed-loop"]
 
 

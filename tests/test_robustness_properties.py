@@ -83,3 +83,10 @@ def test_the_pose_check_does_not_depend_on_the_files_units(tmp_path_factory, noi
     assert len(warned[0]) == len(warned[1]) == 1
     size = [float(w[0].split("off by up to ")[1].split(" mm")[0]) for w in warned]
     assert math.isclose(size[0], size[1], rel_tol=1e-6)
+
+
+def test_the_ascii_marks_are_the_statuses_own():
+    from identify.analysis import Status
+
+    for status in Status:
+        assert to_ascii(status.mark) == status.ascii_mark

@@ -31,8 +31,12 @@ def last_d(robot):
 def with_rod(robot, rod: float):
     """The robot with a probe rod of length `rod` added along its last z axis (to d_n)."""
     dn = last_d(robot)
-    if dn is None or robot.joints[-1].type != "R":
-        raise InputError("the last joint must be a revolute DH/MDH row to carry a rod along its z axis", "--rod")
+    if dn is None:
+        raise InputError(f"the probe rod ({rod:g} m) runs along the last joint axis as an offset d_n, and "
+                         f"{robot.name}'s last row is a Hayati row (β instead of d): use --convention mdh", "--rod")
+    if robot.joints[-1].type != "R":
+        raise InputError(f"the probe rod ({rod:g} m) needs a revolute last joint (it extends d_n, the joint "
+                         "variable of a prismatic one)", "--rod")
     return robot.with_values({dn.name: robot.joints[-1].d + rod})
 
 
