@@ -14,4 +14,7 @@ if __name__ == "__main__":
             sys.exit(f"identify: the dependency {exc.name!r} is missing; install the tool first: "
                      "python3 -m pip install .  (see README.md)")
         raise
+    except KeyboardInterrupt:  # Ctrl-C while the modules load: one line, as later
+        print("identify: interrupted; nothing written", file=sys.stderr)
+        sys.exit(130)
     sys.exit(main())
