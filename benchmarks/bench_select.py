@@ -13,15 +13,23 @@ Prints, for puma560:
     (interpreter start and imports included);
   * fixed-point, 32 poses: how far the chosen poses' tips are from the common point on the
     nominal model (target <= 1e-9 m);
+  * the exchange against the plain algorithm (greedy, then Fedorov's exchange taking the best
+    pair swap each step, written here independently with direct log-determinants), 30 of
+    1,000, seeds 0-4: the D-efficiency of both against the same continuous bound (issue 8:
+    the plain one must never be higher);
+  * the peak memory of a selection (a fresh process per size) against the estimate that
+    `identify poses --candidates N` checks before it starts;
   * the time of each stage for one 5,000-candidate run.
 
-Reports only; no assertions.
+Times are wall-clock and CPU (user + system): on a shared machine the wall time also counts
+the other processes, the CPU time does not. Reports only; no assertions.
 """
 from __future__ import annotations
 
 import argparse
 import os
 import platform
+import resource
 import subprocess
 import sys
 import tempfile
@@ -32,12 +40,15 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests"))  # the plain baseline lives with the test that uses it
 
 from identify import experiment  # noqa: E402
 from identify.blas import single_thread_blas  # noqa: E402
 from identify.cli import main as main_cli  # noqa: E402
 from identify.design import select as sel  # noqa: E402
+from identify.design.memory import bytes_per_candidate  # noqa: E402
 from identify.kinematics import tool_points  # noqa: E402
+from plain_fedorov import blocks, exact_logdet, plain  # noqa: E402
 
 TARGET_EFF = 0.97
 TARGET_SECONDS = 2.0
@@ -87,11 +98,14 @@ def main(argv=None) -> None:
                 rc = run_cli(argv)
                 times.append(time.perf_counter() - t)
             t = time.perf_counter()
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
             proc = subprocess.run([sys.executable, "-c", CLI.format(root=str(ROOT)), *argv], capture_output=True)
             fresh = time.perf_counter() - t
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
             eff = next((ln for ln in Path(f"{tmp}/s.md").read_text().splitlines() if "D-efficiency" in ln), "")
             print(f"{method:12s} in-process median {np.median(times):5.2f} s (min {min(times):.2f}), fresh process "
-                  f"{fresh:5.2f} s, exit {rc}/{proc.returncode}; {eff.split(':')[-1].strip()}")
+                  f"{fresh:5.2f} s wall, {cpu:5.2f} s CPU, exit {rc}/{proc.returncode}; {eff.split(':')[-1].strip()}")
 
         print(f"\nfixed-point, 32 poses from 1,000 candidates (target <= {TARGET_POINT:g} m)")
         run_cli(["poses", "puma560", "--method", "fixed-point", "--count", "32", "--seed", str(args.seed),
@@ -101,13 +115,37 @@ def main(argv=None) -> None:
         print(f"{setup.n_poses} poses; largest tip distance from their mean {np.abs(p - p.mean(0)).max():.2e} m, "
               f"from the nominal point {np.abs(p - np.array([0.6, -0.4, 0.3])).max():.2e} m")
 
+    print("\nexchange against plain greedy + Fedorov (best pair swap), 30 of 1,000, D-efficiency to the same bound")
+    print(f"{'method':12s} {'seed':>4s} {'identify':>9s} {'plain':>9s} {'ratio':>8s}")
+    for method in ("position", "fixed-point", "pose"):
+        for seed in range(5):
+            c = cands(method, 1000, seed)
+            s = sel.choose(c, 30, "O1", seed=seed, n_random=0)
+            A, pb = blocks(c, s.base_names)
+            ours, theirs = exact_logdet(A, pb, s.indices), exact_logdet(A, pb, plain(A, pb, 30))
+            ratio = float(np.exp((theirs - ours) / pb))
+            print(f"{method:12s} {seed:4d} {s.d_efficiency:9.4f} {s.d_efficiency * ratio:9.4f} {1 / ratio:8.5f}")
+
+    print("\npeak memory of a selection (fresh process; 30 poses) against the estimate checked before it starts")
+    for method in ("pose", "fixed-point"):
+        peaks = {}
+        for n in (2000, 16000):
+            code = MEM.format(root=str(ROOT), method=method, n=n)
+            out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True).stdout.split()
+            peaks[n] = (int(out[0]), int(out[1]))
+        per = (peaks[16000][1] - peaks[2000][1]) * 1024 / 14000
+        e = cands(method, 2, 0)
+        est = bytes_per_candidate(e.rows_per_pose, len(e.names), len(e.unknowns))
+        print(f"{method:12s} peak RSS {peaks[2000][1] / 1024:6.0f} MB (2,000), {peaks[16000][1] / 1024:6.0f} MB "
+              f"(16,000): {per / 1e3:5.1f} kB per candidate; estimate {est / 1e3:5.1f} kB ({est / per:.2f}x)")
+
     print("\nstages of one selection, pose, 5,000 candidates, 30 poses (the steps of select_poses)")
-    clock = [time.perf_counter()]
+    clock = [time.perf_counter(), time.process_time()]
 
     def lap(what):
-        now = time.perf_counter()
-        print(f"  {what:40s} {now - clock[0]:6.3f} s")
-        clock[0] = now
+        now, cpu = time.perf_counter(), time.process_time()
+        print(f"  {what:44s} {now - clock[0]:6.3f} s wall {cpu - clock[1]:6.3f} s CPU")
+        clock[:] = [now, cpu]
 
     c = cands("pose", 5000, args.seed)
     lap("candidates (experiment(..., poses=5000))")
@@ -118,13 +156,18 @@ def main(argv=None) -> None:
         lap("continuous design (Titterington)")
         prefix, _ = sel._greedy_rank(cand)
         pool = sel.search_pool(cand, des, 30, prefix)
-        chosen = sel._greedy_continue(cand, prefix, 30, "O1", pool=pool)
-        lap(f"greedy forward selection (pool {pool.size})")
-        sel._improve(cand, chosen, "O1", True, pool=pool)
-        lap("DETMAX + Fedorov exchange")
+        sel._best_of_starts(cand, prefix, 30, "O1", des, pool, None)
+        lap(f"greedy + exchange from every start (pool {pool.size})")
         rng = np.random.default_rng(np.random.SeedSequence([args.seed, 1]))
         sel.exact_sigma_batch(cand, sel.random_sets(cand, 30, sel.RANDOM_SETS, rng))
         lap("100 random sets")
+
+
+MEM = ("import sys, resource; sys.path.insert(0, {root!r}); from identify.design import select_poses; "
+       "b = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss; "
+       "select_poses('puma560', {method!r}, count=30, candidates={n}, n_random=0); "
+       "print(b, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
+
 
 if __name__ == "__main__":
     main()

@@ -34,13 +34,18 @@ def param(a, name):
 
 
 def same_singular_values(s1, s2, rtol=1e-9) -> bool:
-    """Equal to `rtol` relative: each value against itself, the rounding-level tail (the
-    rank-deficient part, ~1e-15·σ_max) against σ_max."""
+    """Equal to `rtol` relative above the rank threshold; below it (the rank-deficient part) both
+    only need to be zero to the analysis' own RTOL·σ_max: those values are the poses' constraint
+    residual (IK solved to ~1e-12 m) and rounding, not geometry, so they differ between two
+    equally valid sets of readings."""
+    from identify.analysis.rank import RTOL
     s1, s2 = np.asarray(s1), np.asarray(s2)
     if s1.shape != s2.shape:
         return False
-    tol = rtol * np.maximum(np.maximum(np.abs(s1), np.abs(s2)), 1e-6 * max(s1[0], s2[0]))
-    return bool(np.all(np.abs(s1 - s2) <= tol))
+    cut = RTOL * max(s1[0], s2[0])
+    live = (s1 > cut) | (s2 > cut)
+    tol = rtol * np.maximum(np.abs(s1), np.abs(s2))
+    return bool(np.all(np.abs(s1 - s2)[live] <= tol[live]) and np.all(np.maximum(s1, s2)[~live] <= cut))
 
 
 # -- the notes' PUMA 560 cases --------------------------------------------------------------

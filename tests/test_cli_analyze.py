@@ -9,19 +9,10 @@ import json
 import pytest
 
 from identify.cli import main
+from cli_helpers import markdown_rows, run
 
 PUMA_PARAMS = ",".join([f"a{i}" for i in range(6)] + [f"d{i}" for i in range(1, 7)]
                        + [f"alpha{i}" for i in range(6)] + [f"theta{i}" for i in range(1, 7)])
-
-
-def run(argv, capsys):
-    """(exit code, stdout, stderr) of `identify ARGV`, argparse's SystemExit included."""
-    try:
-        code = main(argv)
-    except SystemExit as exc:
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def poses_file(tmp_path, text, name="poses.csv"):
@@ -101,17 +92,6 @@ def reports(tmp_path_factory):
         assert code == 0
         out[fmt] = path.read_text(encoding="utf-8")
     return out
-
-
-def markdown_rows(md: str) -> dict[str, list[str]]:
-    """The table rows of a Markdown report by their first cell, each row's cells stripped
-    (tabulate pads the cells, so rows are compared by content, not as strings)."""
-    rows = {}
-    for line in md.splitlines():
-        if line.startswith("|") and not set(line) <= set("|-: "):
-            cells = [c.strip() for c in line.strip().strip("|").split("|")]
-            rows[cells[0]] = cells[1:]
-    return rows
 
 
 def test_markdown(reports):

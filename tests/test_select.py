@@ -15,20 +15,11 @@ from identify.design import select as sel
 from identify.design.indices import criterion_from_eigenvalues, logdet_pd, observability
 from identify.errors import InputError
 from identify.kinematics import tool_points
+from cli_helpers import markdown_rows
 
 
 def candidates(method: str, n: int, robot: str = "puma560", seed: int = 0, **options):
     return experiment(robot, method, options=options, poses=n, seed=seed)
-
-
-def markdown_rows(md: str) -> dict[str, list[str]]:
-    """The table rows of a Markdown text by their first cell, cells stripped (tabulate pads)."""
-    rows = {}
-    for line in md.splitlines():
-        if line.startswith("|") and not set(line) <= set("|-: "):
-            cells = [c.strip() for c in line.strip().strip("|").split("|")]
-            rows[cells[0]] = cells[1:]
-    return rows
 
 
 @pytest.fixture(scope="module")

@@ -22,13 +22,13 @@ import numpy as np
 
 from ..errors import InputError
 from ..kinematics import walk
-from ..model import Family
 from .classify import classify, first_order_statuses
 from .rank import RTOL, orthonormal_basis
 from .relations import combination
 from .status import Cause, Status
 
 IMMOBILE = 1e-9  # rad or m: a joint whose readings span less than this does not move
+ROUNDING_TRAVEL = 1e-12  # rad or m: a travel below this is IK rounding (ik.TOL), printed as 0
 PARALLEL = 1e-9  # |sin| between two world axes below which they are parallel (exact geometry)
 ABSORBED = 1e-6  # an unknown whose share of the absorbed column is below this is not named
 
@@ -160,10 +160,8 @@ def _explain(setup, result, reference, comp, reference_exp, only) -> None:
         absorbed = absorbing_unknowns(setup, F, pos[p.name]) if F is not None and rel is None else []
         if p.name in fused and (reference is None or reference.get(p.name)):
             i = fused[p.name]
-            travel = float(np.ptp(setup.Q[:, i]))
-            unit = "m" if setup.model.joints[i].type == "P" else "rad"
             p.cause = Cause.IMMOBILITY
-            p.note = (f"joint {i + 1} does not move in these poses (travel {travel:.2g} {unit}): move it, or merge "
+            p.note = (f"joint {i + 1} does not move in these poses ({travel_text(setup, i)}): move it, or merge "
                       "its neighbouring links into one virtual link")
         elif reference is not None and reference.get(p.name):
             p.cause = Cause.EXCITATION
@@ -196,7 +194,7 @@ def _explain(setup, result, reference, comp, reference_exp, only) -> None:
         elif p.name in fused and fused[p.name] in ref_still:  # the method itself never moves that joint
             i = fused[p.name]
             p.cause = Cause.IMMOBILITY
-            p.note = (f"joint {i + 1} does not move in these poses (travel {float(np.ptp(setup.Q[:, i])):.2g}), nor "
+            p.note = (f"joint {i + 1} does not move in these poses ({travel_text(setup, i)}), nor "
                       "in any this method makes: merge its neighbouring links into one virtual link")
         else:
             p.cause = Cause.REDUNDANT
@@ -235,12 +233,18 @@ def reference_statuses(reference, order: list[str] | None = None) -> dict | None
     return None if reference is None else first_order_statuses(reference, order)
 
 
+def travel_text(setup, i: int) -> str:
+    """'travel 3e-05 rad' (m for a prismatic joint); 'travel 0' when it is rounding only."""
+    travel = float(np.ptp(setup.Q[:, i]))
+    unit = "m" if setup.model.joints[i].type == "P" else "rad"
+    return "travel 0" if travel < ROUNDING_TRAVEL else f"travel {travel:.2g} {unit}"
+
+
 def immobility_notes(setup) -> list[str]:
     """One line per joint that does not move in these poses, with its travel."""
     out = []
     for i in immobile_joints(setup):
-        unit = "m" if setup.model.joints[i].type == "P" else "rad"
-        out.append(f"Joint {i + 1} does not move in these poses (travel {float(np.ptp(setup.Q[:, i])):.2g} {unit}): "
+        out.append(f"Joint {i + 1} does not move in these poses ({travel_text(setup, i)}): "
                    "the parameters next to it are fused (immobility).")
     return out
 

@@ -322,7 +322,9 @@ def _movers(P: _Problems, x: np.ndarray) -> tuple[str, ...]:
     top = a.max(initial=0.0)
     if top <= 0:
         return ()
-    order = [k for k in np.argsort(-a) if a[k] >= MOVED * top and a[k] > 1e3 * FLOOR]
+    # Largest move first; moves equal to 3 digits (θ2 and θ3 both 2·tool_y) keep the parameter
+    # order, so that refit rounding does not reorder the report.
+    order = [k for k in np.argsort(-np.round(a / top, 3), kind="stable") if a[k] >= MOVED * top and a[k] > 1e3 * FLOOR]
     return tuple(P.names[k] for k in order)
 
 

@@ -12,6 +12,7 @@ from pathlib import Path
 
 from ..errors import InputError
 
+from ..io import check_output, robot_path
 from ..methods import METHODS, cli_name
 from ..model import CONVENTIONS
 
@@ -81,6 +82,38 @@ def plots_folder(args) -> Path | None:
             raise InputError("its parent folder does not exist", f"--plots {args.plots}")
         folder.mkdir()
     return folder
+def add_output_arguments(p: argparse.ArgumentParser, formats=None, output_help: str | None = None) -> None:
+    """--format (the result type's formats, the first the default), --output and --ascii."""
+    if formats:
+        p.add_argument("--format", choices=formats, default=formats[0],
+                       help=f"output format (default {formats[0]})")
+    p.add_argument("--output", metavar="FILE", help=output_help or "write to this file (atomically; never over an "
+                   "input of the run) instead of stdout")
+    p.add_argument("--ascii", action="store_true", help="ASCII only: marks o * @ x # =, Greek letters spelled out "
+                   "(automatic on a terminal that cannot show ○ ● ◎ ×); JSON gets \\u escapes")
+
+
+def inputs(args) -> list[tuple[str, str]]:
+    """The files a run reads, as (option, path): the robot file (a built-in's too) and the poses
+    or candidates file. No output may name one of them."""
+    out = []
+    robot = getattr(args, "robot", None)
+    if robot is not None:
+        path = robot_path(robot)
+        if path is not None:
+            out.append(("ROBOT", str(path)))
+    for name in ("poses_file", "candidates_file", "data", "validate"):
+        value = getattr(args, name, None)
+        if value is not None:
+            out.append(("--" + name.replace("_", "-"), value))
+    return out
+
+
+def checked_output(args, name: str = "output", others: tuple[str, ...] = ()):
+    """`check_output` for the option `--NAME`, with the run's inputs and its other outputs."""
+    option = "--" + name.replace("_", "-")
+    other = [("--" + o.replace("_", "-"), getattr(args, o, None)) for o in others]
+    return check_output(getattr(args, name, None), option, inputs=inputs(args), others=other)
 
 
 def method_options(args) -> dict:
@@ -94,5 +127,5 @@ def experiment_kwargs(args) -> dict:
                 convention=args.convention, gains=args.gains, tip=args.tip, root=args.root)
 
 
-__all__ = ["OPTION_FIELDS", "add_experiment_arguments", "add_plots_argument", "add_robot_arguments",
-           "experiment_kwargs", "method_options", "plots_folder"]
+__all__ = ["OPTION_FIELDS", "add_experiment_arguments", "add_output_arguments", "add_plots_argument",
+           "add_robot_arguments", "checked_output", "experiment_kwargs", "inputs", "method_options", "plots_folder"]

@@ -6,11 +6,12 @@ import sys
 from ..estimation import LOSSES, SOLVERS, Calibration, calibrate
 from ..estimation.calibrate import K_SIGMA
 from ..errors import InputError
-from ..io import (check_output, check_robot_output, is_urdf, robot_urdf, write_calibrated_urdf, write_robot,
-                  write_text)
+from ..io import calibrated_urdf, check_robot_output, emit, is_urdf, robot_urdf, robot_yaml, write_bytes
 from ..report import formats, render
-from .arguments import add_experiment_arguments, experiment_kwargs
-from .progress import Progress
+from ..report.plots import calibration_figures, png_bytes
+from .arguments import (add_experiment_arguments, add_output_arguments, add_plots_argument, checked_output,
+                        experiment_kwargs, plots_folder)
+from .progress import Progress, warn
 
 
 def add_calibrate(sub) -> None:
@@ -35,38 +36,50 @@ def add_calibrate(sub) -> None:
     p.add_argument("--drop-outliers", action="store_true", help="remove the outliers and refit")
     p.add_argument("--noise", metavar="SIZE", help="measurement noise, e.g. 20um or 20um,0.005deg: weights rotation "
                    "against position rows and sets the robust loss's scale")
-    p.add_argument("--output-robot", metavar="YAML", help="write the calibrated robot (same schema and units)")
-    p.add_argument("--format", choices=formats(Calibration), default="md", help="report format (default md)")
-    p.add_argument("--output", metavar="FILE", help="write the report to this file instead of stdout")
+    p.add_argument("--output-robot", metavar="FILE", help="write the calibrated robot: a robot YAML file (same schema "
+                   "and units) or a URDF (.urdf; a URDF input is written back with corrected joint origins)")
+    add_output_arguments(p, formats(Calibration), output_help="write the report to this file instead of stdout")
+    add_plots_argument(p)
     p.add_argument("-v", "--verbose", action="store_true", help="print the solver's iteration log on stderr")
     p.set_defaults(run=run_calibrate)
 
 
 def run_calibrate(args) -> int:
-    check_output(args.output)
     urdf_in = is_urdf(args.robot)
     if args.output_robot is not None:
         if urdf_in and not is_urdf(args.output_robot):
             raise InputError("a URDF robot is written back as a URDF (.urdf)", f"--output-robot {args.output_robot}")
         if not is_urdf(args.output_robot):
             check_robot_output(args.output_robot)
-    check_output(args.output_robot, "--output-robot")
+    target = checked_output(args, "output", others=("output_robot",))
+    robot_target = checked_output(args, "output_robot", others=("output",))
+    folder = plots_folder(args)
     log = (lambda line: print(line, file=sys.stderr)) if args.verbose else None
     with Progress("identify calibrate") as progress:
         cal = calibrate(args.robot, data=args.data, angles=args.angles, compliance=args.compliance,
                         solver=args.solver, loss=args.loss, include_weak=args.include_weak, holdout=args.holdout,
                         validate_data=args.validate, k_sigma=args.k_sigma, drop_outliers=args.drop_outliers,
                         noise=args.noise, log=log, progress=progress, **experiment_kwargs(args))
-    text = render(cal, args.format)
-    if args.output_robot and urdf_in:  # the same URDF, its joint origins and offsets corrected
-        write_calibrated_urdf(args.robot, cal.robot, args.output_robot, args.tip, args.root)
-    elif args.output_robot and is_urdf(args.output_robot):
-        write_text(robot_urdf(cal.robot, "--output-robot"), args.output_robot, "--output-robot")
-    elif args.output_robot:
-        write_robot(cal.robot, args.output_robot, comment=f"calibrated by identify calibrate from {args.data} "
-                    f"({cal.experiment.method.name}, {cal.result.solver})")
-    write_text(text, args.output)
+        if folder is not None:
+            for stem, fig in calibration_figures(cal).items():
+                write_bytes(png_bytes(fig), folder / f"{stem}.png", "--plots")
+    outputs = []
+    if robot_target is not None:
+        outputs.append((_robot_text(args, cal, urdf_in), robot_target, False))
+    outputs.append((render(cal, args.format), target, args.format == "json"))
+    emit(outputs, args.ascii)
     if args.format != "md":
         for w in cal.warnings:
-            print(f"identify calibrate: warning: {w}", file=sys.stderr)
+            warn("calibrate", w)
     return 0
+
+
+def _robot_text(args, cal, urdf_in: bool) -> str:
+    """The calibrated robot as its file: the input URDF with corrected joint origins and offsets,
+    a new URDF from a YAML robot, or a robot YAML file in the input's schema and units."""
+    if urdf_in:
+        return calibrated_urdf(args.robot, cal.robot, args.tip, args.root, where="--output-robot")
+    if is_urdf(args.output_robot):
+        return robot_urdf(cal.robot, "--output-robot")
+    return robot_yaml(cal.robot, comment=f"calibrated by identify calibrate from {args.data} "
+                      f"({cal.experiment.method.name}, {cal.result.solver})")

@@ -9,16 +9,17 @@ of the reach (the conversions are exact; MDH of nearly parallel axes is not) is 
 from __future__ import annotations
 
 import math
-import sys
 
 import numpy as np
 import yaml
 
-from ..io import check_output, robot_from_dict, robot_urdf, robot_yaml, write_text
+from ..io import emit, robot_from_dict, robot_urdf, robot_yaml
 from ..kinematics import fk, random_configurations
 from ..methods import prepare_robot
 from ..model import CONVENTIONS, PARALLEL_TOL, Robot, convert
 from ..model.placements import NEAR_PARALLEL
+from .arguments import add_output_arguments, checked_output
+from .progress import warn
 
 CHECK_POSES = 200  # random joint values for the FK check (seed 0)
 CHECK_RTOL = 1e-12  # of the reach: rounding of an exact conversion is ~1e-15
@@ -33,12 +34,12 @@ def add_convert(sub) -> None:
     p.add_argument("--root", metavar="LINK", help="URDF: the link at the start of the chain (default: the root)")
     p.add_argument("--to", required=True, choices=CONVENTIONS,
                    help="dh, mdh or hayati (a robot YAML file) or urdf (a URDF file)")
-    p.add_argument("--output", help="write to this file (atomically) instead of stdout")
+    add_output_arguments(p)
     p.set_defaults(run=run_convert)
 
 
 def run_convert(args) -> int:
-    check_output(args.output)
+    target = checked_output(args)
     robot = prepare_robot(args.robot, tip=args.tip, root=args.root)
     if args.to == "urdf":
         text = robot_urdf(robot)
@@ -47,8 +48,8 @@ def run_convert(args) -> int:
         text = robot_yaml(convert(robot, args.to), tidy=True)
         written = robot_from_dict(yaml.safe_load(text), "converted")
     for w in _ill_conditioned(robot, args.to) + _fk_check(robot, written):
-        print(f"identify convert: warning: {w}", file=sys.stderr)
-    write_text(text, args.output)
+        warn("convert", w)
+    emit([(text, target, False)], args.ascii)
     return 0
 
 

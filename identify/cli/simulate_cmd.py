@@ -2,7 +2,6 @@
 --monte-carlo K, K trials of simulate → calibrate and their report."""
 from __future__ import annotations
 
-import sys
 
 import numpy as np
 
@@ -13,12 +12,14 @@ from ..estimation.data import data_text
 from ..io.quantities import noise_sizes, sizes
 from ..estimation.simulate import perturb, simulate
 from ..errors import InputError
-from ..io import check_output, check_robot_output, is_urdf, write_calibrated_urdf, write_robot, write_text
+from ..io import calibrated_urdf, check_robot_output, emit, is_urdf, robot_yaml, write_bytes
 from ..methods import experiment, prepare_robot
 from ..model import Family
 from ..report import formats, render
-from .arguments import add_experiment_arguments, experiment_kwargs
-from .progress import Progress
+from ..report.plots import monte_carlo_figures, png_bytes
+from .arguments import (add_experiment_arguments, add_output_arguments, add_plots_argument, checked_output,
+                        experiment_kwargs, plots_folder)
+from .progress import Progress, warn
 
 ERRORS = "1mm,0.1deg"
 NOISE = "20um"
@@ -37,15 +38,15 @@ def add_simulate(sub) -> None:
     p.add_argument("--noise", default=NOISE, metavar="SIZE",
                    help=f"measurement noise per coordinate, e.g. 20um or 20um,0.005deg (default {NOISE})")
     p.add_argument("--angles", choices=("rad", "deg"), default="rad", help="unit of the revolute joint columns written")
-    p.add_argument("--truth", metavar="YAML", help="also write the true (perturbed) robot")
+    p.add_argument("--truth", metavar="FILE", help="also write the true (perturbed) robot (YAML; a URDF for a URDF input)")
     p.add_argument("--monte-carlo", type=int, metavar="K", help="run K trials of simulate → calibrate")
     p.add_argument("--solver", action="append", choices=SOLVERS, default=None,
                    help="solvers compared in the trials (repeatable; default all four)")
     p.add_argument("--chosen", action="store_true", help="also measure poses chosen by identify poses (same count) "
                    "on the same trials")
     p.add_argument("--candidates", type=int, metavar="N", help="candidates for --chosen (default 1000)")
-    p.add_argument("--format", choices=formats(MonteCarlo), default="md", help="Monte Carlo report format")
-    p.add_argument("--output", metavar="FILE", help="write the data (or the Monte Carlo report) to this file")
+    add_output_arguments(p, formats(MonteCarlo), output_help="write the data (or the Monte Carlo report) to this file")
+    add_plots_argument(p)
     p.set_defaults(run=run_simulate)
 
 
@@ -55,21 +56,24 @@ def _robot(args):
 
 
 def run_simulate(args) -> int:
-    check_output(args.output)
     if args.truth:
         if is_urdf(args.robot) != is_urdf(args.truth):
             raise InputError("the true robot is written in the input's format (.urdf for a URDF, else YAML)",
                              f"--truth {args.truth}")
         if not is_urdf(args.truth):
             check_robot_output(args.truth, "--truth")
-        check_output(args.truth, "--truth")
+    target = checked_output(args, "output", others=("truth",))
+    truth_target = checked_output(args, "truth", others=("output",))
+    folder = plots_folder(args)
     kw = experiment_kwargs(args)
     kw.update(gains=False, convention=None, tip=None, root=None)  # already applied by _robot
     exp = experiment(_robot(args), poses=args.poses, poses_file=args.poses_file, **kw)
     errors = sizes(args.errors, "--errors")
     noise = noise_sizes(args.noise, exp.model.reach)
     if args.monte_carlo is not None:
-        return _monte_carlo(args, exp, errors, noise, kw)
+        return _monte_carlo(args, exp, errors, noise, kw, target, folder)
+    if folder is not None:
+        raise InputError("only with --monte-carlo", "--plots")
     for flag, name in ((args.solver, "--solver"), (args.chosen, "--chosen"), (args.candidates, "--candidates")):
         if flag:
             raise InputError("only with --monte-carlo", name)
@@ -78,14 +82,15 @@ def run_simulate(args) -> int:
     data_exp, obs = simulate(exp, truth, noise, rng, fixed_poses=args.poses_file is not None)
     if args.angles == "deg":
         data_exp = _degrees(data_exp)
-    text = data_text(data_exp, obs)
-    if args.truth and is_urdf(args.truth):  # the input URDF with the true joint origins
-        write_calibrated_urdf(args.robot, exp.method.user_robot(exp, truth), args.truth, args.tip, args.root,
-                              option="--truth")
-    elif args.truth:
-        write_robot(exp.method.user_robot(exp, truth), args.truth,
-                    comment=f"true robot of identify simulate (errors {args.errors}, seed {exp.seed})")
-    write_text(text, args.output)
+    outputs = [(data_text(data_exp, obs), target, False)]
+    if truth_target is not None and is_urdf(args.truth):  # the input URDF with the true joint origins
+        outputs.append((calibrated_urdf(args.robot, exp.method.user_robot(exp, truth), args.tip, args.root,
+                                        where="--truth"), truth_target, False))
+    elif truth_target is not None:
+        outputs.append((robot_yaml(exp.method.user_robot(exp, truth),
+                                   comment=f"true robot of identify simulate (errors {args.errors}, seed {exp.seed})"),
+                        truth_target, False))
+    emit(outputs, args.ascii)
     return 0
 
 
@@ -98,7 +103,7 @@ def _degrees(exp):
     return replace(exp, Q=Q)
 
 
-def _monte_carlo(args, exp, errors, noise, kw) -> int:
+def _monte_carlo(args, exp, errors, noise, kw, target, folder) -> int:
     K = args.monte_carlo
     if K < 1 or K > 100_000:
         raise InputError(f"must be between 1 and 100000, got {K}", "--monte-carlo")
@@ -116,7 +121,10 @@ def _monte_carlo(args, exp, errors, noise, kw) -> int:
         elif args.poses_file:
             chosen, exp = exp, experiment(_robot(args), poses=exp.n_poses, **kw)
         mc = montecarlo.run(exp, K, errors, noise, solvers, chosen, exp.seed, progress)
-    write_text(render(mc, args.format), args.output)
+        if folder is not None:
+            for stem, fig in monte_carlo_figures(mc).items():
+                write_bytes(png_bytes(fig), folder / f"{stem}.png", "--plots")
+    emit([(render(mc, args.format), target, args.format == "json")], args.ascii)
     for w in mc.warnings[:5]:
-        print(f"identify simulate: warning: {w}", file=sys.stderr)
+        warn("simulate", w)
     return 0

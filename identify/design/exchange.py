@@ -1,6 +1,6 @@
 """Candidates prepared for selection, rank-k updates on the joint information matrix, and the
-discrete searches: greedy forward selection, DETMAX (Mitchell 1974) and Fedorov exchange.
-The reasoning is in `select.py`'s docstring and docs/observability.md."""
+discrete searches: greedy forward selection and DETMAX (Mitchell 1974); Fedorov's exchange
+is in `fedorov.py`. The reasoning is in `select.py`'s docstring and docs/observability.md."""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -34,6 +34,7 @@ class Candidates:
     rn: int
     delta: float
     c_min: int  # the smallest nuisance rank of a single pose (for the lower bound on poses)
+    packed: tuple | None = None  # (F, index pairs): see `packed_information`
 
     @property
     def d(self) -> int:
@@ -328,37 +329,12 @@ def detmax(cand: Candidates, chosen: list[int], max_excursion: int = 3, max_iter
     return chosen
 
 
-def fedorov(cand: Candidates, chosen: list[int], crit: str = "O1", max_passes: int = MAX_PASSES,
-            progress=None, pool=None) -> list[int]:
-    """Fedorov exchange in Cook & Nachtsheim's modified form: for each chosen pose in turn,
-    the best swap with any candidate outside the set (all candidates scored at once: determinant
-    lemma for O1, first-order estimate + exact shortlist otherwise); passes until none improves.
-    `pool` (O1 only): the candidates that may enter (default all)."""
-    chosen = list(chosen)
-    for pas in range(max_passes):
-        M = _info(cand, chosen)
-        current = criterion_of(cand, M, crit)
-        swapped = False
-        for pos in range(len(chosen)):
-            out = chosen[pos]
-            Mj = M - cand.A[out].T @ cand.A[out]
-            others = chosen[:pos] + chosen[pos + 1:]
-            if crit == "O1":
-                g = _add_gains(cand, Mj, pool)
-                g[others] = -np.inf
-                i = int(np.argmax(g))
-                value = _logdet_schur(cand, Mj) + float(g[i])
-            else:
-                i, value = criterion_values(cand, Mj, crit, exclude=others)
-            if i >= 0 and i != out and value > current + _tol(current):
-                chosen[pos] = i
-                M = Mj + cand.A[i].T @ cand.A[i]
-                current = criterion_of(cand, M, crit)
-                swapped = True
-        if progress:
-            progress(f"exchange pass {pas + 1}")
-        if not swapped:
-            break
-    return chosen
-
-
+def packed_information(cand: Candidates):
+    """Per-candidate information matrices A_iᵀA_i, upper triangles packed: (N, d(d+1)/2),
+    with the index pairs, so that M(w) = unpack(Fᵀw) and tr(A_iᵀA_i X) = F_i · pack2(X).
+    Computed once per candidate set (the continuous design and the exchange share it)."""
+    if cand.packed is None:
+        iu = np.triu_indices(cand.d)
+        info = np.einsum("nka,nkb->nab", cand.A, cand.A)
+        cand.packed = (np.ascontiguousarray(info[:, iu[0], iu[1]]), iu)
+    return cand.packed

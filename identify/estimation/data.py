@@ -78,10 +78,15 @@ def read_columns(method, model, settings: dict, path, angles: str = "rad"):
     """(Q, columns) of a data file for a method whose model of the robot is `model`."""
     optional = tuple(i for i, j in enumerate(model.joints) if j.passive)
     revolute = tuple(i for i, j in enumerate(model.joints) if j.type == "R")
+    plane = isinstance(method, Plane)
     Q, cols = read_data(path, model.n, tuple(method.pose_columns), measured_columns(method, settings), optional,
-                        revolute, angles)
-    if isinstance(method, Plane):
-        _one_plane(path)
+                        revolute, angles, allowed=("plane",) if plane else ())
+    if plane and "plane" in cols:
+        values = np.unique(cols.pop("plane"))
+        if values.size > 1:
+            listed = ", ".join(f"{v:g}" for v in values[:4])
+            raise InputError(f"the plane column holds {values.size} planes ({listed}); the plane method "
+                             "calibrates on one plane", f"{path}: plane")
     return Q, cols
 
 
@@ -92,20 +97,6 @@ def read_measurements(exp_template, path, angles: str = "rad"):
     where = str(path)  # validated as the front door validates poses (limits, counts, labels)
     exp = _attach(exp_template, Q, cols.get("group"), cols.get("rod"), where, lambda k: f"{where}: row {k + 2}")
     return exp, observation_from_columns(exp, cols, where)
-
-
-def _one_plane(path) -> None:
-    import csv
-
-    with open(path, newline="", encoding="utf-8-sig") as fh:
-        rows = list(csv.reader(fh))
-    head = [h.strip() for h in rows[0]] if rows else []
-    if "plane" in head:
-        k = head.index("plane")
-        values = sorted({r[k].strip() for r in rows[1:] if len(r) > k})
-        if len(values) > 1:
-            raise InputError(f"the plane column holds {len(values)} planes ({', '.join(values[:4])}); the plane "
-                             "method calibrates on one plane", f"{path}: plane")
 
 
 def data_columns(exp, obs) -> dict:

@@ -28,23 +28,27 @@ def random_configurations(robot: Robot, count: int, rng: np.random.Generator) ->
 
 
 def _solve(robot, target_p, target_R, Q, rod, active, iters=60):
-    """Damped Gauss-Newton from Q towards the targets. Returns (Q, error per pose)."""
+    """Damped Gauss-Newton from Q towards the targets. Returns (Q, error per pose: the last
+    one measured, an upper bound). A pose leaves the iteration one step after it has converged
+    (error below TOL), so the work follows the poses still moving, not the batch."""
     names = joint_names(robot)
     lim = robot.limits
     vals = robot.values
+    Q = np.array(Q, dtype=float)
     err = np.full(Q.shape[0], np.inf)
     full = target_R is not None
+    todo = np.arange(Q.shape[0])
     for _ in range(iters):
-        p, J, Jr, w = tool_points(robot, Q, vals, rod, rotation=True, names=names)
-        e = target_p - p
+        Qt = Q[todo]
+        p, J, Jr, w = tool_points(robot, Qt, vals, rod[todo], rotation=True, names=names)
+        e = target_p[todo] - p
         if full:
             ax = w.axes
-            e_rot = 0.5 * sum(np.cross(ax[k], target_R[:, :, k]) for k in range(3))
+            e_rot = 0.5 * sum(np.cross(ax[k], target_R[todo][:, :, k]) for k in range(3))
             e = np.concatenate([e, e_rot], axis=1)
             J = np.concatenate([J, Jr], axis=1)
-        err = np.abs(e).max(axis=1)
-        if np.all(err < TOL):
-            break
+        err[todo] = np.abs(e).max(axis=1)
+        moving = err[todo] >= TOL
         J = J[:, :, active]
         # dq = Jᵀ (J Jᵀ + λ²I)⁻¹ e, λ small: damped near singularities, Newton-like elsewhere.
         JJt = J @ np.swapaxes(J, 1, 2)
@@ -53,11 +57,26 @@ def _solve(robot, target_p, target_R, Q, rod, active, iters=60):
         y = np.linalg.solve(JJt + lam2 * np.eye(k), e[:, :, None])
         dq = (np.swapaxes(J, 1, 2) @ y)[:, :, 0]
         step = np.clip(dq, -0.5, 0.5)  # rad or m per iteration: keeps the linearisation honest
-        Q = Q.copy()
-        Q[:, active] += step
+        Q[np.ix_(todo, np.flatnonzero(active))] += step
+        # A converged pose takes this one more step, then leaves: at TOL the step is a
+        # Newton step (damping ~1e-6 relative), so it lands at rounding level, and the method's
+        # constraint holds to ~1e-16 m, not merely to TOL.
+        todo = todo[moving]
+        if todo.size == 0:
+            break
     inside = np.all((Q >= lim[:, 0] - 1e-12) & (Q <= lim[:, 1] + 1e-12), axis=1)
     err = np.where(inside, err, np.inf)
     return Q, err
+
+
+def ik_attempts(robot: Robot, target_p: np.ndarray, target_R, Q0: np.ndarray, rod: np.ndarray,
+                active=None) -> tuple[np.ndarray, np.ndarray]:
+    """One IK attempt per row of Q0 towards its own target (p (N,3), R (N,3,3) or None):
+    (Q (N, n), converged (N,) bool: within TOL and inside the limits). For the callers that
+    need the success rate of a target, not only `count` solutions."""
+    active = np.ones(robot.n, dtype=bool) if active is None else np.asarray(active, dtype=bool)
+    Q, err = _solve(robot, target_p, target_R, Q0, rod, active)
+    return Q, err < TOL
 
 
 def solve_ik(robot: Robot, count: int, rng: np.random.Generator, target, rod: float = 0.0,
@@ -96,4 +115,4 @@ def reach(robot: Robot, rng: np.random.Generator, rod: float = 0.0) -> tuple[flo
     return float(dist.min()), float(dist.max())
 
 
-__all__ = ["joint_names", "random_configurations", "solve_ik", "reach"]
+__all__ = ["ik_attempts", "joint_names", "random_configurations", "solve_ik", "reach"]

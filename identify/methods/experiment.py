@@ -20,6 +20,7 @@ from .registry import build_options, get_method
 
 MAX_POSES = 10_000_000  # beyond this a count is a typo; the analysis streams, but the poses are held
 LIMIT_SLACK = 1e-9  # rad or m: readings this far outside a limit are rounding, not a mistake
+POSE_CHUNK = 8192  # poses made per IK batch: bounds its memory (~30 MB) and lets Ctrl-C and progress in
 
 
 @dataclass(frozen=True, eq=False)
@@ -92,12 +93,41 @@ class Experiment:
         return replace(self, Q=self.Q[rows], group=self.group[rows], rod=self.rod[rows])
 
     def with_poses(self, Q, group=None, rod=None, source: str = "poses") -> "Experiment":
-        """The same experiment at other poses (validated as the front door validates them)."""
-        return _attach(self, Q, group, rod, source, lambda k: f"{source}[{k}]")
+        """The same experiment at other poses (validated as the front door validates them; a
+        mismatch with the method's constraint is a warning, see `checks.py`)."""
+        return _attach(self, Q, group, rod, source, lambda k: f"{source}[{k}]", strict=False)
 
-    def make_poses(self, count: int, rng: np.random.Generator) -> "Experiment":
-        Q, g, r = self.method.make_poses(self, count, rng)
+    def make_poses(self, count: int, rng: np.random.Generator, progress=None) -> "Experiment":
+        """The experiment at `count` valid random poses, made by the method in batches of
+        POSE_CHUNK (the same poses as one batch when count <= POSE_CHUNK)."""
+        parts = []
+        for start in range(0, count, POSE_CHUNK):
+            k = min(POSE_CHUNK, count - start)
+            if progress and count > POSE_CHUNK:
+                progress(f"making poses: {start:,} of {count:,}")
+            parts.append(self.method.make_poses(self, k, rng))
+        if not parts:
+            return replace(self, Q=np.zeros((0, self.model.n)), group=np.zeros(0, dtype=int), rod=np.zeros(0))
+        Q, g, r = (np.concatenate([p[i] for p in parts]) for i in range(3))
         return replace(self, Q=Q, group=g, rod=r)
+
+    def without_untouched_points(self) -> tuple["Experiment", list[int]]:
+        """The experiment without the unknown points that no pose touches (their unknowns leave
+        with them; groups renumbered), and the numbers (1-based) of the points dropped. A chosen
+        subset of poses may leave a point untouched; the front door refuses such a poses file,
+        so the selection hands back the experiment its poses file belongs to."""
+        pts = self.settings.get("points") or []
+        if len(pts) < 2 or "group" not in self.method.pose_columns:
+            return self, []
+        used = sorted(set(self.group.tolist()))
+        if len(used) == len(pts):
+            return self, []
+        options = replace(self.options, points=tuple(tuple(pts[g]) for g in used))
+        new = plan(self.robot, self.method, options, fix=self.fixed or None, seed=self.seed)
+        remap = np.full(len(pts), -1)
+        remap[used] = np.arange(len(used))
+        return (replace(new, Q=self.Q, group=remap[self.group], rod=self.rod, source=self.source,
+                        warnings=self.warnings), [g + 1 for g in range(len(pts)) if g not in used])
 
     def file_columns(self) -> dict[str, np.ndarray]:
         """The poses as a poses file holds them: q1..qn of the sensed joints, plus group/rod."""
@@ -106,19 +136,10 @@ class Experiment:
         return cols
 
 
-def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=None, rod=None,
-               poses_file=None, seed: int = 0, convention: str | None = None, gains: bool = False,
-               tip: str | None = None, root: str | None = None, rows_of: str | None = None) -> Experiment:
-    """Build and validate an experiment.
-
-    `robot`: a `Robot`, a built-in name or a YAML path. `method`: a method name (default
-    "pose", or "closed-loop" for a `loop: closed` robot). `options`: the method's options, a
-    mapping (text or numbers) or its Options instance. `fix`: known parameters, a mapping
-    {name or symbol: SI value} or "NAME=VALUE" strings. `poses`: a count of random valid poses
-    (default: the method's) or an (N, n) array with optional `group`/`rod`; or `poses_file`.
-    `tip`, `root`: the chain of a URDF file (see `identify.io.load_urdf`). `rows_of`: the file an
-    array of poses was read from, so that errors name its rows.
-    """
+def plan(robot, method=None, options=None, *, fix=None, seed: int = 0, convention: str | None = None,
+         gains: bool = False, tip: str | None = None, root: str | None = None) -> Experiment:
+    """The experiment before its poses (N = 0): robot, method, options, known parameters, the
+    model, the unknowns and the settings, all validated. `experiment` adds the poses."""
     robot = prepare_robot(robot, convention, gains, tip, root)
     if method is None:
         method = "closed-loop" if robot.closed else "pose"
@@ -137,22 +158,42 @@ def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=
             notes.append(f"--fix changes the nominal {p.symbol} from {_si(old, p)} to {_si(value, p)}.")
     model = mm.robot.with_values(fixed) if fixed else mm.robot
     known = {**mm.known, **fixed}
-    exp = Experiment(m, opts, robot, model, mm.unknowns, np.asarray(mm.unknown_values, dtype=float), known, fixed,
-                     tuple(mm.computed), dict(mm.settings), np.zeros((0, model.n)), np.zeros(0, dtype=int),
-                     np.zeros(0), seed, notes=tuple(notes))
+    return Experiment(m, opts, robot, model, mm.unknowns, np.asarray(mm.unknown_values, dtype=float), known, fixed,
+                      tuple(mm.computed), dict(mm.settings), np.zeros((0, model.n)), np.zeros(0, dtype=int),
+                      np.zeros(0), seed, notes=tuple(notes))
+
+
+def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=None, rod=None,
+               poses_file=None, seed: int = 0, convention: str | None = None, gains: bool = False,
+               tip: str | None = None, root: str | None = None, rows_of: str | None = None,
+               progress=None) -> Experiment:
+    """Build and validate an experiment.
+
+    `robot`: a `Robot`, a built-in name, a YAML path, or a URDF path with the chain from `root` to
+    `tip` (see `identify.io.load_urdf`). `method`: a method name (default
+    "pose", or "closed-loop" for a `loop: closed` robot). `options`: the method's options, a
+    mapping (text or numbers) or its Options instance. `fix`: known parameters, a mapping
+    {name or symbol: SI value} or "NAME=VALUE" strings. `poses`: a count of random valid poses
+    (default: the method's) or an (N, n) array with optional `group`/`rod`; or `poses_file`.
+    Poses given are checked against the method (`Method.check_poses`): a gross mismatch in a
+    poses file is an error naming the file; anything less, or in an array, a warning. `progress`: a callable taking a short
+    message, called while the poses are made or read. `rows_of`: the file an array of poses was
+    read from, so that errors name its rows.
+    """
+    exp = plan(robot, method, options, fix=fix, seed=seed, convention=convention, gains=gains, tip=tip, root=root)
     if poses_file is not None:
         if poses is not None:
             raise InputError("give either a pose count/array or a poses file, not both", "--poses-file")
-        return attach_poses_file(exp, poses_file)
+        return attach_poses_file(exp, poses_file, progress)
     if poses is None or isinstance(poses, (int, np.integer)) and not isinstance(poses, bool):
-        count = m.default_poses if poses is None else int(poses)
-        _check_count(m, count, "--poses")
-        rng = np.random.default_rng(seed)
-        return replace(exp.make_poses(count, rng), source=f"{count} random valid poses (seed {seed})")
+        count = exp.method.default_poses if poses is None else int(poses)
+        _check_count(exp.method, count, "--poses")
+        rng = np.random.default_rng(exp.seed)
+        return replace(exp.make_poses(count, rng, progress), source=f"{count} random valid poses (seed {exp.seed})")
     if isinstance(poses, (bool, float, str)):
-        raise InputError(f"expected a pose count or an (N, {model.n}) array, got {poses!r}", "--poses")
+        raise InputError(f"expected a pose count or an (N, {exp.model.n}) array, got {poses!r}", "--poses")
     if rows_of is not None:
-        return _attach(exp, poses, group, rod, rows_of, lambda k: f"{rows_of}: row {k + 2}")
+        return _attach(exp, poses, group, rod, rows_of, lambda k: f"{rows_of}: row {k + 2}", strict=True)
     return exp.with_poses(poses, group, rod, source="poses")
 
 
@@ -172,15 +213,15 @@ def prepare_robot(robot, convention: str | None = None, gains: bool = False, tip
     return robot
 
 
-def attach_poses_file(exp: Experiment, path) -> Experiment:
+def attach_poses_file(exp: Experiment, path, progress=None) -> Experiment:
     """The experiment at the poses of a poses file (q1..qn, plus the method's group/rod)."""
     path = str(path)
     optional = tuple(i for i, j in enumerate(exp.model.joints) if j.passive)
-    Q, cols = read_poses(path, exp.model.n, exp.method.pose_columns, optional)
-    return _attach(exp, Q, cols.get("group"), cols.get("rod"), path, lambda k: f"{path}: row {k + 2}")
+    Q, cols = read_poses(path, exp.model.n, exp.method.pose_columns, optional, max_rows=MAX_POSES, progress=progress)
+    return _attach(exp, Q, cols.get("group"), cols.get("rod"), path, lambda k: f"{path}: row {k + 2}", strict=True)
 
 
-def _attach(exp: Experiment, Q, group, rod, source: str, at) -> Experiment:
+def _attach(exp: Experiment, Q, group, rod, source: str, at, strict: bool) -> Experiment:
     try:
         Q = np.array(Q, dtype=float)
     except (TypeError, ValueError):
@@ -205,7 +246,11 @@ def _attach(exp: Experiment, Q, group, rod, source: str, at) -> Experiment:
             raise InputError(f"expected {Q.shape[0]} values, one per pose", f"{source}: {name}")
     staged = replace(exp, Q=Q, group=np.zeros(Q.shape[0], dtype=int), rod=np.zeros(Q.shape[0]))
     g, r = exp.method.labels(staged, group, rod, at)
-    return replace(staged, group=g, rod=r, source=source)
+    attached = replace(staged, group=g, rod=r, source=source)
+    found = exp.method.check_poses(attached, source, strict)
+    if found:
+        attached = replace(attached, warnings=(*attached.warnings, *found))
+    return attached
 
 
 def parse_fix(fix, robot: Robot, computed=()) -> dict[str, float]:
@@ -270,5 +315,5 @@ def _check_count(method: Method, count: int, where: str) -> None:
         raise InputError(f"{count} poses is more than the {MAX_POSES:,} this tool takes", where)
 
 
-__all__ = ["Experiment", "attach_poses_file", "check_seed", "experiment", "only_experiment", "parse_fix",
-           "prepare_robot"]
+__all__ = ["Experiment", "MAX_POSES", "attach_poses_file", "check_seed", "experiment", "only_experiment", "parse_fix",
+           "plan", "prepare_robot"]

@@ -1,12 +1,11 @@
 """The analysis report in Markdown (the reference tables' layout), CSV or JSON."""
 from __future__ import annotations
 
-import json
 
 from ..analysis import Analysis, Status
 from ..analysis.rank import RTOL
 from ..analysis.wording import estimated_text
-from .tables import csv_text, markdown_table
+from .tables import csv_text, json_text, markdown_table
 
 
 def status_text(p) -> str:
@@ -25,7 +24,7 @@ def note_text(p) -> str:
 
 
 def to_json(a: Analysis) -> str:
-    return json.dumps(a.to_dict(), indent=2, ensure_ascii=False) + "\n"
+    return json_text(a.to_dict())
 
 
 def to_csv(a: Analysis) -> str:

@@ -7,25 +7,14 @@ in µrad/m for compliances, so that a calibration's small numbers read without e
 """
 from __future__ import annotations
 
-import json
 import math
 
 from ..estimation.calibrate import Calibration
 from ..estimation.montecarlo import MonteCarlo
-from .tables import csv_text, markdown_table
+from .tables import csv_text, json_text, markdown_table
 
 _LEN = {"m": 1.0, "mm": 1e-3}
 _ANG = {"deg": math.pi / 180.0, "rad": 1.0}
-
-
-def _json_safe(value):
-    if isinstance(value, dict):
-        return {k: _json_safe(v) for k, v in value.items()}
-    if isinstance(value, list):
-        return [_json_safe(v) for v in value]
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
 
 
 def _um(x) -> str:
@@ -69,7 +58,7 @@ class _Units:
 
 
 def calibration_json(cal: Calibration) -> str:
-    return json.dumps(_json_safe(cal.to_dict()), indent=2, ensure_ascii=False) + "\n"
+    return json_text(cal.to_dict())
 
 
 def calibration_csv(cal: Calibration) -> str:
@@ -204,7 +193,7 @@ def _mark(status: str) -> str:
 
 
 def monte_carlo_json(mc: MonteCarlo) -> str:
-    return json.dumps(_json_safe(mc.to_dict()), indent=2, ensure_ascii=False) + "\n"
+    return json_text(mc.to_dict())
 
 
 _MC_COLS = ["poses", "count", "solver", "trials", "converged", "before_median", "before_p95", "after_median",

@@ -4,13 +4,18 @@ from __future__ import annotations
 from ..analysis import Analysis
 from ..design import Selection
 from ..estimation import Calibration, MonteCarlo
-from . import analysis_report, calibration_report, html, selection_report
+from ..model import Robot
+from . import analysis_report, calibration_report, html, jacobian_table, robot_table, selection_report
 
 REGISTRY: dict[type, dict] = {
     Analysis: {**analysis_report.FORMATS, "html": html.analysis_html},
     Selection: {**selection_report.FORMATS, "html": html.selection_html},
     Calibration: calibration_report.CALIBRATION_FORMATS,
     MonteCarlo: calibration_report.MONTE_CARLO_FORMATS,
+    Robot: robot_table.FORMATS,
+    robot_table.RobotList: robot_table.LIST_FORMATS,
+    jacobian_table.JacobianTable: jacobian_table.FORMATS,
+    jacobian_table.SymbolicJacobian: jacobian_table.SYMBOLIC_FORMATS,
 }
 
 

@@ -322,6 +322,37 @@ def predicted_observed_figure(predicted, observed, title: str, unit: str = "m", 
     return fig
 
 
-__all__ = ["analysis_figures", "coverage_figure", "criterion_figure", "parameters_figure", "png_bytes",
-           "predicted_observed_figure", "rank_sweep_figure", "residuals_figure", "save", "selection_figures",
-           "singular_values_figure", "status_figure", "validation_rms_figure", "write_figures"]
+def calibration_figures(cal) -> dict:
+    """{file stem: Figure} for a `Calibration`: residuals before and after, Δ ± σ per estimated
+    parameter (the method's unknowns, starts rather than nominal values, are left out)."""
+    e = cal.experiment
+    name = f"{e.model.name} / {e.method.name}, {e.n_poses} poses"
+    figs = {"residuals": residuals_figure(cal.before, cal.after, f"Residuals before and after calibration: {name}")}
+    est = [p for p in cal.parameters if p.estimated and p.sigma is not None]
+    if est:
+        figs["parameters"] = parameters_figure([p.parameter.symbol for p in est], [p.delta for p in est],
+                                               [p.sigma for p in est], [p.parameter.unit.si for p in est],
+                                               f"Estimated parameters, Δ ± σ: {name}")
+    return figs
+
+
+def monte_carlo_figures(mc) -> dict:
+    """{file stem: Figure} for a `MonteCarlo`: validation RMS per solver (converged trials) for
+    each pose set, and predicted against observed accuracy per (pose set, solver)."""
+    figs = {}
+    for s in mc.sets:
+        rms = {st.solver: st.validation_rms[st.converged] for st in s.solvers}
+        figs[f"validation-{s.name}"] = validation_rms_figure(
+            rms, f"Validation RMS over {mc.trials} trials: {mc.robot} / {mc.method}, {s.poses} {s.name} poses")
+    rows = mc.summary()
+    figs["predicted-observed"] = predicted_observed_figure(
+        [r["predicted_rms"] for r in rows], [r["after_rms"] for r in rows],
+        f"Predicted against observed accuracy: {mc.robot} / {mc.method}",
+        labels=[f"{r['poses']}, {r['solver']}" for r in rows])
+    return figs
+
+
+__all__ = ["analysis_figures", "calibration_figures", "coverage_figure", "criterion_figure", "monte_carlo_figures",
+           "parameters_figure", "png_bytes", "predicted_observed_figure", "rank_sweep_figure", "residuals_figure",
+           "save", "selection_figures", "singular_values_figure", "status_figure", "validation_rms_figure",
+           "write_figures"]

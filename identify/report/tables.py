@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import csv
 import io
+import json
+import math
 
 from tabulate import tabulate
 
@@ -29,4 +31,20 @@ def csv_text(headers, rows) -> str:
     return buf.getvalue()
 
 
-__all__ = ["csv_text", "markdown_table"]
+def json_text(doc) -> str:
+    """A document as indented UTF-8 JSON text; NaN and infinities become null (JSON has no such
+    numbers, and `json.dumps` would write the invalid `NaN`)."""
+    return json.dumps(_finite(doc), indent=2, ensure_ascii=False) + "\n"
+
+
+def _finite(value):
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_finite(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+__all__ = ["csv_text", "json_text", "markdown_table"]

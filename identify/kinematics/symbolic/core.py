@@ -35,9 +35,9 @@ takes minutes. With parameters symbolic the entries are left as the walk builds 
 of sines and cosines, unexpanded, sharing sub-trees); `lambdify_jacobian` compiles them with a
 DAG-aware common-subexpression elimination.
 
-Nominal PUMA 560 or UR5 columns take a fraction of a second; a "calibrated" 6-axis arm (no
-round angles, so nothing drops out) takes seconds and pages of output. `benchmarks/
-bench_symbolic.py` measures both.
+Nominal PUMA 560 or UR5 columns take a fraction of a second (0.4-0.5 s, ~400-700 operations); a
+"calibrated" 6-axis arm (every angle and length off its round value, so nothing drops out) takes
+~40 s and ~300x the size. `benchmarks/bench_symbolic.py` measures both.
 
 sympy is imported inside the functions only: importing this module is cheap (the CLI imports it
 lazily, and must start fast).
