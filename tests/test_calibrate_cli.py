@@ -126,6 +126,7 @@ def test_bad_data_exits_2_naming_file_and_row_and_writes_nothing(case, tmp_path,
     (["--holdout", "1.5"], "--holdout"),
     (["--k-sigma", "-1"], "--k-sigma"),
     (["--output-robot", "cal.txt"], "--output-robot"),
+    (["--noise", "1e300m"], "beyond the bound of 1000 m"),
 ])
 def test_bad_options_exit_2(argv, needle, data, tmp_path, capsys):
     code, out, err = run(["calibrate", "puma560", "--method", "position", "--data", str(data / "data.csv")]
@@ -140,6 +141,9 @@ def test_bad_options_exit_2(argv, needle, data, tmp_path, capsys):
     (["--noise=-3um"], "at least 0"),
     (["--monte-carlo", "0"], "--monte-carlo"),
     (["--solver", "gn"], "only with --monte-carlo"),
+    (["--errors", "1e300m"], "beyond the bound of 1000 m"),  # no overflow, no numpy warning
+    (["--errors", "1mm,2000rad"], "beyond the bound of 1000 rad"),
+    (["--errors", "1mm,0.1deg,2rad/m", "--compliance"], "beyond the bound of 1 rad/m"),
 ])
 def test_bad_simulate_options_exit_2(argv, needle, tmp_path, capsys):
     out = tmp_path / "d.csv"
@@ -155,3 +159,28 @@ def test_a_plane_column_with_two_planes_is_refused(tmp_path, capsys):
     out.write_text("\n".join([lines[0] + ",plane"] + [ln + f",{k % 2}" for k, ln in enumerate(lines[1:])]) + "\n")
     code, _, err = run(["calibrate", "puma560", "--method", "plane", "--data", str(out)], capsys)
     assert code == 2 and "one plane" in err
+
+
+def test_validating_on_the_fitted_file_is_refused(data, capsys):
+    """Validation on the poses the fit has seen would report the fit residual as accuracy."""
+    path = data / "data.csv"
+    code, out, err = run(["calibrate", "puma560", "--method", "position", "--data", str(path),
+                          "--validate", str(path.parent / "." / path.name)], capsys)
+    assert code == 2 and "--validate" in err and "the --data file" in err and out == ""
+
+
+def test_an_exact_fit_says_so_and_warnings_reach_stderr_when_the_report_is_a_file(data, tmp_path, capsys):
+    """2 poses × 3 rows for the 6 parameters those poses identify: no residual is left to
+    estimate the noise from. The Markdown report written to a file lists the warning, and
+    stderr repeats it (only a report printed on stdout carries it alone)."""
+    lines = (data / "data.csv").read_text().splitlines()
+    two = tmp_path / "two.csv"
+    two.write_text("\n".join(lines[:3]) + "\n")
+    report = tmp_path / "cal.md"
+    code, out, err = run(["calibrate", "puma560", "--method", "position", "--data", str(two), "--output", str(report)],
+                         capsys)
+    assert code == 0, err
+    assert "6 residual rows for 6 unknowns: the fit is exact" in report.read_text()
+    assert "warning: 6 residual rows for 6 unknowns" in err
+    code, out, err = run(["calibrate", "puma560", "--method", "position", "--data", str(two)], capsys)
+    assert code == 0 and "the fit is exact" in out and err == ""

@@ -9,7 +9,7 @@ from ..report import formats, render
 from ..report.plots import analysis_figures, png_bytes
 from .arguments import (add_experiment_arguments, add_output_arguments, add_plots_argument, checked_output,
                         experiment_kwargs, plots_folder)
-from .progress import Progress, warn
+from .progress import Progress, warn_unless_shown
 
 
 def add_analyze(sub) -> None:
@@ -42,7 +42,5 @@ def run_analyze(args) -> int:
             for stem, fig in analysis_figures(result, result.sweep).items():
                 write_bytes(png_bytes(fig), folder / f"{stem}.png", "--plots")
     emit([(render(result, args.format), target, args.format == "json")], args.ascii)
-    if args.format != "md":  # Markdown has them in the report
-        for w in result.warnings:
-            warn("analyze", w)
+    warn_unless_shown("analyze", result.warnings, args.format, target)
     return 0

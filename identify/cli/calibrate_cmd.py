@@ -11,7 +11,7 @@ from ..report import formats, render
 from ..report.plots import calibration_figures, png_bytes
 from .arguments import (add_experiment_arguments, add_output_arguments, add_plots_argument, checked_output,
                         experiment_kwargs, plots_folder)
-from .progress import Progress, warn
+from .progress import Progress, warn_unless_shown
 
 
 def add_calibrate(sub) -> None:
@@ -68,9 +68,7 @@ def run_calibrate(args) -> int:
         outputs.append((_robot_text(args, cal, urdf_in), robot_target, False))
     outputs.append((render(cal, args.format), target, args.format == "json"))
     emit(outputs, args.ascii)
-    if args.format != "md":
-        for w in cal.warnings:
-            warn("calibrate", w)
+    warn_unless_shown("calibrate", cal.warnings, args.format, target)
     return 0
 
 

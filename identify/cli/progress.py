@@ -53,4 +53,13 @@ def warn(command: str, message: str) -> None:
     say(command, "warning", message)
 
 
-__all__ = ["Progress", "say", "warn"]
+def warn_unless_shown(command: str, warnings, fmt: str, target) -> None:
+    """The report's warnings on stderr, unless a Markdown report, which lists them, is what
+    stdout shows (target None): a report written to a file, or CSV/JSON, must not hide them."""
+    if fmt == "md" and target is None:
+        return
+    for w in warnings:
+        warn(command, w)
+
+
+__all__ = ["Progress", "say", "warn", "warn_unless_shown"]

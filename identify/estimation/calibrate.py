@@ -12,6 +12,8 @@ step), for every measurement method.
 """
 from __future__ import annotations
 
+import os
+
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -155,6 +157,9 @@ def calibrate(robot, method=None, options=None, *, data=None, observation=None, 
             vrows = np.arange(ve.n_poses) + 1
             vsource = "separate validation poses"
         else:
+            if from_file and _same_file(data, validate_data):
+                raise InputError(f"{validate_data} is the --data file: validation needs poses the fit has not seen "
+                                 "(measure others, or use --holdout)", "--validate")
             ve, vo = read_measurements(exp, validate_data, angles)
             vrows, vsource = np.arange(ve.n_poses) + 2, str(validate_data)
         val = (ve, vo, vsource, vrows)
@@ -182,6 +187,13 @@ def calibrate(robot, method=None, options=None, *, data=None, observation=None, 
     return _result(f, analysis, est, obs, rows, flagged_rows, dropped, val, sigma,
                    dict(solver=solver, loss=loss, include_weak=include_weak, holdout=holdout, k_sigma=k_sigma,
                         seed=seed, data=str(data) if from_file else "arrays"))
+
+
+def _same_file(a, b) -> bool:
+    try:
+        return os.path.samefile(a, b)
+    except OSError:  # one of them does not exist: the reader names it
+        return False
 
 
 def analysis_at(exp, obs) -> Analysis:
@@ -252,6 +264,9 @@ def _result(f: Fit, analysis, est, obs, rows, flagged_rows, dropped, val, sigma,
         warnings.append(f"{len(flagged_rows)} outlier pose(s) above {settings['k_sigma']:g}σ (rows "
                         f"{', '.join(str(int(r)) for r in flagged_rows[:12])}{'…' if len(flagged_rows) > 12 else ''}); "
                         "--drop-outliers removes them and refits")
+    if len(sol.fun) <= P.size:
+        warnings.append(f"{len(sol.fun)} residual rows for {P.size} unknowns: the fit is exact, so the noise, the σ "
+                        "and the outliers cannot be estimated from the residual; measure more poses")
     if any(p.estimated and p.status is Status.WEAK for p in params):
         warnings.append("● weak parameters are estimated (--include-weak): their σ is large by nature")
     robot = exp.method.user_robot(exp, f.values)

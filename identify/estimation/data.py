@@ -95,7 +95,8 @@ def read_measurements(exp_template, path, angles: str = "rad"):
     of an experiment already built."""
     Q, cols = read_columns(exp_template.method, exp_template.model, exp_template.settings, path, angles)
     where = str(path)  # validated as the front door validates poses (limits, counts, labels)
-    exp = _attach(exp_template, Q, cols.get("group"), cols.get("rod"), where, lambda k: f"{where}: row {k + 2}")
+    exp = _attach(exp_template, Q, cols.get("group"), cols.get("rod"), where, lambda k: f"{where}: row {k + 2}",
+                  strict=True)  # a file: poses of another method or robot are refused, as for --data
     return exp, observation_from_columns(exp, cols, where)
 
 

@@ -10,6 +10,7 @@ MAX_JOINTS = 100  # rows of a robot: the analysis is O(p³) in its 4·n paramete
 MAX_ROBOT_FILE_BYTES = 16 * 2 ** 20  # a robot file is a few kB; 16 MiB is no robot file
 MAX_FIELD_CHARS = 100_000  # one CSV field: a number has at most a few dozen characters
 MAX_POINTS = 100  # unknown points of one experiment (3 unknowns each)
+MAX_COMPLIANCE = 1.0  # rad/m: a joint that turns 1 rad per metre of gravity lever is not a stiff arm
 
-__all__ = ["MAX_ANGLE", "MAX_FIELD_CHARS", "MAX_GAIN", "MAX_JOINTS", "MAX_LENGTH", "MAX_POINTS",
+__all__ = ["MAX_ANGLE", "MAX_COMPLIANCE", "MAX_FIELD_CHARS", "MAX_GAIN", "MAX_JOINTS", "MAX_LENGTH", "MAX_POINTS",
            "MAX_ROBOT_FILE_BYTES"]

@@ -12,11 +12,14 @@ from dataclasses import dataclass
 
 from ..errors import InputError
 from ..model import Unit
+from .bounds import MAX_ANGLE, MAX_COMPLIANCE, MAX_GAIN, MAX_LENGTH
 
 LENGTHS = {"m": 1.0, "cm": 1e-2, "mm": 1e-3, "um": 1e-6, "µm": 1e-6, "μm": 1e-6, "nm": 1e-9}
 ANGLES = {"rad": 1.0, "mrad": 1e-3, "urad": 1e-6, "µrad": 1e-6, "deg": math.pi / 180.0,
           "arcmin": math.pi / 10800.0, "arcsec": math.pi / 648000.0}
 COMPLIANCES = {"rad/m": 1.0, "mrad/m": 1e-3, "urad/m": 1e-6, "µrad/m": 1e-6}
+_BOUNDS = {Unit.LENGTH: (MAX_LENGTH, "m"), Unit.ANGLE: (MAX_ANGLE, "rad"), Unit.GAIN: (MAX_GAIN, ""),
+           Unit.COMPLIANCE: (MAX_COMPLIANCE, "rad/m")}
 _NUMBER = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(\S*)\s*$")
 
 
@@ -51,6 +54,9 @@ def quantity(text: str, where: str) -> tuple[float, Unit]:
         v, kind = value, Unit.GAIN
     if not math.isfinite(v) or v < 0:
         raise InputError(f"must be a finite size of at least 0, got {text!r}", where)
+    bound, unit_si = _BOUNDS[kind]
+    if v > bound:  # a unit mistake: products of such sizes overflow (io/bounds.py)
+        raise InputError(f"{text!r} is beyond the bound of {bound:g} {unit_si}".rstrip(), where)
     return v, kind
 
 

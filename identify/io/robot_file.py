@@ -13,7 +13,7 @@ import yaml
 
 from ..errors import InputError
 from ..model import CONVENTIONS, Joint, Robot
-from .bounds import MAX_ANGLE, MAX_GAIN, MAX_JOINTS, MAX_LENGTH, MAX_POINTS, MAX_ROBOT_FILE_BYTES
+from .bounds import MAX_ANGLE, MAX_COMPLIANCE, MAX_GAIN, MAX_JOINTS, MAX_LENGTH, MAX_POINTS, MAX_ROBOT_FILE_BYTES
 from .urdf import is_urdf, load_urdf
 
 MODELS_DIR = Path(__file__).resolve().parent.parent / "models"
@@ -265,8 +265,8 @@ def _joint(row, i: int, conv: str, u: _Units, at) -> Joint:
     if "compliance" in row:  # file units: angle per length (deg/mm in a deg, mm file)
         if jtype != "R":
             raise InputError("only a revolute joint has a compliance", at(f"{w}.compliance"))
-        # Bounded at 1 rad per metre of gravity lever: a real joint deflects ~1e-4 rad/m.
-        compliance = _scaled(row["compliance"], u.A / u.L, 1.0, f"{u.au}/{u.lu}", at(f"{w}.compliance"))
+        # Bounded (MAX_COMPLIANCE, 1 rad per metre of gravity lever): a real joint deflects ~1e-4 rad/m.
+        compliance = _scaled(row["compliance"], u.A / u.L, MAX_COMPLIANCE, f"{u.au}/{u.lu}", at(f"{w}.compliance"))
     return Joint(jtype, vals["a"], vals.get("d", 0.0), vals["alpha"], vals["theta"], beta, limits, passive, gain,
                  compliance)
 
