@@ -148,6 +148,15 @@ def test_bad_chains_exit_2_with_one_line(capsys, args, words):
      '<child link="b"/><axis xyz="0 0 0"/></joint></robot>', ["joint j", "not a direction"]),
     ('<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="revolute"><parent link="a"/>'
      '<child link="b"/><limit lower="1" upper="-1" effort="1" velocity="1"/></joint></robot>', ["joint j", "limits"]),
+    ('<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="continuous"><parent link="a"/>'
+     '<child link="b"/><origin xyz="nan 0 0"/></joint></robot>', ["joint j", "origin is not finite"]),
+    ('<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="continuous"><parent link="a"/>'
+     '<child link="b"/><origin rpy="inf 0 0"/></joint></robot>', ["joint j", "origin is not finite"]),
+    ('<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="continuous"><parent link="a"/>'
+     '<child link="b"/><origin xyz="0 0 1e9"/></joint></robot>', ["joint j", "beyond the bound of 1000 m"]),
+    ('<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="revolute"><parent link="a"/>'
+     '<child link="b"/><limit lower="-1e9" upper="1" effort="1" velocity="1"/></joint></robot>',
+     ["joint j", "beyond the bound of 1000 rad"]),
 ])
 def test_bad_files_exit_2(tmp_path, capsys, text, words):
     path = tmp_path / "bad.urdf"

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import logging
 import math
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -22,6 +23,7 @@ import numpy as np
 from ..errors import InputError
 from ..model import Joint, Robot
 from ..model.rotations import rpy_from_rotation
+from .bounds import MAX_ANGLE, MAX_LENGTH
 
 URDF_SUFFIXES = (".urdf",)
 MOVING = {"revolute": "R", "continuous": "R", "prismatic": "P"}
@@ -67,7 +69,10 @@ def _parse(path: str):
     log.propagate = False  # yourdfpy logs XML errors and then recovers: they are ours to report
     model, problem = None, None
     try:
-        model = yourdfpy.URDF.load(path, build_scene_graph=False, load_meshes=False)
+        # A non-finite rpy makes trimesh's sin/cos warn; _origin refuses it with the joint's name.
+        with warnings.catch_warnings(), np.errstate(invalid="ignore", over="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)
+            model = yourdfpy.URDF.load(path, build_scene_graph=False, load_meshes=False)
     except (ValueError, TypeError, AttributeError, KeyError, IndexError) as exc:
         problem = (f"not a valid URDF ({type(exc).__name__}: {exc}); a joint or link may lack a required element "
                    "or attribute, or hold a non-number")
@@ -174,8 +179,15 @@ def _listing(names) -> str:
     return shown + (f" and {len(names) - MAX_LISTED} more" if len(names) > MAX_LISTED else "")
 
 
-def _origin(j) -> np.ndarray:
-    return np.eye(4) if j.origin is None else np.asarray(j.origin, dtype=float)
+def _origin(j, where: str) -> np.ndarray:
+    """The joint's origin as a 4x4; refused when not finite or farther than MAX_LENGTH (a
+    unit mistake: products of such values overflow, io/bounds.py)."""
+    O = np.eye(4) if j.origin is None else np.asarray(j.origin, dtype=float)
+    if not np.all(np.isfinite(O)):
+        raise InputError("origin is not finite (xyz and rpy must be numbers)", where)
+    if np.abs(O[:3, 3]).max() > MAX_LENGTH:
+        raise InputError(f"origin xyz {O[:3, 3].tolist()} is beyond the bound of {MAX_LENGTH:g} m", where)
+    return O
 
 
 def _axis(j, where: str) -> tuple[float, float, float]:
@@ -194,6 +206,9 @@ def _limits(j, where: str, kind: str):
     lo, hi = float(lim.lower), float(lim.upper)
     if not (math.isfinite(lo) and math.isfinite(hi)):
         raise InputError("limits must be finite", where)
+    bound, unit = (MAX_ANGLE, "rad") if kind == "revolute" else (MAX_LENGTH, "m")
+    if max(abs(lo), abs(hi)) > bound:
+        raise InputError(f"limits [{lo:g}, {hi:g}] are beyond the bound of {bound:g} {unit}", where)
     if lo >= hi:
         raise InputError(f"limits [{lo:g}, {hi:g}] leave the {kind} joint no motion", where)
     return (lo, hi)
@@ -206,12 +221,12 @@ def robot_from_chain(chain: Chain) -> Robot:
     joints: list[Joint] = []
     fixed = np.eye(4)
     for j in chain.joints:
-        if j.type == "fixed":
-            fixed = fixed @ _origin(j)
-            continue
         where = f"{chain.path}: joint {j.name}"
+        if j.type == "fixed":
+            fixed = fixed @ _origin(j, where)
+            continue
         kind = MOVING[j.type]
-        O = fixed @ _origin(j)
+        O = fixed @ _origin(j, where)
         fixed = np.eye(4)
         x, y, z = (float(v) + 0.0 for v in O[:3, 3])
         joints.append(Joint(kind, limits=_limits(j, where, "revolute" if kind == "R" else "prismatic"),
