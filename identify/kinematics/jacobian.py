@@ -89,8 +89,11 @@ def _columns(robot: Robot, w, names, index, rotation: bool):
     gain_of = {s.gain: k for k, s in enumerate(robot.steps) if s.gain >= 0}
     N = w.origin.shape[0]
     p = w.origin
-    Jp = np.empty((N, 3, len(names)))
-    Jr = np.empty((N, 3, len(names))) if rotation else None
+    # One (N, 6, p) buffer when rotations are wanted: Jp and Jr are its halves, so the pose
+    # Jacobian's (N·6, p) rows are a reshape of it, not a concatenated copy (`jacobian`).
+    J = np.empty((N, 6 if rotation else 3, len(names)))
+    Jp = J[:, :3]
+    Jr = J[:, 3:] if rotation else None
     for c, nm in enumerate(names):
         k = index[nm]
         if k in owner:
@@ -127,6 +130,8 @@ def jacobian(robot: Robot, Q, measure: str = "position", values: np.ndarray | No
     _, Jp, Jr, _ = jacobian_blocks(robot, Q, values, names, rotation=measure == "pose")
     if measure == "position":
         return Jp.reshape(-1, Jp.shape[2])
+    if Jp.base is not None and Jp.base is Jr.base and Jp.base.shape[1] == 6:  # the halves of one buffer
+        return Jp.base.reshape(-1, Jp.shape[2])
     return np.concatenate([Jp, Jr], axis=1).reshape(-1, Jp.shape[2])
 
 
