@@ -113,10 +113,17 @@ def test_monte_carlo_figures():
     rng = np.random.default_rng(2)
     rms = {"lm": rng.uniform(1e-4, 2e-4, 30), "sr-inverse": rng.uniform(1e-4, 3e-4, 30)}
     (ax,) = labelled(plots.validation_rms_figure(rms, "validation"))
-    assert [t.get_text() for t in ax.get_xticklabels()] == ["lm", "sr-inverse"] and "mm" in ax.get_ylabel()
+    # accuracies below 1 mm are shown in µm (0.1-0.3 mm -> 100-300 µm)
+    assert [t.get_text() for t in ax.get_xticklabels()] == ["lm", "sr-inverse"] and "µm" in ax.get_ylabel()
     (ax,) = labelled(plots.predicted_observed_figure([1e-4, 2e-4], [1.1e-4, 2.5e-4], "accuracy", labels=["lm", "sr"]))
-    np.testing.assert_allclose(ax.get_lines()[0].get_xdata(), [0.1, 0.2])
+    np.testing.assert_allclose(ax.get_lines()[0].get_xdata(), [100.0, 200.0])
     assert "predicted" in ax.get_xlabel() and "observed" in ax.get_ylabel()
+    (ax,) = labelled(plots.predicted_observed_figure([2e-3], [3e-3], "accuracy", labels=["random, lm"]))
+    assert "mm" in ax.get_xlabel()
+    # solvers that reach the same minimum share one label, not four labels drawn over each other
+    (ax,) = labelled(plots.predicted_observed_figure([1e-5] * 3, [1.2e-5] * 3, "same",
+                                                     labels=["random, lm", "random, gn", "chosen, lm"]))
+    assert [t.get_text() for t in ax.texts] == ["random: lm, gn; chosen: lm"]
 
 
 def test_png_is_deterministic():

@@ -227,6 +227,16 @@ def _display(unit: str) -> tuple[float, str]:
     return DISPLAY[unit]
 
 
+def _display_for(unit: str, values) -> tuple[float, str]:
+    """`_display`, but micrometres for lengths all below 1 mm (calibrated accuracies are tens of
+    µm: 0.016 mm on an axis reads worse than 16 µm)."""
+    v = np.abs(np.asarray(values, dtype=float))
+    v = v[np.isfinite(v)]
+    if unit == "m" and v.size and v.max() < 1e-3:
+        return 1e6, "µm"
+    return _display(unit)
+
+
 def _norms(r) -> np.ndarray:
     r = np.asarray(r, dtype=float)
     return np.linalg.norm(r, axis=1) if r.ndim == 2 else np.abs(r)
@@ -283,8 +293,8 @@ def parameters_figure(symbols, delta, sigma, units, title: str):
 
 def validation_rms_figure(rms_by_solver: dict, title: str, unit: str = "m"):
     """The distribution of validation RMS over Monte Carlo trials, one box per solver."""
-    f, shown = _display(unit)
     names = list(rms_by_solver)
+    f, shown = _display_for(unit, np.concatenate([np.ravel(rms_by_solver[k]) for k in names]) if names else [])
     data = [np.asarray(rms_by_solver[k], dtype=float) * f for k in names]
     fig, ax = _figure(max(6.0, 1.4 * len(names) + 3), 4.5)
     ax = ax[0, 0]
@@ -302,15 +312,23 @@ def validation_rms_figure(rms_by_solver: dict, title: str, unit: str = "m"):
 
 def predicted_observed_figure(predicted, observed, title: str, unit: str = "m", labels=None):
     """Predicted against observed accuracy (one point per trial or per solver), with y = x."""
-    f, shown = _display(unit)
+    f, shown = _display_for(unit, np.r_[np.ravel(predicted), np.ravel(observed)])
     p, o = np.asarray(predicted, dtype=float) * f, np.asarray(observed, dtype=float) * f
     fig, ax = _figure(6, 5.5)
     ax = ax[0, 0]
     ax.plot(p, o, "o", color="#1565c0", alpha=0.7)
-    if labels is not None:
-        for x, y, t in zip(p, o, labels):
-            ax.annotate(str(t), (x, y), textcoords="offset points", xytext=(4, 4), fontsize=8)
     top = max(p.max(initial=0.0), o.max(initial=0.0)) * 1.1 or 1.0
+    if labels is not None:
+        # Points that coincide (solvers reaching the same minimum) share one label, listed once;
+        # labels go left of points in the right half so that none leaves the axes.
+        spots: dict = {}
+        for x, y, t in zip(p, o, labels):
+            key = (round(float(x) / top, 3), round(float(y) / top, 3))
+            spots.setdefault(key, [x, y, []])[2].append(str(t))
+        for x, y, ts in spots.values():
+            right = x > 0.5 * top
+            ax.annotate(_joined(ts), (x, y), textcoords="offset points", xytext=(-6, -12) if right else (6, 4),
+                        ha="right" if right else "left", fontsize=8)
     ax.plot([0, top], [0, top], "--", color="black", lw=1, label="observed = predicted")
     ax.set_xlim(0, top)
     ax.set_ylim(0, top)
@@ -320,6 +338,15 @@ def predicted_observed_figure(predicted, observed, title: str, unit: str = "m", 
     ax.grid(True, alpha=0.3)
     ax.legend(loc="upper left", fontsize=9)
     return fig
+
+
+def _joined(labels: list[str]) -> str:
+    """'random, lm', 'random, gn' -> 'random: lm, gn' (one prefix per group, in order)."""
+    groups: dict = {}
+    for t in labels:
+        head, _, tail = t.partition(", ")
+        groups.setdefault(head, []).append(tail)
+    return "; ".join(f"{h}: {', '.join(x for x in ts if x)}" if any(ts) else h for h, ts in groups.items())
 
 
 def calibration_figures(cal) -> dict:
