@@ -184,3 +184,22 @@ def test_an_exact_fit_says_so_and_warnings_reach_stderr_when_the_report_is_a_fil
     assert "warning: 6 residual rows for 6 unknowns" in err
     code, out, err = run(["calibrate", "puma560", "--method", "position", "--data", str(two)], capsys)
     assert code == 0 and "the fit is exact" in out and err == ""
+
+
+def test_a_logs_extra_columns_are_skipped_and_named(data, capsys):
+    """Real logs carry timestamps; issue 10: extra data columns are ignored, and the report says
+    which (a poses file for the analysis still refuses them)."""
+    lines = (data / "data.csv").read_text().splitlines()
+    log = data / "log.csv"
+    log.write_text("\n".join([lines[0] + ",timestamp,temp"]
+                             + [ln + f",2026-12-17T07:{k:02d},21.5" for k, ln in enumerate(lines[1:])]) + "\n")
+    code, out, err = run(["calibrate", "puma560", "--method", "position", "--data", str(log), "--format", "json"],
+                         capsys)
+    assert code == 0, err
+    rep = json.loads(out)
+    assert any("columns timestamp, temp not used by the position method" in n for n in rep["notes"])
+    plain = json.loads(run(["calibrate", "puma560", "--method", "position", "--data", str(data / "data.csv"),
+                            "--format", "json"], capsys)[1])
+    assert rep["parameters"] == plain["parameters"]
+    code, _, err = run(["analyze", "puma560", "--method", "position", "--poses-file", str(log)], capsys)
+    assert code == 2 and "is not used here" in err  # x, the first column a poses file does not take

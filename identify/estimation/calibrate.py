@@ -106,9 +106,11 @@ def load_data(robot, method=None, options=None, data=None, *, angles: str = "rad
     m = get_method(method if method is not None else ("closed-loop" if r.closed else "pose"))
     opts = build_options(m, options)
     mm = m.model(r, opts)
-    Q, cols = read_columns(m, mm.robot, mm.settings, data, angles)
+    Q, cols, note = read_columns(m, mm.robot, mm.settings, data, angles)
     exp = experiment(r, m, opts, fix=fix, poses=Q, group=cols.get("group"), rod=cols.get("rod"), seed=seed,
                      rows_of=str(data))
+    if note:
+        exp = replace(exp, notes=(*exp.notes, note))
     return exp, observation_from_columns(exp, cols, str(data))
 
 
@@ -271,6 +273,8 @@ def _result(f: Fit, analysis, est, obs, rows, flagged_rows, dropped, val, sigma,
         warnings.append("● weak parameters are estimated (--include-weak): their σ is large by nature")
     robot = exp.method.user_robot(exp, f.values)
     notes = list(f.notes) + list(exp.notes)
+    if val is not None:  # the validation file's own notes (its skipped columns)
+        notes += [n for n in val[0].notes if n not in notes]
     if any(p.family is Family.BASE for p in est.estimated):
         notes.append("the calibrated robot's base frame is the measuring (tracker) frame's")
     return Calibration(robot, exp, analysis, est, params, unknowns, sol, f.values, f.unknowns, cov, noise, corr,

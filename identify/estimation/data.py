@@ -10,6 +10,8 @@ The plane method takes one plane: a `plane` column, if present, must hold one va
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from ..errors import InputError
@@ -75,28 +77,36 @@ def observation_from_columns(exp, cols: dict, where: str):
 
 
 def read_columns(method, model, settings: dict, path, angles: str = "rad"):
-    """(Q, columns) of a data file for a method whose model of the robot is `model`."""
+    """(Q, columns, a note naming the skipped columns or None) of a data file for a method whose
+    model of the robot is `model`."""
     optional = tuple(i for i, j in enumerate(model.joints) if j.passive)
     revolute = tuple(i for i, j in enumerate(model.joints) if j.type == "R")
     plane = isinstance(method, Plane)
-    Q, cols = read_data(path, model.n, tuple(method.pose_columns), measured_columns(method, settings), optional,
-                        revolute, angles, allowed=("plane",) if plane else ())
+    Q, cols, skipped = read_data(path, model.n, tuple(method.pose_columns), measured_columns(method, settings),
+                                 optional, revolute, angles, allowed=("plane",) if plane else ())
     if plane and "plane" in cols:
         values = np.unique(cols.pop("plane"))
         if values.size > 1:
             listed = ", ".join(f"{v:g}" for v in values[:4])
             raise InputError(f"the plane column holds {values.size} planes ({listed}); the plane method "
                              "calibrates on one plane", f"{path}: plane")
-    return Q, cols
+    note = None
+    if skipped:
+        names = ", ".join(skipped[:8]) + (", …" if len(skipped) > 8 else "")
+        note = (f"{path}: column{'s' if len(skipped) > 1 else ''} {names} not used by the {method.name} method "
+                "(skipped).")
+    return Q, cols, note
 
 
 def read_measurements(exp_template, path, angles: str = "rad"):
     """(the experiment at a data file's poses, observation), for a second file (--validate)
     of an experiment already built."""
-    Q, cols = read_columns(exp_template.method, exp_template.model, exp_template.settings, path, angles)
+    Q, cols, note = read_columns(exp_template.method, exp_template.model, exp_template.settings, path, angles)
     where = str(path)  # validated as the front door validates poses (limits, counts, labels)
     exp = _attach(exp_template, Q, cols.get("group"), cols.get("rod"), where, lambda k: f"{where}: row {k + 2}",
                   strict=True)  # a file: poses of another method or robot are refused, as for --data
+    if note:
+        exp = replace(exp, notes=(*exp.notes, note))
     return exp, observation_from_columns(exp, cols, where)
 
 

@@ -1,8 +1,10 @@
 """Measured-data files: CSV with the joint readings q1..qn, the method's labels (group, rod)
 and the measured values (x, y, z in metres; a unit quaternion qx, qy, qz, qw), SI units except
 that joint angles may be in degrees (`angles="deg"`: real logs use degrees). A column not named
-here is refused with the list of those that are (a misspelt `z` must not be read as absent). Every problem is an InputError naming the file and the row (header = row 1), before
-anything is computed or written.
+here is skipped, and its name returned for the report to state: real logs carry timestamps and
+the like, and a misspelt required column is still reported missing. Every problem is an
+InputError naming the file and the row (header = row 1), before anything is computed or
+written.
 """
 from __future__ import annotations
 
@@ -18,17 +20,19 @@ ANGLE_UNITS = {"rad": 1.0, "deg": math.pi / 180.0}
 def read_data(path, n: int, labels: tuple[str, ...] = (), measured: tuple[str, ...] = (),
               optional: tuple[int, ...] = (), revolute: tuple[int, ...] = (), angles: str = "rad",
               allowed: tuple[str, ...] = ()):
-    """(Q (N, n) in SI, {column: values}) from a data file. `labels` and `measured` are the
+    """(Q (N, n) in SI, {column: values}, [names of the columns skipped]) from a data file. `labels` and `measured` are the
     columns the method needs; `optional` joint indices (a passive hinge) may be absent;
     `revolute` lists the joint indices that `angles="deg"` converts; `allowed` columns are read
     when present."""
     if angles not in ANGLE_UNITS:
         raise InputError(f"expected rad or deg, got {angles!r}", "--angles")
-    Q, cols = read_poses(str(path), n, tuple(labels) + tuple(measured), optional, allowed=tuple(allowed))
+    skipped: list[str] = []
+    Q, cols = read_poses(str(path), n, tuple(labels) + tuple(measured), optional, allowed=tuple(allowed),
+                         ignored=skipped)
     if angles != "rad":
         Q = Q.copy()
         Q[:, list(revolute)] *= ANGLE_UNITS[angles]
-    return Q, cols
+    return Q, cols, skipped
 
 
 def data_csv(columns: dict) -> str:

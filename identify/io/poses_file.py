@@ -22,11 +22,13 @@ _CHUNK = 65_536  # rows per block of the growing arrays
 
 
 def read_poses(path: str, n: int, extra: tuple[str, ...] = (), optional: tuple[int, ...] = (),
-               allowed: tuple[str, ...] = (), max_rows: int | None = None, progress=None):
+               allowed: tuple[str, ...] = (), max_rows: int | None = None, progress=None, ignored: list | None = None):
     """Read a poses file. Returns (Q (N, n), {column: values}) for the columns in `extra`
     (required) and `allowed` (read when present). `optional` lists joint indices (0-based)
     that may be absent, e.g. a passive hinge, and then read as 0. `max_rows`: more poses are
-    an error (checked while reading, before the memory is spent).
+    an error (checked while reading, before the memory is spent). Any other named column is
+    refused, unless `ignored` is a list: then such columns are skipped (not parsed) and their
+    names appended to it (measured-data logs carry timestamps and the like).
 
     Every problem is an InputError naming the file and the row.
     """
@@ -38,7 +40,7 @@ def read_poses(path: str, n: int, extra: tuple[str, ...] = (), optional: tuple[i
     with fh:
         reader = csv.reader(fh)
         try:
-            return _read(reader, path, n, extra, optional, allowed, max_rows, progress)
+            return _read(reader, path, n, extra, optional, allowed, max_rows, progress, ignored)
         except UnicodeDecodeError:
             line, byte = _bad_utf8(path)
             raise InputError(f"not UTF-8 text (byte {byte:#04x}); save the file as UTF-8 CSV",
@@ -49,7 +51,7 @@ def read_poses(path: str, n: int, extra: tuple[str, ...] = (), optional: tuple[i
             raise InputError(f"cannot read ({exc.strerror or exc})", path) from None
 
 
-def _read(reader, path, n, extra, optional, allowed, max_rows, progress):
+def _read(reader, path, n, extra, optional, allowed, max_rows, progress, ignored):
     header = next(reader, None)
     if header is None or not any(c.strip() for c in header):
         raise InputError("empty file (expected a header q1..qn)", path)
@@ -74,7 +76,9 @@ def _read(reader, path, n, extra, optional, allowed, max_rows, progress):
     known = set(want) | set(extra) | set(allowed)
     unnamed = [k for k, h in enumerate(header) if not h]
     unknown = [h for h in header if h and h not in known]
-    if unknown:
+    if unknown and ignored is not None:
+        ignored.extend(unknown)
+    elif unknown:
         cols = f"q1..q{n}" + "".join(f", {c}" for c in (*extra, *allowed))
         raise InputError(f"column {unknown[0]!r} is not used here (the columns are {cols})", at1)
     pos = {c: header.index(c) for c in header if c}
