@@ -150,8 +150,7 @@ def calibrate(robot, method=None, options=None, *, data=None, observation=None, 
         raise InputError("give either --holdout or --validate, not both", "--holdout")
     if holdout is not None:
         fit_rows, held = split(exp, holdout, seed)
-        val = (exp.subset(held), obs.subset(held), f"{len(held)} held-out poses ({holdout:g} of the data, "
-               f"seed {seed})", rows[held])
+        val = (exp.subset(held), obs.subset(held), f"{holdout:g} of the data, seed {seed}", rows[held])
         exp, obs, rows = exp.subset(fit_rows), obs.subset(fit_rows), rows[fit_rows]
     elif validate_data is not None:
         if isinstance(validate_data, tuple):
