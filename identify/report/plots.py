@@ -280,8 +280,15 @@ def parameters_figure(symbols, delta, sigma, units, title: str):
         f, shown = DISPLAY[u]
         idx = [i for i, x in enumerate(units) if x == u]
         y = np.arange(len(idx))
-        ax.errorbar(delta[idx] * f, y, xerr=sigma[idx] * f, fmt="o", color="#1565c0", ecolor="#616161", capsize=3)
+        d, sd = delta[idx] * f, sigma[idx] * f
+        ax.errorbar(d, y, xerr=sd, fmt="o", color="#1565c0", ecolor="#616161", capsize=3)
         ax.axvline(0.0, color="black", lw=0.8)
+        # σ as text too: after a good calibration it is far smaller than Δ and the bar is a dot.
+        lo, hi = min(d.min(initial=0.0), 0.0), max(d.max(initial=0.0), 0.0)
+        for x, yy, s_ in zip(d, y, sd):
+            right = x > 0.5 * (lo + hi)
+            ax.annotate(f"±{s_:.2g}", (x, yy), textcoords="offset points", xytext=(-8, 0) if right else (8, 0),
+                        ha="right" if right else "left", va="center", fontsize=7, color="#616161")
         ax.set_yticks(y, [symbols[i] for i in idx], fontsize=9)
         ax.invert_yaxis()
         ax.set_xlabel(f"Δ (estimate − nominal) ± σ ({shown})")
