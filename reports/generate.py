@@ -44,7 +44,14 @@ SAMPLES = {
     "ur5-urdf-position-27.html": ["analyze", *UR5_URDF, *UR5_27, "--sweep", "4,8,12,16,24,32", "--format", "html",
                                   "--plots", "plots"],
     "ur5-urdf-position-27-poses.md": ["poses", *UR5_URDF, *UR5_27, "--count", "32", "--plots", "plots"],
+    # calibration from simulated data ("data.csv": `identify simulate` of SIMULATED, in a
+    # temporary folder), and a Monte Carlo run of simulate → calibrate
+    "puma560-position-calibration.md": ["calibrate", "puma560", "--method", "position", "--data", "data.csv",
+                                        "--holdout", "0.3", "--plots", "plots"],
+    "puma560-position-monte-carlo.md": ["simulate", "puma560", "--method", "position", "--monte-carlo", "50",
+                                        "--plots", "plots"],
 }
+SIMULATED = ["puma560", "--method", "position", "--poses", "60", "--seed", "3"]  # 1 mm / 0.1° errors, 20 µm noise
 
 # Reports on real poses: name -> (data set file inside the data folder, analyze arguments). The
 # 1,000 grid poses of the UR5 laser-tracker set, with the tracker's frame (base) and the
@@ -83,13 +90,21 @@ def generate_samples(folder: Path) -> list[Path]:
     """The sample plots (folder/plots/*.png) and HTML page; the files written."""
     from identify.cli import main
 
-    plots = folder / "plots"
+    plots = folder.resolve() / "plots"
     out = []
     for name, args in SAMPLES.items():
         args = [str(plots) if a == "plots" else a for a in args]
         option = "--summary" if args[0] == "poses" else "--output"
         before = set(plots.glob("*.png")) if plots.is_dir() else set()
-        if main([*args, option, str(folder / name)]) != 0:
+        with tempfile.TemporaryDirectory() as tmp:  # "data.csv" is relative: the report names it so
+            cwd = os.getcwd()
+            os.chdir(tmp)
+            try:
+                code = (main(["simulate", *SIMULATED, "--output", "data.csv"]) if "data.csv" in args else 0) \
+                    or main([*args, option, str((folder / name).resolve())])
+            finally:
+                os.chdir(cwd)
+        if code != 0:
             raise SystemExit(f"identify {' '.join(args)} failed")
         out.append(folder / name)
         for png in sorted(plots.glob("*.png")):  # name each plot after its sample
