@@ -164,16 +164,37 @@ def test_placement_rotation_parameters_are_free_of_gimbal_lock():
 def test_conversion_keeps_fk(robot, target, seed):
     """Exact to 1e-12, except MDH (and DH) of nearly parallel axes: their common normal lies
     ~L/γ away, so rounding grows like eps·L/γ (test_nearly_parallel_axes_are_exact_in_hayati);
-    such robots are left to Hayati here."""
+    such robots are left to Hayati here. Axes within PARALLEL_TOL of parallel are taken as
+    parallel, which drops their tilt γ: the FK may then move by up to sin γ per metre of reach
+    (≤ 1e-9·L), and the tolerance grows by that much."""
+    sines = [math.sin(g) for g in axis_angles(robot)]
     if target != "hayati":
-        assume(all(not PARALLEL_TOL <= math.sin(g) < 1e-3 for g in axis_angles(robot)))
+        assume(all(not PARALLEL_TOL <= s < 1e-3 for s in sines))
     Q = poses(robot, 20, seed)
     converted = convert(robot, target)
     assert converted.convention == target or (target == "hayati" and converted.convention == "mdh")
     scale = max(1.0, robot.reach)
-    np.testing.assert_allclose(fk(converted, Q), fk(robot, Q), rtol=0, atol=FK_ATOL * scale)
+    dropped = sum(s for s in sines if 0.0 < s < PARALLEL_TOL)  # tilts taken as parallel
+    atol = (FK_ATOL + 2.0 * dropped) * scale
+    np.testing.assert_allclose(fk(converted, Q), fk(robot, Q), rtol=0, atol=atol)
     back = convert(converted, "urdf")
-    np.testing.assert_allclose(fk(back, Q), fk(robot, Q), rtol=0, atol=FK_ATOL * scale)
+    np.testing.assert_allclose(fk(back, Q), fk(robot, Q), rtol=0, atol=atol)
+
+
+def test_a_tilt_just_below_the_parallel_tolerance_costs_at_most_its_sine():
+    """Found by hypothesis: axes 1-3 coincide, axis 4 is rolled by 1e-9 rad (sin just below
+    PARALLEL_TOL). MDH takes it as parallel and loses the tilt, ~1e-9 (rad, and m per metre);
+    Hayati's rows keep it exactly."""
+    y = (0.0, 1.0, 0.0)
+    joints = (Joint("R", frame_rpy=(0.0, 1.720703125, 0.0), axis=y), Joint("R", axis=y), Joint("R", axis=y),
+              Joint("R", axis=y, roll=1e-9))
+    robot = Robot("tilt", "urdf", joints)
+    Q = poses(robot, 20, 0)
+    s = max(math.sin(g) for g in axis_angles(robot))
+    assert 0.0 < s < PARALLEL_TOL
+    for target in ("mdh", "dh"):
+        assert np.abs(fk(convert(robot, target), Q) - fk(robot, Q)).max() <= 2.0 * s
+    np.testing.assert_allclose(fk(convert(robot, "hayati"), Q), fk(robot, Q), rtol=0, atol=FK_ATOL)
 
 
 def test_parallel_runs_become_hayati_rows():

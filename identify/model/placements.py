@@ -17,7 +17,9 @@ included), as a textbook does by hand:
   along the root's x (projected), so the base frame is as simple as the robot allows;
 * frame i (1 <= i < n) has z along axis i and x along the common normal to axis i+1, its
   origin at the normal's foot on axis i (a_i is the normal's signed length);
-* exactly parallel consecutive axes (|sin| < PARALLEL_TOL) have no unique common normal: MDH
+* exactly parallel consecutive axes (|sin| < PARALLEL_TOL = 1e-9: a smaller tilt is taken as
+  none, which moves the FK by at most |sin|·L, a nanometre on a metre arm) have no unique
+  common normal: MDH
   takes the one through the previous x axis (d_i = 0), which puts a run's offsets into its
   last axis, as the published UR table does; Hayati (`target="hayati"`) replaces such a row
   (revolute, within NEAR_PARALLEL of parallel) by Rx(α)·Ry(β)·Tx(a)·Rz(θ), whose x axis runs
