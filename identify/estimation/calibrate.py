@@ -12,8 +12,6 @@ step), for every measurement method.
 """
 from __future__ import annotations
 
-import os
-
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -22,10 +20,11 @@ from ..analysis import Analysis, Status, analyze
 from ..errors import InputError
 from ..methods import Experiment, JointReadings, build_options, experiment, get_method, prepare_robot
 from ..model import Family, Parameter, Robot
-from .data import observation_from_columns, read_columns, read_measurements
+from .data import observation_from_columns, read_columns, read_measurements, with_note
 from .fit import Fit, correlations, covariance, fit, outliers, per_pose
 from .initial import start
 from .parameter_set import EstimatedSet, estimated_set
+from ..io import same_file
 from ..io.quantities import noise_sizes
 from .solvers import LOSSES, SOLVERS, SolveResult
 from .simulate import project
@@ -107,10 +106,8 @@ def load_data(robot, method=None, options=None, data=None, *, angles: str = "rad
     opts = build_options(m, options)
     mm = m.model(r, opts)
     Q, cols, note = read_columns(m, mm.robot, mm.settings, data, angles)
-    exp = experiment(r, m, opts, fix=fix, poses=Q, group=cols.get("group"), rod=cols.get("rod"), seed=seed,
-                     rows_of=str(data))
-    if note:
-        exp = replace(exp, notes=(*exp.notes, note))
+    exp = with_note(experiment(r, m, opts, fix=fix, poses=Q, group=cols.get("group"), rod=cols.get("rod"), seed=seed,
+                               rows_of=str(data)), note)
     return exp, observation_from_columns(exp, cols, str(data))
 
 
@@ -158,7 +155,7 @@ def calibrate(robot, method=None, options=None, *, data=None, observation=None, 
             vrows = np.arange(ve.n_poses) + 1
             vsource = "separate validation poses"
         else:
-            if from_file and _same_file(data, validate_data):
+            if from_file and same_file(data, validate_data):
                 raise InputError(f"{validate_data} is the --data file: validation needs poses the fit has not seen "
                                  "(measure others, or use --holdout)", "--validate")
             ve, vo = read_measurements(exp, validate_data, angles)
@@ -188,13 +185,6 @@ def calibrate(robot, method=None, options=None, *, data=None, observation=None, 
     return _result(f, analysis, est, obs, rows, flagged_rows, dropped, val, sigma,
                    dict(solver=solver, loss=loss, include_weak=include_weak, holdout=holdout, k_sigma=k_sigma,
                         seed=seed, data=str(data) if from_file else "arrays"))
-
-
-def _same_file(a, b) -> bool:
-    try:
-        return os.path.samefile(a, b)
-    except OSError:  # one of them does not exist: the reader names it
-        return False
 
 
 def analysis_at(exp, obs) -> Analysis:

@@ -16,8 +16,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..io import data_csv, read_data
-from ..methods import JointReadings, Points, Poses
-from ..methods.experiment import _attach
+from ..methods import JointReadings, Points, Poses, attach_file_rows
 from ..methods.plane import Plane
 from ..model import rotation_log
 
@@ -102,12 +101,13 @@ def read_measurements(exp_template, path, angles: str = "rad"):
     """(the experiment at a data file's poses, observation), for a second file (--validate)
     of an experiment already built."""
     Q, cols, note = read_columns(exp_template.method, exp_template.model, exp_template.settings, path, angles)
-    where = str(path)  # validated as the front door validates poses (limits, counts, labels)
-    exp = _attach(exp_template, Q, cols.get("group"), cols.get("rod"), where, lambda k: f"{where}: row {k + 2}",
-                  strict=True)  # a file: poses of another method or robot are refused, as for --data
-    if note:
-        exp = replace(exp, notes=(*exp.notes, note))
-    return exp, observation_from_columns(exp, cols, where)
+    exp = with_note(attach_file_rows(exp_template, Q, cols.get("group"), cols.get("rod"), path), note)
+    return exp, observation_from_columns(exp, cols, str(path))
+
+
+def with_note(exp, note: str | None):
+    """`exp` with `note` (read_columns' skipped columns) among its notes, if there is one."""
+    return replace(exp, notes=(*exp.notes, note)) if note else exp
 
 
 def data_columns(exp, obs) -> dict:
@@ -130,4 +130,4 @@ def data_text(exp, obs) -> str:
 
 
 __all__ = ["QUAT", "XYZ", "data_columns", "data_text", "matrix_to_quaternion", "measured_columns",
-           "observation_from_columns", "quaternion_to_matrix", "read_columns", "read_measurements"]
+           "observation_from_columns", "quaternion_to_matrix", "read_columns", "read_measurements", "with_note"]

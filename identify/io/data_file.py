@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import math
 
-
 from ..errors import InputError
 from .poses_file import poses_csv, read_poses
 
@@ -20,8 +19,9 @@ ANGLE_UNITS = {"rad": 1.0, "deg": math.pi / 180.0}
 def read_data(path, n: int, labels: tuple[str, ...] = (), measured: tuple[str, ...] = (),
               optional: tuple[int, ...] = (), revolute: tuple[int, ...] = (), angles: str = "rad",
               allowed: tuple[str, ...] = ()):
-    """(Q (N, n) in SI, {column: values}, [names of the columns skipped]) from a data file. `labels` and `measured` are the
-    columns the method needs; `optional` joint indices (a passive hinge) may be absent;
+    """(Q (N, n) in SI, {column: values}, [names of the columns skipped]) from a data file.
+    `labels` and `measured` are the columns the method needs; `optional` joint indices (a
+    passive hinge) may be absent;
     `revolute` lists the joint indices that `angles="deg"` converts; `allowed` columns are read
     when present."""
     if angles not in ANGLE_UNITS:

@@ -45,7 +45,9 @@ def _why(exc: OSError) -> str:
     return exc.strerror or str(exc)
 
 
-def _same(a: Path, b: Path) -> bool:
+def same_file(a, b) -> bool:
+    """Do the paths name one file (hard links and symlinks included; by real path if either
+    cannot be statted)?"""
     try:
         return os.path.samefile(a, b)
     except OSError:
@@ -87,7 +89,7 @@ def check_output(output: str | None, option: str = "--output", inputs=(), others
                 if other is None or other == "-":
                     continue
                 other = Path(other)
-                if os.path.realpath(other) == str(real) or (st is not None and other.exists() and _same(real, other)):
+                if os.path.realpath(other) == str(real) or (st is not None and other.exists() and same_file(real, other)):
                     raise InputError(f"is {kind} of this run ({opt} {other}); choose another file", where)
     if special:  # opened by the name given: a FIFO, a device, /dev/stdout
         if not os.access(path, os.W_OK):
@@ -257,5 +259,5 @@ def write_bytes(data: bytes, output, option: str = "--output") -> None:
         staged.commit()
 
 
-__all__ = ["Staged", "Target", "check_output", "deferred_interrupt", "emit", "stdout_text", "write_bytes",
-           "write_text"]
+__all__ = ["Staged", "Target", "check_output", "deferred_interrupt", "emit", "same_file", "stdout_text",
+           "write_bytes", "write_text"]

@@ -193,7 +193,7 @@ def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=
     if isinstance(poses, (bool, float, str)):
         raise InputError(f"expected a pose count or an (N, {exp.model.n}) array, got {poses!r}", "--poses")
     if rows_of is not None:
-        return _attach(exp, poses, group, rod, rows_of, lambda k: f"{rows_of}: row {k + 2}", strict=True)
+        return attach_file_rows(exp, poses, group, rod, rows_of)
     return exp.with_poses(poses, group, rod, source="poses")
 
 
@@ -218,7 +218,15 @@ def attach_poses_file(exp: Experiment, path, progress=None) -> Experiment:
     path = str(path)
     optional = tuple(i for i, j in enumerate(exp.model.joints) if j.passive)
     Q, cols = read_poses(path, exp.model.n, exp.method.pose_columns, optional, max_rows=MAX_POSES, progress=progress)
-    return _attach(exp, Q, cols.get("group"), cols.get("rod"), path, lambda k: f"{path}: row {k + 2}", strict=True)
+    return attach_file_rows(exp, Q, cols.get("group"), cols.get("rod"), path)
+
+
+def attach_file_rows(exp: Experiment, Q, group, rod, path) -> Experiment:
+    """The experiment at poses read from the file `path` (pose k is its row k + 2): validated as
+    the front door validates poses, errors naming the row, and poses that grossly miss the
+    method's constraint refused (a file's poses are what a user measured: checks.py)."""
+    path = str(path)
+    return _attach(exp, Q, group, rod, path, lambda k: f"{path}: row {k + 2}", strict=True)
 
 
 def _attach(exp: Experiment, Q, group, rod, source: str, at, strict: bool) -> Experiment:
@@ -315,5 +323,5 @@ def _check_count(method: Method, count: int, where: str) -> None:
         raise InputError(f"{count} poses is more than the {MAX_POSES:,} this tool takes", where)
 
 
-__all__ = ["Experiment", "MAX_POSES", "attach_poses_file", "check_seed", "experiment", "only_experiment", "parse_fix",
+__all__ = ["Experiment", "MAX_POSES", "attach_file_rows", "attach_poses_file", "check_seed", "experiment", "only_experiment", "parse_fix",
            "plan", "prepare_robot"]
