@@ -140,6 +140,17 @@ def test_a_failing_special_output_leaves_the_other_output_unwritten(work):
     assert not [p for p in work.iterdir() if p.name.startswith(".new.csv")]
 
 
+def test_plots_are_committed_with_the_report(work):
+    """--plots are staged with the report: when the report cannot be written, no PNG is left
+    (the plots folder itself, made before the work, stays empty)."""
+    if not os.path.exists("/dev/full"):
+        pytest.skip("no /dev/full")
+    code, _, err = run(["analyze", "planar3r", "--method", "position", "--no-profile", "--plots", "figs",
+                        "--output", "/dev/full"], work)
+    assert code == 2, err
+    assert list((work / "figs").iterdir()) == []
+
+
 def test_a_fifo_is_written_through(work):
     fifo = work / "pipe"
     os.mkfifo(fifo)

@@ -3,12 +3,12 @@ from __future__ import annotations
 
 from ..analysis import Analysis, analyze
 from ..analysis.sweep import parse_counts
-from ..io import emit, write_bytes
+from ..io import emit
 from ..methods import experiment
 from ..report import formats, render
-from ..report.plots import analysis_figures, png_bytes
+from ..report.plots import analysis_figures
 from .arguments import (add_experiment_arguments, add_output_arguments, add_plots_argument, checked_output,
-                        experiment_kwargs, plots_folder)
+                        experiment_kwargs, plot_outputs, plots_folder)
 from .progress import Progress, warn_unless_shown
 
 
@@ -38,9 +38,7 @@ def run_analyze(args) -> int:
                          **experiment_kwargs(args))
         progress(f"analysing {exp.model.name} / {exp.method.name} with {exp.n_poses:,} poses")
         result = analyze(exp, order=args.order, profiles=not args.no_profile, sweep=counts, progress=progress)
-        if folder is not None:
-            for stem, fig in analysis_figures(result, result.sweep).items():
-                write_bytes(png_bytes(fig), folder / f"{stem}.png", "--plots")
-    emit([(render(result, args.format), target, args.format == "json")], args.ascii)
+        plots = plot_outputs(folder, analysis_figures(result, result.sweep) if folder else {})
+    emit([*plots, (render(result, args.format), target, args.format == "json")], args.ascii)
     warn_unless_shown("analyze", result.warnings, args.format, target)
     return 0

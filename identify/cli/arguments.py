@@ -11,7 +11,6 @@ from dataclasses import fields
 from pathlib import Path
 
 from ..errors import InputError
-
 from ..io import check_output, robot_path
 from ..methods import METHODS, cli_name
 from ..model import CONVENTIONS
@@ -82,6 +81,19 @@ def plots_folder(args) -> Path | None:
             raise InputError("its parent folder does not exist", f"--plots {args.plots}")
         folder.mkdir()
     return folder
+
+
+def plot_outputs(folder: Path | None, figures: dict) -> list:
+    """`emit` outputs (PNG bytes, target, False) of {file stem: Figure} in the --plots folder, so
+    that the plots are committed with the report: an error or Ctrl-C leaves none of them."""
+    if folder is None:
+        return []
+    from ..report.plots import png_bytes
+
+    return [(png_bytes(fig), check_output(str(folder / f"{stem}.png"), "--plots"), False)
+            for stem, fig in figures.items()]
+
+
 def add_output_arguments(p: argparse.ArgumentParser, formats=None, output_help: str | None = None) -> None:
     """--format (the result type's formats, the first the default), --output and --ascii."""
     if formats:
@@ -128,4 +140,5 @@ def experiment_kwargs(args) -> dict:
 
 
 __all__ = ["OPTION_FIELDS", "add_experiment_arguments", "add_output_arguments", "add_plots_argument",
-           "add_robot_arguments", "checked_output", "experiment_kwargs", "inputs", "method_options", "plots_folder"]
+           "add_robot_arguments", "checked_output", "experiment_kwargs", "inputs", "method_options", "plot_outputs",
+           "plots_folder"]

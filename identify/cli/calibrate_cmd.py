@@ -6,11 +6,11 @@ import sys
 from ..estimation import LOSSES, SOLVERS, Calibration, calibrate
 from ..estimation.calibrate import K_SIGMA
 from ..errors import InputError
-from ..io import calibrated_urdf, check_robot_output, emit, is_urdf, robot_urdf, robot_yaml, write_bytes
+from ..io import calibrated_urdf, check_robot_output, emit, is_urdf, robot_urdf, robot_yaml
 from ..report import formats, render
-from ..report.plots import calibration_figures, png_bytes
+from ..report.plots import calibration_figures
 from .arguments import (add_experiment_arguments, add_output_arguments, add_plots_argument, checked_output,
-                        experiment_kwargs, plots_folder)
+                        experiment_kwargs, plot_outputs, plots_folder)
 from .progress import Progress, warn_unless_shown
 
 
@@ -60,10 +60,7 @@ def run_calibrate(args) -> int:
                         solver=args.solver, loss=args.loss, include_weak=args.include_weak, holdout=args.holdout,
                         validate_data=args.validate, k_sigma=args.k_sigma, drop_outliers=args.drop_outliers,
                         noise=args.noise, log=log, progress=progress, **experiment_kwargs(args))
-        if folder is not None:
-            for stem, fig in calibration_figures(cal).items():
-                write_bytes(png_bytes(fig), folder / f"{stem}.png", "--plots")
-    outputs = []
+        outputs = plot_outputs(folder, calibration_figures(cal) if folder else {})
     if robot_target is not None:
         outputs.append((_robot_text(args, cal, urdf_in), robot_target, False))
     outputs.append((render(cal, args.format), target, args.format == "json"))

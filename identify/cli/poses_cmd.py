@@ -10,11 +10,11 @@ the end, or not at all.
 from __future__ import annotations
 
 from ..design import CRITERIA, DEFAULT_CANDIDATES, Selection, criterion_curve, select_poses
-from ..io import emit, poses_csv, write_bytes
+from ..io import emit, poses_csv
 from ..report import formats, render
-from ..report.plots import png_bytes, selection_figures
+from ..report.plots import selection_figures
 from .arguments import (add_experiment_arguments, add_output_arguments, add_plots_argument, checked_output,
-                        experiment_kwargs, plots_folder)
+                        experiment_kwargs, plot_outputs, plots_folder)
 from .progress import Progress, warn
 
 
@@ -52,10 +52,7 @@ def run_poses(args) -> int:
                            noise=args.noise, **experiment_kwargs(args))
     for w in sel.warnings:
         warn("poses", w)
-    if folder is not None:
-        for stem, fig in selection_figures(sel, criterion_curve(sel, seed=sel.seed)).items():
-            write_bytes(png_bytes(fig), folder / f"{stem}.png", "--plots")
-    outputs = []
+    outputs = plot_outputs(folder, selection_figures(sel, criterion_curve(sel, seed=sel.seed)) if folder else {})
     if output is not None:
         sel.poses_file = args.output
         outputs.append((poses_csv(sel.experiment.file_columns()), output, False))

@@ -12,13 +12,13 @@ from ..estimation.data import data_text
 from ..io.quantities import noise_sizes, sizes
 from ..estimation.simulate import perturb, simulate
 from ..errors import InputError
-from ..io import calibrated_urdf, check_robot_output, emit, is_urdf, robot_yaml, write_bytes
+from ..io import calibrated_urdf, check_robot_output, emit, is_urdf, robot_yaml
 from ..methods import experiment, prepare_robot
 from ..model import Family
 from ..report import formats, render
-from ..report.plots import monte_carlo_figures, png_bytes
+from ..report.plots import monte_carlo_figures
 from .arguments import (add_experiment_arguments, add_output_arguments, add_plots_argument, checked_output,
-                        experiment_kwargs, plots_folder)
+                        experiment_kwargs, plot_outputs, plots_folder)
 from .progress import Progress, warn
 
 ERRORS = "1mm,0.1deg"
@@ -121,10 +121,8 @@ def _monte_carlo(args, exp, errors, noise, kw, target, folder) -> int:
         elif args.poses_file:
             chosen, exp = exp, experiment(_robot(args), poses=exp.n_poses, **kw)
         mc = montecarlo.run(exp, K, errors, noise, solvers, chosen, exp.seed, progress)
-        if folder is not None:
-            for stem, fig in monte_carlo_figures(mc).items():
-                write_bytes(png_bytes(fig), folder / f"{stem}.png", "--plots")
-    emit([(render(mc, args.format), target, args.format == "json")], args.ascii)
+        plots = plot_outputs(folder, monte_carlo_figures(mc) if folder else {})
+    emit([*plots, (render(mc, args.format), target, args.format == "json")], args.ascii)
     for w in mc.warnings[:5]:
         warn("simulate", w)
     return 0

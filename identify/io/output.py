@@ -229,10 +229,14 @@ def stdout_text(text: str, ascii: bool = False, json: bool = False, stream=None)
 
 def emit(outputs, ascii: bool = False) -> None:
     """Write every (text, target, json) of a run: files staged and committed together, then
-    stdout (target None). `ascii` spells files and stdout in ASCII (`--ascii`)."""
+    stdout (target None). `ascii` spells files and stdout in ASCII (`--ascii`). Bytes (a PNG)
+    go to their file as they are."""
     with Staged() as staged:
         shown = []
         for text, target, is_json in outputs:
+            if isinstance(text, bytes):
+                staged.add(text, target)
+                continue
             text = text if text.endswith("\n") else text + "\n"
             if target is None:
                 shown.append(stdout_text(text, ascii, is_json))
