@@ -27,7 +27,7 @@ from ..model.rotations import left_jacobian_inverse, rotation_log
 from .base import Method, MethodModel
 from .checks import mismatch
 from .contact import NOTES_ROD, last_d, with_rod
-from .defaults import ATTEMPTS, DERIVE_SEED, LOOSE_RATE, SAMPLES
+from .defaults import ATTEMPTS, DERIVE_SEED, LOOSE_RATE, SAMPLES, derived_note
 from .options import Options, length, option, vector
 
 HANDLE = 0.05  # a_n, m: the handle offset from the hinge axis
@@ -155,8 +155,8 @@ class ClosedLoop(Method):
             if pl is None:
                 raise InputError(f"found no hinge placement that {robot.name}'s arm can close a loop with (the "
                                  f"handle {handle:g} m off the hinge axis); give --placement", "--placement")
-            notes.append(f"The hinge placement (α0, a0, θ1, d1) = ({_placement_text(pl)}) is derived from "
-                         f"{robot.name}'s workspace: neither --placement nor the robot file gives one.")
+            notes.append(derived_note(f"The hinge placement (α0, a0, θ1, d1) = ({_placement_text(pl)})", robot.name,
+                                      "--placement"))
         model = hinge_model(arm, pl, handle, f"{robot.name}+hinge")
         n = model.n
         rod_param = last_d(arm)

@@ -15,7 +15,7 @@ from ..model import Family, Unit
 from ..model.parameters import method_parameter
 from .base import Method, MethodModel
 from .checks import mismatch, point_spread
-from .defaults import point_for, points_for, workspace
+from .defaults import derived_note, point_for, points_for, workspace
 
 ROD_MATCH = 1e-9  # m: a poses file's rod equals a given rod within this (17-digit files are exact)
 
@@ -83,9 +83,9 @@ class PointContact(Method):
             notes.append(f"{dn.symbol} (the rod, {model.joints[-1].d:g} m) is known (docs/reference-tables.md).")
         if derived:
             text = "; ".join(f"({', '.join(f'{v:g}' for v in p)})" for p in points)
-            notes.append(f"The touched point{'s' if len(points) > 1 else ''} {text} m "
-                         f"{'are' if len(points) > 1 else 'is'} derived from {robot.name}'s workspace: neither "
-                         f"{self.point_option} nor the robot file gives {'them' if len(points) > 1 else 'one'}.")
+            many = len(points) > 1
+            notes.append(derived_note(f"The touched point{'s' if many else ''} {text} m", robot.name,
+                                      self.point_option, plural=many))
         settings = {"points": [list(p) for p in points], "rods": list(rods),
                     "points_from": "derived" if derived else "given"}
         return MethodModel(model, unknowns, np.array(points, dtype=float).reshape(-1), known, (), settings,

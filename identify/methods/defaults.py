@@ -37,6 +37,13 @@ FLAT = 1e-6  # a principal direction whose spread is below FLAT of the largest i
              # never leaves (a planar arm's own plane): a plane across it is no constraint
 
 
+def derived_note(what: str, robot_name: str, option: str, plural: bool = False) -> str:
+    """The report's note for a default derived here: "WHAT is derived from ROBOT's workspace:
+    neither OPTION nor the robot file gives one"."""
+    return (f"{what} {'are' if plural else 'is'} derived from {robot_name}'s workspace: neither {option} nor the "
+            f"robot file gives {'them' if plural else 'one'}.")
+
+
 def _rng() -> np.random.Generator:
     return np.random.default_rng(DERIVE_SEED)
 
@@ -120,4 +127,4 @@ def plane_for(model, targets) -> tuple[float, float, float, float] | None:
     return planes[k] if rates[k] >= LOOSE_RATE else None
 
 
-__all__ = ["ATTEMPTS", "CANDIDATES", "DERIVE_SEED", "SAMPLES", "plane_for", "point_for", "points_for", "workspace"]
+__all__ = ["ATTEMPTS", "CANDIDATES", "DERIVE_SEED", "SAMPLES", "derived_note", "plane_for", "point_for", "points_for", "workspace"]

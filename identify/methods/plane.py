@@ -17,9 +17,8 @@ from ..model.parameters import method_parameter
 from .base import Method, MethodModel
 from .checks import mismatch, plane_fit
 from .contact import NOTES_ROD, last_d, with_rod
-from .defaults import plane_for, workspace
+from .defaults import derived_note, plane_for, workspace
 from .options import Options, flag, length, option, vector
-
 
 
 def _plane(value, where: str) -> tuple[float, float, float, float]:
@@ -71,8 +70,8 @@ class Plane(Method):
             plane, origin = plane_for(model, targets), "derived"
             if plane is None:
                 raise InputError(f"found no plane that {robot.name}'s tip reaches reliably; give one", "--plane")
-            notes = (f"The plane n·p = h with n = ({', '.join(f'{v:.4g}' for v in plane[:3])}), h = {plane[3]:g} m is "
-                     f"derived from {robot.name}'s workspace: neither --plane nor the robot file gives one.",)
+            normal = ", ".join(f"{v:.4g}" for v in plane[:3])
+            notes = (derived_note(f"The plane n·p = h with n = ({normal}), h = {plane[3]:g} m", robot.name, "--plane"),)
         plane = _plane(plane, "--plane")
         unknowns, values = (), np.zeros(0)
         if not known_plane:
