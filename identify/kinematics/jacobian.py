@@ -19,6 +19,13 @@ MEASURES = ("position", "pose")
 def jacobian_blocks(robot: Robot, Q, values: np.ndarray | None = None, names=None, rotation: bool = True):
     """Return (p_tip (N,3), J_pos (N,3,p), J_rot (N,3,p) or None, walk) for the given parameter
     names (default `robot.parameter_names`)."""
+    p, J, w = _stacked(robot, Q, values, names, rotation)
+    return p, J[:, :3], (J[:, 3:] if rotation else None), w
+
+
+def _stacked(robot: Robot, Q, values, names, rotation: bool):
+    """(p_tip, J (N, 6, p) position rows then rotation rows, or (N, 3, p) without rotation,
+    walk): one buffer, so that the pose Jacobian's (6N, p) rows are a reshape of it."""
     names = robot.parameter_names if names is None else tuple(names)
     Q, vals = _inputs(robot, Q, values)
     index = {nm: k for k, nm in enumerate(robot.all_parameter_names)}
@@ -26,16 +33,16 @@ def jacobian_blocks(robot: Robot, Q, values: np.ndarray | None = None, names=Non
     compliant = any(np.any(vals[k]) for k in stiff) or any(index[nm] in stiff for nm in names)
     if not compliant:
         w = _walk(robot, Q, vals, True, None)
-        Jp, Jr = _columns(robot, w, names, index, rotation)
-        return w.origin, Jp, Jr, w
+        return w.origin, _columns(robot, w, names, index, rotation), w
     # Compliant joints: Δθ_i = c_i·τ_i(φ) with τ from the undeflected walk w0 (fk.py). The
     # derivative is the deflected chain's column plus Σ_i (joint i's deflected column)·(c_i·∂τ_i
     # + τ_i for c_i itself).
     w0 = _walk(robot, Q, vals, True, None)
     tau = levers(robot, w0, vals)
     w = _walk(robot, Q, vals, True, {k: vals[robot.steps[k].stiff] * t for k, t in tau.items()})
-    Jp, Jr = _columns(robot, w, names, index, True)
-    Jp0, _ = _columns(robot, w0, names, index, False)
+    J = _columns(robot, w, names, index, True)
+    Jp, Jr = J[:, :3], J[:, 3:]  # views: the deflection terms below are added into J
+    Jp0 = _columns(robot, w0, names, index, False)
     g = gravity(robot, vals)
     p0 = w0.origin
     owners = _owners(robot)
@@ -56,7 +63,7 @@ def jacobian_blocks(robot: Robot, Q, values: np.ndarray | None = None, names=Non
                 continue
             Jp[:, :, col] += jp_k * np.reshape(dtau, (-1, 1))
             Jr[:, :, col] += jr_k * np.reshape(dtau, (-1, 1))
-    return w.origin, Jp, (Jr if rotation else None), w
+    return w.origin, (J if rotation else Jp), w
 
 
 def _dlever(robot: Robot, w0, g, lever, z, dp0, owner, k: int):
@@ -84,13 +91,12 @@ def _owners(robot: Robot) -> dict:
 
 
 def _columns(robot: Robot, w, names, index, rotation: bool):
-    """The columns of `names` from the recorded walk `w`, holding any deflection fixed."""
+    """The columns of `names` from the recorded walk `w`, holding any deflection fixed:
+    (N, 6, p), position rows then rotation rows, or (N, 3, p) without rotation."""
     owner = {s.param: k for k, s in enumerate(robot.steps) if s.param >= 0}  # constant steps have no column
     gain_of = {s.gain: k for k, s in enumerate(robot.steps) if s.gain >= 0}
     N = w.origin.shape[0]
     p = w.origin
-    # One (N, 6, p) buffer when rotations are wanted: Jp and Jr are its halves, so the pose
-    # Jacobian's (N·6, p) rows are a reshape of it, not a concatenated copy (`jacobian`).
     J = np.empty((N, 6 if rotation else 3, len(names)))
     Jp = J[:, :3]
     Jr = J[:, 3:] if rotation else None
@@ -117,7 +123,7 @@ def _columns(robot: Robot, w, names, index, rotation: bool):
         Jp[:, :, c] = col_p
         if rotation:
             Jr[:, :, c] = col_r
-    return Jp, Jr
+    return J
 
 
 def jacobian(robot: Robot, Q, measure: str = "position", values: np.ndarray | None = None,
@@ -127,12 +133,8 @@ def jacobian(robot: Robot, Q, measure: str = "position", values: np.ndarray | No
     `robot.parameter_names` order, derivatives with respect to SI values."""
     if measure not in MEASURES:
         raise ValueError(f"unknown measure {measure!r}; choose from {', '.join(MEASURES)}")
-    _, Jp, Jr, _ = jacobian_blocks(robot, Q, values, names, rotation=measure == "pose")
-    if measure == "position":
-        return Jp.reshape(-1, Jp.shape[2])
-    if Jp.base is not None and Jp.base is Jr.base and Jp.base.shape[1] == 6:  # the halves of one buffer
-        return Jp.base.reshape(-1, Jp.shape[2])
-    return np.concatenate([Jp, Jr], axis=1).reshape(-1, Jp.shape[2])
+    _, J, _ = _stacked(robot, Q, values, names, rotation=measure == "pose")
+    return J.reshape(-1, J.shape[2])
 
 
 def numeric_jacobian(robot: Robot, Q, measure: str = "position", values: np.ndarray | None = None,
