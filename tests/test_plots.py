@@ -118,11 +118,11 @@ def test_monte_carlo_figures():
     (ax,) = labelled(plots.predicted_observed_figure([1e-4, 2e-4], [1.1e-4, 2.5e-4], "accuracy", labels=["lm", "sr"]))
     np.testing.assert_allclose(ax.get_lines()[0].get_xdata(), [100.0, 200.0])
     assert "predicted" in ax.get_xlabel() and "observed" in ax.get_ylabel()
-    (ax,) = labelled(plots.predicted_observed_figure([2e-3], [3e-3], "accuracy", labels=["random, lm"]))
+    (ax,) = labelled(plots.predicted_observed_figure([2e-3], [3e-3], "accuracy", labels=[("random", "lm")]))
     assert "mm" in ax.get_xlabel()
     # solvers that reach the same minimum share one label, not four labels drawn over each other
     (ax,) = labelled(plots.predicted_observed_figure([1e-5] * 3, [1.2e-5] * 3, "same",
-                                                     labels=["random, lm", "random, gn", "chosen, lm"]))
+                                                     labels=[("random", "lm"), ("random", "gn"), ("chosen", "lm")]))
     assert [t.get_text() for t in ax.texts] == ["random: lm, gn; chosen: lm"]
 
 

@@ -318,7 +318,8 @@ def validation_rms_figure(rms_by_solver: dict, title: str, unit: str = "m"):
 
 
 def predicted_observed_figure(predicted, observed, title: str, unit: str = "m", labels=None):
-    """Predicted against observed accuracy (one point per trial or per solver), with y = x."""
+    """Predicted against observed accuracy (one point per trial or per solver), with y = x.
+    `labels`: one per point, a text or a (group, name) pair such as ("random", "lm")."""
     f, shown = _display_for(unit, np.r_[np.ravel(predicted), np.ravel(observed)])
     p, o = np.asarray(predicted, dtype=float) * f, np.asarray(observed, dtype=float) * f
     fig, ax = _figure(6, 5.5)
@@ -331,7 +332,7 @@ def predicted_observed_figure(predicted, observed, title: str, unit: str = "m", 
         spots: dict = {}
         for x, y, t in zip(p, o, labels):
             key = (round(float(x) / top, 3), round(float(y) / top, 3))
-            spots.setdefault(key, [x, y, []])[2].append(str(t))
+            spots.setdefault(key, [x, y, []])[2].append(t)
         for x, y, ts in spots.values():
             right = x > 0.5 * top
             ax.annotate(_joined(ts), (x, y), textcoords="offset points", xytext=(-6, -12) if right else (6, 4),
@@ -347,13 +348,14 @@ def predicted_observed_figure(predicted, observed, title: str, unit: str = "m", 
     return fig
 
 
-def _joined(labels: list[str]) -> str:
-    """'random, lm', 'random, gn' -> 'random: lm, gn' (one prefix per group, in order)."""
+def _joined(labels: list) -> str:
+    """The labels of coinciding points: ("random", "lm"), ("random", "gn") -> "random: lm, gn"
+    (one group name each, in order); plain texts as they are."""
     groups: dict = {}
     for t in labels:
-        head, _, tail = t.partition(", ")
-        groups.setdefault(head, []).append(tail)
-    return "; ".join(f"{h}: {', '.join(x for x in ts if x)}" if any(ts) else h for h, ts in groups.items())
+        head, name = t if isinstance(t, tuple) else (str(t), None)
+        groups.setdefault(head, []).extend([] if name is None else [name])
+    return "; ".join(f"{h}: {', '.join(names)}" if names else h for h, names in groups.items())
 
 
 def calibration_figures(cal) -> dict:
@@ -382,7 +384,7 @@ def monte_carlo_figures(mc) -> dict:
     figs["predicted-observed"] = predicted_observed_figure(
         [r["predicted_rms"] for r in rows], [r["after_rms"] for r in rows],
         f"Predicted against observed accuracy: {mc.robot} / {mc.method}",
-        labels=[f"{r['poses']}, {r['solver']}" for r in rows])
+        labels=[(r["poses"], r["solver"]) for r in rows])
     return figs
 
 
