@@ -22,13 +22,14 @@ import numpy as np
 
 from ..errors import InputError
 from ..kinematics import walk
+from ..kinematics.ik import TOL as IK_TOL
 from .classify import classify, first_order_statuses
 from .rank import RTOL, orthonormal_basis
 from .relations import combination
 from .status import Cause, Status
 
 IMMOBILE = 1e-9  # rad or m: a joint whose readings span less than this does not move
-ROUNDING_TRAVEL = 1e-12  # rad or m: a travel below this is IK rounding (ik.TOL), printed as 0
+ROUNDING_TRAVEL = IK_TOL  # rad or m: a travel below the IK's own tolerance is its rounding, printed as 0
 PARALLEL = 1e-9  # |sin| between two world axes below which they are parallel (exact geometry)
 ABSORBED = 1e-6  # an unknown whose share of the absorbed column is below this is not named
 
