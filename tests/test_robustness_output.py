@@ -108,13 +108,20 @@ def test_a_folder_is_refused_naming_the_option(work):
 
 @pytest.mark.parametrize("target, reason", [("nope/x.md", "does not exist"), ("/proc/identify-test.md", "cannot write"),
                                              ("", "empty")])
-def test_an_output_that_cannot_be_written_is_found_before_the_work(work, target, reason):
-    start = time.perf_counter()
-    code, _, err = run(["poses", "puma560", "--method", "fixed-point", "--candidates", "200000", "--count", "30",
-                        "--output", target], work)
+def test_an_output_that_cannot_be_written_is_found_before_the_work(work, target, reason, monkeypatch, capsys):
+    """In-process, with the selection replaced by one that fails the test if it is reached."""
+    import identify.cli.poses_cmd as poses_cmd
+    from cli_helpers import run as run_in_process
+
+    def no_work(*args, **kwargs):
+        raise AssertionError("the selection started before the output was checked")
+
+    monkeypatch.setattr(poses_cmd, "select_poses", no_work)
+    monkeypatch.chdir(work)
+    code, _, err = run_in_process(["poses", "puma560", "--method", "fixed-point", "--candidates", "200000",
+                                   "--count", "30", "--output", target], capsys)
     assert code == 2
     one_error_line(err, "--output", reason)
-    assert time.perf_counter() - start < 30  # before the minutes of making 200,000 candidates
 
 
 def test_character_devices_are_written_through_never_replaced(work):
@@ -224,16 +231,13 @@ def test_ctrl_c_exits_130_with_one_line_and_writes_nothing(work):
                              "--candidates", "200000", "--count", "30", "--output", "int.csv", "--summary", "int.md"],
                             cwd=work, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     time.sleep(4)  # past the imports, into the work
-    sent = time.perf_counter()
     proc.send_signal(signal.SIGINT)
-    out, err = proc.communicate(timeout=60)
-    latency = time.perf_counter() - sent
+    out, err = proc.communicate(timeout=60)  # a guard against a hang; the latency is benchmarks/bench_interrupt.py's
     assert proc.returncode == 130
     lines = err.decode().strip().splitlines()
     assert len(lines) == 1 and "interrupted" in lines[0], err
     assert not (work / "int.csv").exists() and not (work / "int.md").exists()
     assert not [p for p in work.iterdir() if p.name.startswith(".int.")]
-    assert latency < 10  # honoured at once (a second on an idle machine; generous for a shared one)
 
 
 BAD_INPUTS = {
