@@ -1,14 +1,14 @@
 #!/usr/bin/env python3
 """Run `identify` from a checkout: `python cli.py analyze puma560 --method fixed-point`.
 
-The installed console script is `identify` (identify.cli:main); this file only forwards. From a
+The installed console script is `identify` (kinident.cli:main); this file only forwards. From a
 checkout whose dependencies are not installed it says so in one line instead of a traceback.
 """
 import sys
 
 if __name__ == "__main__":
     try:
-        from identify.cli import main
+        from kinident.cli import main
     except ModuleNotFoundError as exc:
         if exc.name and exc.name.split(".")[0] != "identify":
             sys.exit(f"identify: the dependency {exc.name!r} is missing; install the tool first: "

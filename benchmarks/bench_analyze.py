@@ -10,7 +10,7 @@
     with the bare `python -c "import numpy, scipy.linalg"` measured the same way. Targets:
     median <= 1.0 s and <= 2x the bare import's median.
 (b) in-process `analyze(experiment)` with profiles=False and with profiles, for poses made by
-    `identify.experiment("puma560", "position", poses=count)`; prints the time per pose, which should stay roughly
+    `kinident.experiment("puma560", "position", poses=count)`; prints the time per pose, which should stay roughly
     constant once the fixed costs (the 200-pose reference analysis, imports) are amortised.
     Without profiles: best of `--repeat`; with profiles: one run (it is the slow part).
 
@@ -65,7 +65,7 @@ def bench_cli(runs: int) -> None:
 def bench_poses(counts: list[int], repeat: int) -> None:
     import numpy as np
 
-    from identify import analyze, experiment
+    from kinident import analyze, experiment
 
     print(f"\n(b) analyze(puma560, 'position') against the number of poses "
           f"(no profiles: best of {repeat}; profiles: one run)")

@@ -34,14 +34,14 @@ sys.path.insert(0, str(ROOT))
 
 import numpy as np  # noqa: E402
 
-import identify  # noqa: E402
-from identify.blas import single_thread_blas  # noqa: E402
-from identify.estimation import montecarlo  # noqa: E402
-from identify.estimation.fit import fit  # noqa: E402
-from identify.estimation.parameter_set import estimated_set  # noqa: E402
-from identify.estimation.simulate import perturb, simulate  # noqa: E402
-from identify.io.quantities import Sizes  # noqa: E402
-from identify.model import Family  # noqa: E402
+import kinident  # noqa: E402
+from kinident.blas import single_thread_blas  # noqa: E402
+from kinident.estimation import montecarlo  # noqa: E402
+from kinident.estimation.fit import fit  # noqa: E402
+from kinident.estimation.parameter_set import estimated_set  # noqa: E402
+from kinident.estimation.simulate import perturb, simulate  # noqa: E402
+from kinident.io.quantities import Sizes  # noqa: E402
+from kinident.model import Family  # noqa: E402
 
 SOLVERS = ["lm", "gn", "sr-nakamura", "sr-kelmar"]
 MM = Sizes(1e-3, np.radians(0.1))
@@ -60,7 +60,7 @@ def row(r):
 
 
 def mc(robot, method, options, poses, errors, trials, solvers, noise=NOISE, chosen=None, seed=0):
-    exp = identify.experiment(robot, method, options, poses=poses, seed=seed + 1)
+    exp = kinident.experiment(robot, method, options, poses=poses, seed=seed + 1)
     with single_thread_blas():
         return montecarlo.run(exp, trials, errors, (noise, noise / exp.model.reach), solvers, chosen, seed)
 
@@ -97,10 +97,10 @@ def bench_convergence(trials):
 def bench_speed(repeat):
     print(f"(c) speed: one lm solve, PUMA position, 100 poses, 1 mm / 0.1° errors, median of {repeat}")
     for label, robot, options in (("PUMA 560", "puma560", {}), ("UR5 + tracker", "ur5", {"base": "free", "tool": "free"})):
-        exp = identify.experiment(robot, "position", options, poses=100, seed=1)
+        exp = kinident.experiment(robot, "position", options, poses=100, seed=1)
         rng = np.random.default_rng(0)
         data, obs = simulate(exp, perturb(exp, MM, rng), (NOISE, NOISE), rng)
-        names = estimated_set(identify.analyze(exp, profiles=False)).names
+        names = estimated_set(kinident.analyze(exp, profiles=False)).names
         fit(data, obs, names, "lm")  # warm-up: scipy.optimize's import
         times = []
         with single_thread_blas():
@@ -111,7 +111,7 @@ def bench_speed(repeat):
         print(f"  {label}: median {1e3 * statistics.median(times):.1f} ms, min {1e3 * min(times):.1f} ms "
               f"({f.solution.iterations} iterations, {len(names)} parameters; target ≤ 300 ms)")
         t0 = time.perf_counter()
-        identify.calibrate(data, observation=obs)
+        kinident.calibrate(data, observation=obs)
         print(f"  {label}: the whole calibrate() (analysis at the data's poses, fit, covariance, report data): "
               f"{1e3 * (time.perf_counter() - t0):.0f} ms")
 
@@ -121,10 +121,10 @@ def bench_joint_readings(repeat):
     for method in ("fixed-point", "multi-point", "multi-rod", "plane", "closed-loop"):
         vals = []
         for seed in range(repeat):
-            exp = identify.experiment("puma560", method, poses=100, seed=seed + 1)
+            exp = kinident.experiment("puma560", method, poses=100, seed=seed + 1)
             rng = np.random.default_rng(seed)
             data, obs = simulate(exp, perturb(exp, MM, rng), (NOISE, NOISE / exp.model.reach), rng)
-            cal = identify.calibrate(data, observation=obs, holdout=0.3, seed=seed)
+            cal = kinident.calibrate(data, observation=obs, holdout=0.3, seed=seed)
             v = cal.validation
             k = sum(u.value == "length" for u in data.row_units)
             vals.append((v.rms_before / np.sqrt(k), v.rms_after / np.sqrt(k), v.kind))
@@ -159,30 +159,30 @@ def bench_prediction(trials):
 def bench_chosen(trials):
     print(f"(g) chosen against random poses, same count and trials ({trials} trials, 20 µm, 1 mm / 0.1°)")
     for robot, method, n in (("puma560", "position", 30), ("puma560", "fixed-point", 32)):
-        sel = identify.select_poses(robot, method, count=n, candidates=1000, seed=1)
+        sel = kinident.select_poses(robot, method, count=n, candidates=1000, seed=1)
         m = mc(robot, method, {}, n, MM, trials, ["lm"], chosen=sel.experiment)
         for r in m.summary():
             print(row(r))
 
 
 def bench_real(folder):
-    from identify.io import ur5_lasertracker, ur5_lasertracker_file
-    from identify.io.datasets import UR5_TOOL
-    from identify.methods import Points
+    from kinident.io import ur5_lasertracker, ur5_lasertracker_file
+    from kinident.io.datasets import UR5_TOOL
+    from kinident.methods import Points
 
     print(f"(h) real data, UR5 laser tracker ({folder})")
     grid = ur5_lasertracker(ur5_lasertracker_file(folder, "grid"))
     rand = ur5_lasertracker(ur5_lasertracker_file(folder, "random"))
-    robot = dataclasses.replace(identify.load_robot("ur5"), tool_xyz=UR5_TOOL)
+    robot = dataclasses.replace(kinident.load_robot("ur5"), tool_xyz=UR5_TOOL)
     rms = lambda e: float(np.sqrt(np.mean(np.sum(e ** 2, axis=1))))  # noqa: E731
-    print(f"  nominal: {rms(identify.fk(robot, rand['Q'])[:, :3, 3] - rand['measured']) * 1e3:.3f} mm")
+    print(f"  nominal: {rms(kinident.fk(robot, rand['Q'])[:, :3, 3] - rand['measured']) * 1e3:.3f} mm")
     for label, r, kw in (("geometric (all identifiable)", robot, {}),
                          ("+ weak (--include-weak)", robot, {"include_weak": True}),
                          ("+ compliance under gravity", robot.with_families(Family.COMPLIANCE), {}),
                          ("+ compliance + gains", robot.with_families(Family.COMPLIANCE, Family.GAIN), {})):
-        exp = identify.experiment(r, "position", {"base": "free", "tool": "free"}, poses=grid["Q"])
+        exp = kinident.experiment(r, "position", {"base": "free", "tool": "free"}, poses=grid["Q"])
         t0 = time.perf_counter()
-        cal = identify.calibrate(exp, observation=Points(grid["measured"]),
+        cal = kinident.calibrate(exp, observation=Points(grid["measured"]),
                                  validate_data=(exp.with_poses(rand["Q"]), Points(rand["measured"])), **kw)
         if label.startswith("geometric"):
             frames = [p.name for p in exp.free if p.family in (Family.BASE, Family.TOOL)]

@@ -26,7 +26,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from identify import fk, jacobian, load_robot, numeric_jacobian  # noqa: E402
+from kinident import fk, jacobian, load_robot, numeric_jacobian  # noqa: E402
 
 TARGET_JAC_OVER_FK = 3.0
 TARGET_FD_OVER_JAC = 15.0

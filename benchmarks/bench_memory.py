@@ -6,7 +6,7 @@
 Each size runs in a fresh subprocess: random valid poses are made (`experiment(..., poses=N)`),
 then `analyze(exp, profiles=False)` is timed, and the process's peak resident set size
 (ru_maxrss) is read before and after the analysis. The analysis folds the Jacobian chunk by
-chunk into a triangular factor (identify/analysis/factor.py), so its memory beyond the poses
+chunk into a triangular factor (kinident/analysis/factor.py), so its memory beyond the poses
 themselves should stay flat while its time grows linearly. Prints the figures and the ratios
 against the smallest size. Reports only; no assertions.
 """
@@ -24,7 +24,7 @@ ROOT = Path(__file__).resolve().parent.parent
 CHILD = r"""
 import json, resource, sys, time
 sys.path.insert(0, {root!r})
-from identify import analyze, experiment
+from kinident import analyze, experiment
 n, method = {n}, {method!r}
 t0 = time.perf_counter()
 exp = experiment("puma560", method, poses=n, seed=0)

@@ -42,19 +42,19 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))  # the plain baseline lives with the test that uses it
 
-from identify import experiment  # noqa: E402
-from identify.blas import single_thread_blas  # noqa: E402
-from identify.cli import main as main_cli  # noqa: E402
-from identify.design import select as sel  # noqa: E402
-from identify.design.memory import bytes_per_candidate  # noqa: E402
-from identify.kinematics import tool_points  # noqa: E402
+from kinident import experiment  # noqa: E402
+from kinident.blas import single_thread_blas  # noqa: E402
+from kinident.cli import main as main_cli  # noqa: E402
+from kinident.design import select as sel  # noqa: E402
+from kinident.design.memory import bytes_per_candidate  # noqa: E402
+from kinident.kinematics import tool_points  # noqa: E402
 from plain_fedorov import blocks, exact_logdet, plain  # noqa: E402
 
 TARGET_EFF = 0.97
 TARGET_SECONDS = 2.0
 TARGET_POINT = 1e-9
 
-CLI = "import sys; sys.path.insert(0, {root!r}); from identify.cli import main; sys.exit(main(sys.argv[1:]))"
+CLI = "import sys; sys.path.insert(0, {root!r}); from kinident.cli import main; sys.exit(main(sys.argv[1:]))"
 
 
 def cands(method: str, n: int, seed: int):
@@ -163,7 +163,7 @@ def main(argv=None) -> None:
         lap("100 random sets")
 
 
-MEM = ("import sys, resource; sys.path.insert(0, {root!r}); from identify.design import select_poses; "
+MEM = ("import sys, resource; sys.path.insert(0, {root!r}); from kinident.design import select_poses; "
        "b = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss; "
        "select_poses('puma560', {method!r}, count=30, candidates={n}, n_random=0); "
        "print(b, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")

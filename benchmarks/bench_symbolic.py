@@ -10,7 +10,7 @@ For each robot it prints the wall time and size (sympy operation count) of
 * the same on a "calibrated" copy of the robot (every angle moved by 0.01°, every length by
   0.1 mm, so that no cos(π/2) drops out): the worst case a user meets;
 * the all-symbolic Jacobian compiled with `lambdify_jacobian`, and its evaluation on N poses
-  against the numeric `identify.jacobian` (ratio), with their largest difference.
+  against the numeric `kinident.jacobian` (ratio), with their largest difference.
 
 Reports only; no assertions.
 """
@@ -26,9 +26,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from identify import jacobian, load_robot  # noqa: E402
-from identify.kinematics.symbolic import lambdify_jacobian, symbolic_jacobian  # noqa: E402
-from identify.model import Unit  # noqa: E402
+from kinident import jacobian, load_robot  # noqa: E402
+from kinident.kinematics.symbolic import lambdify_jacobian, symbolic_jacobian  # noqa: E402
+from kinident.model import Unit  # noqa: E402
 
 
 def timed(fn):

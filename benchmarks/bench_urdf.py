@@ -6,7 +6,7 @@ same robot in Hayati rows, and the 27-parameter analysis.
 
 For the UR5 test fixture (tests/fixtures/ur5.urdf, tip `marker`) it prints the median wall time
 of several repeats of: load_urdf (yourdfpy parsing and the chain), convert to Hayati, fk and
-jacobian (position) for random poses in both parameterisations, and identify.analyze of the
+jacobian (position) for random poses in both parameterisations, and kinident.analyze of the
 27-parameter case (32 poses, without and with the profile checks); and the ratios
 
     placements / Hayati, per FK and per Jacobian column (the placements walk ~14 elementary
@@ -27,8 +27,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-import identify  # noqa: E402
-from identify.io import load_urdf  # noqa: E402
+import kinident  # noqa: E402
+from kinident.io import load_urdf  # noqa: E402
 
 URDF = str(ROOT / "tests" / "fixtures" / "ur5.urdf")
 OPTIONS = {"base": "free", "tool": "free"}
@@ -48,17 +48,17 @@ def main(argv=None) -> None:
           f"median of {args.repeat} repeats")
 
     t_load = median_time(lambda: load_urdf(URDF, "marker"), args.repeat)
-    urdf = load_urdf(URDF, "marker").with_families(identify.Family.BASE, identify.Family.TOOL)
-    t_conv = median_time(lambda: identify.convert(urdf, "hayati"), args.repeat)
-    hay = identify.convert(urdf, "hayati")
+    urdf = load_urdf(URDF, "marker").with_families(kinident.Family.BASE, kinident.Family.TOOL)
+    t_conv = median_time(lambda: kinident.convert(urdf, "hayati"), args.repeat)
+    hay = kinident.convert(urdf, "hayati")
     print(f"\nload_urdf (yourdfpy + chain)   {t_load * 1e3:8.2f} ms")
     print(f"convert to Hayati (geometry)   {t_conv * 1e3:8.2f} ms")
 
     Q = np.random.default_rng(0).uniform(-np.pi, np.pi, (args.poses, 6))
     rows = {}
     for name, r in (("placements", urdf), ("hayati", hay)):
-        t_fk = median_time(lambda: identify.fk(r, Q), args.repeat)
-        t_j = median_time(lambda: identify.jacobian(r, Q, "position"), args.repeat)
+        t_fk = median_time(lambda: kinident.fk(r, Q), args.repeat)
+        t_j = median_time(lambda: kinident.jacobian(r, Q, "position"), args.repeat)
         p = len(r.parameter_names)
         rows[name] = (t_fk, t_j, p)
         print(f"\n{name}: {len(r.steps)} elementary steps, {p} parameters, {args.poses} poses")
@@ -68,7 +68,7 @@ def main(argv=None) -> None:
     print(f"\nplacements / Hayati: FK {fu / fh:.2f}x, Jacobian per column {(ju / pu) / (jh / ph):.2f}x")
 
     for profiles in (False, True):
-        t = median_time(lambda: identify.analyze(URDF, "position", OPTIONS, tip="marker", profiles=profiles),
+        t = median_time(lambda: kinident.analyze(URDF, "position", OPTIONS, tip="marker", profiles=profiles),
                         max(3, args.repeat // 2))
         print(f"analyze, 27-parameter case, 32 poses, profiles={profiles}: {t:8.2f} s")
 

@@ -69,8 +69,8 @@ def data_folder() -> Path:
 
 def generate(folder: Path) -> list[Path]:
     """Write every report into `folder`; return their paths (data reports only where the data is)."""
-    from identify.cli import main
-    from identify.io import poses_csv, ur5_lasertracker
+    from kinident.cli import main
+    from kinident.io import poses_csv, ur5_lasertracker
 
     out = []
     for name, args in REPORTS.items():
@@ -88,7 +88,7 @@ def generate(folder: Path) -> list[Path]:
 
 def generate_samples(folder: Path) -> list[Path]:
     """The sample plots (folder/plots/*.png) and HTML page; the files written."""
-    from identify.cli import main
+    from kinident.cli import main
 
     plots = folder.resolve() / "plots"
     out = []

@@ -1,7 +1,7 @@
 """Helpers shared by the CLI tests: run `identify ARGV` in-process, read Markdown tables back."""
 from __future__ import annotations
 
-from identify.cli import main
+from kinident.cli import main
 
 
 def run(argv, capsys):

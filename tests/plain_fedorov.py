@@ -1,4 +1,4 @@
-"""The plain pose-selection algorithm, written independently of identify.design, as the
+"""The plain pose-selection algorithm, written independently of kinident.design, as the
 baseline the tool's selection must never lose to (tests/test_select_exchange.py) and that
 benchmarks/bench_select.py times: greedy forward selection, then Fedorov's exchange (the best
 swap over all pairs, until none improves), by direct log-determinants (numpy.linalg.slogdet) of

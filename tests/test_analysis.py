@@ -11,11 +11,11 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from identify import Family, experiment, fk
-from identify.analysis import Cause, Status, analyze
-from identify.cli import main
-from identify.io.robot_file import MODELS_DIR, load_robot
-from identify.methods.contact import with_rod
+from kinident import Family, experiment, fk
+from kinident.analysis import Cause, Status, analyze
+from kinident.cli import main
+from kinident.io.robot_file import MODELS_DIR, load_robot
+from kinident.methods.contact import with_rod
 
 FAST = settings(max_examples=3, deadline=None, derandomize=True, database=None,
                 suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
@@ -38,7 +38,7 @@ def same_singular_values(s1, s2, rtol=1e-9) -> bool:
     only need to be zero to the analysis' own RTOL·σ_max: those values are the poses' constraint
     residual (IK solved to ~1e-12 m) and rounding, not geometry, so they differ between two
     equally valid sets of readings."""
-    from identify.analysis.rank import RTOL
+    from kinident.analysis.rank import RTOL
     s1, s2 = np.asarray(s1), np.asarray(s2)
     if s1.shape != s2.shape:
         return False
@@ -393,7 +393,7 @@ TOP_KEYS = {"robot", "method", "poses", "rank", "complete_rank", "missing_direct
 
 @pytest.mark.parametrize("fixture", ["fixed_point", "multi_rod", "closed_loop"])
 def test_to_dict_schema(fixture, request):
-    from identify.version import __version__
+    from kinident.version import __version__
 
     a = request.getfixturevalue(fixture)
     d = a.to_dict()

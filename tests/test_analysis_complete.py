@@ -8,11 +8,11 @@ import dataclasses
 import numpy as np
 import pytest
 
-from identify import experiment
-from identify.analysis import Cause, Status, analyze, factor
-from identify.analysis.classify import classify
-from identify.io import load_robot
-from identify.kinematics import tool_pose
+from kinident import experiment
+from kinident.analysis import Cause, Status, analyze, factor
+from kinident.analysis.classify import classify
+from kinident.io import load_robot
+from kinident.kinematics import tool_pose
 
 BASE_TOOL_FREE = {"base": "free", "tool": "free"}
 
@@ -55,8 +55,8 @@ def test_complete_columns_match_finite_differences():
     """Each extra column is the derivative of the measured point along its error twist: compare
     with a central difference of a robot whose segment carries that small rigid motion."""
     exp = experiment("puma560", "position", seed=0, poses=8)
-    from identify.analysis.complete import complement_directions, twist_columns
-    from identify.kinematics import walk
+    from kinident.analysis.complete import complement_directions, twist_columns
+    from kinident.kinematics import walk
 
     dirs = complement_directions(exp.model, exp.Q[0])
     row = factor.row_scale(exp, exp.n_poses * 3, exp.model.reach)
@@ -203,8 +203,8 @@ def test_scara_multi_rod_partial_scale_of_three_lengths():
     """A SCARA with a3 ≠ 0 on rods of known lengths along z: scaling a1, a2, a3 together (and the
     point's horizontal position) keeps every contact; the relation says so instead of writing the
     scale out as duplicates (A1 − 20·A3, A2 − 15·A3, ...)."""
-    from identify import fk
-    from identify.methods.contact import with_rod
+    from kinident import fk
+    from kinident.methods.contact import with_rod
 
     robot = load_robot("scara").with_values({"a3": 0.02})
     p = fk(with_rod(robot, 0.1), np.array([[0.3, 0.8, 0.1, 0.4]]))[0, :3, 3]

@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 import yaml
 
-from identify import experiment, fk
-from identify.analysis import Status, analyze
-from identify.io import load_robot
-from identify.model import Joint, Robot
-from identify.methods.contact import with_rod
+from kinident import experiment, fk
+from kinident.analysis import Status, analyze
+from kinident.io import load_robot
+from kinident.model import Joint, Robot
+from kinident.methods.contact import with_rod
 
 deg = np.radians
 

@@ -12,17 +12,17 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import identify
-from identify.estimation.calibrate import split
-from identify.estimation.fit import fit
-from identify.estimation.initial import kabsch, start
-from identify.estimation.simulate import perturb, simulate
-from identify.io import load_robot, robot_yaml, write_robot
-from identify.io.quantities import Sizes
-from identify.kinematics import fk, tool_pose
-from identify.methods import JointReadings, Points, Poses
-from identify.model import Family
-from identify.model.rotations import frame_matrix
+import kinident
+from kinident.estimation.calibrate import split
+from kinident.estimation.fit import fit
+from kinident.estimation.initial import kabsch, start
+from kinident.estimation.simulate import perturb, simulate
+from kinident.io import load_robot, robot_yaml, write_robot
+from kinident.io.quantities import Sizes
+from kinident.kinematics import fk, tool_pose
+from kinident.methods import JointReadings, Points, Poses
+from kinident.model import Family
+from kinident.model.rotations import frame_matrix
 
 ERR = Sizes(1e-3, np.radians(0.1))
 EXACT = (1e-12, 1e-12)  # noise-free data (the simulation's own tolerance): the fit must be exact
@@ -44,7 +44,7 @@ METHODS = {
 
 def _truth_and_data(case, noise=EXACT, seed=3):
     robot, method, options, n = METHODS[case]
-    exp = identify.experiment(robot, method, options, poses=n, seed=seed)
+    exp = kinident.experiment(robot, method, options, poses=n, seed=seed)
     rng = np.random.default_rng(seed)
     truth = perturb(exp, ERR, rng)
     data_exp, obs = simulate(exp, truth, noise, rng)
@@ -54,7 +54,7 @@ def _truth_and_data(case, noise=EXACT, seed=3):
 @pytest.mark.parametrize("case", [c for c in METHODS if c != "closed-loop-general"])  # a perturbed 4R jams
 def test_noise_free_data_give_a_robot_that_fits_exactly(case):
     _, truth, data_exp, obs = _truth_and_data(case)
-    cal = identify.calibrate(data_exp, observation=obs)
+    cal = kinident.calibrate(data_exp, observation=obs)
     assert cal.converged, cal.result.message
     L = data_exp.model.reach
     # Zero residual up to what the held parameters leave: a held ● parameter, or a ◎ whose relation
@@ -77,13 +77,13 @@ def test_pose_recovers_the_truth_up_to_the_parallel_axis_regrouping():
     # its true value, D2's estimate is D2 + D3 − D3_nominal, and D3 stays nominal. The truth keeps
     # α2 = 0, so that its axes 2 and 3 stay parallel and the relation stays exact.
     robot, method, options, n = METHODS["pose"]
-    exp = identify.experiment(robot, method, options, poses=n, seed=3)
+    exp = kinident.experiment(robot, method, options, poses=n, seed=3)
     rng = np.random.default_rng(3)
     truth = perturb(exp, ERR, rng)
     m = exp.model
     truth[m.index("alpha2")] = m.nominal()["alpha2"]
     data_exp, obs = simulate(exp, truth, EXACT, rng)
-    cal = identify.calibrate(data_exp, observation=obs)
+    cal = kinident.calibrate(data_exp, observation=obs)
     tv = dict(zip(m.all_parameter_names, truth))
     assert [g.text for g in cal.estimated.regroupings] == ["D2 carries D2 + D3"]
     for p in cal.parameters:
@@ -102,7 +102,7 @@ def test_pose_recovers_the_truth_up_to_the_parallel_axis_regrouping():
                                   "plane", "closed-loop", "closed-loop-general"])
 def test_the_written_robot_reproduces_the_calibrated_fk(case, tmp_path):
     _, truth, data_exp, obs = _truth_and_data(case, noise=(2e-5, 2e-5))
-    cal = identify.calibrate(data_exp, observation=obs)
+    cal = kinident.calibrate(data_exp, observation=obs)
     path = tmp_path / "cal.yaml"
     write_robot(cal.robot, path)
     back = load_robot(str(path))
@@ -125,7 +125,7 @@ def test_the_written_robot_keeps_the_input_units(tmp_path):
     doc = robot_yaml(load_robot("puma560"))
     mm = doc.replace("units: {length: m, angle: deg}", "units: {length: mm, angle: rad}")
     r_m = load_robot("puma560")
-    mm_robot = identify.io.robot_from_dict(__import__("yaml").safe_load(robot_yaml(dataclasses.replace(
+    mm_robot = kinident.io.robot_from_dict(__import__("yaml").safe_load(robot_yaml(dataclasses.replace(
         r_m, units={"length": "mm", "angle": "rad"}))), "mm.yaml")
     assert mm_robot.units == {"length": "mm", "angle": "rad"}
     assert "units: {length: mm, angle: rad}" in robot_yaml(mm_robot)
@@ -138,12 +138,12 @@ def test_sigma_matches_the_scatter_over_noise_draws():
     # Independent check of the covariance: the same truth and poses measured 40 times; the
     # standard deviation of each estimate over the draws against the σ each calibration reports.
     robot, method, options, n = METHODS["position"]
-    exp = identify.experiment(robot, method, options, poses=n, seed=5)
+    exp = kinident.experiment(robot, method, options, poses=n, seed=5)
     truth = perturb(exp, ERR, np.random.default_rng(1))
     est, sig = [], []
     for k in range(40):
         data_exp, obs = simulate(exp, truth, (2e-5, 2e-5), np.random.default_rng(100 + k))
-        cal = identify.calibrate(data_exp, observation=obs)
+        cal = kinident.calibrate(data_exp, observation=obs)
         est.append([p.estimate for p in cal.parameters if p.estimated])
         sig.append([p.sigma for p in cal.parameters if p.estimated])
     ratio = np.std(est, axis=0, ddof=1) / np.median(sig, axis=0)
@@ -154,7 +154,7 @@ def test_sigma_matches_the_scatter_over_noise_draws():
 
 def test_noise_is_estimated_from_the_residual():
     _, _, data_exp, obs = _truth_and_data("position", noise=(3e-5, 3e-5))
-    cal = identify.calibrate(data_exp, observation=obs)
+    cal = kinident.calibrate(data_exp, observation=obs)
     assert cal.noise["length"] == pytest.approx(3e-5, rel=0.15)  # 120 rows: ±7% (1σ)
 
 
@@ -164,14 +164,14 @@ def test_outliers_are_reported_by_row_and_dropped():
     bad = [4, 17, 30]
     xyz[bad] += [[5e-3, 0, 0], [0, -4e-3, 0], [0, 0, 3e-3]]
     obs = Points(xyz)
-    cal = identify.calibrate(data_exp, observation=obs)
+    cal = kinident.calibrate(data_exp, observation=obs)
     assert sorted(cal.outliers.tolist()) == [b + 1 for b in bad]  # pose numbers from 1 (arrays)
     assert not cal.dropped and any("outlier" in w for w in cal.warnings)
-    dropped = identify.calibrate(data_exp, observation=obs, drop_outliers=True)
+    dropped = kinident.calibrate(data_exp, observation=obs, drop_outliers=True)
     assert dropped.dropped and dropped.experiment.n_poses == data_exp.n_poses - 3
     assert np.sqrt(np.mean(dropped.after ** 2)) < 0.2 * np.sqrt(np.mean(cal.after ** 2))
     # A robust loss down-weights them without dropping them.
-    huber = identify.calibrate(data_exp, observation=obs, loss="huber")
+    huber = kinident.calibrate(data_exp, observation=obs, loss="huber")
     plain = [p.estimate for p in cal.parameters]
     truthish = [p.estimate for p in dropped.parameters]
     robust = [p.estimate for p in huber.parameters]
@@ -184,7 +184,7 @@ def test_holdout_is_seeded_and_disjoint():
     assert len(held) == 12 and len(set(fit_rows) | set(held)) == data_exp.n_poses
     assert np.array_equal(split(data_exp, 0.3, seed=7)[1], held)
     assert not np.array_equal(split(data_exp, 0.3, seed=8)[1], held)
-    with pytest.raises(identify.InputError, match="--holdout"):
+    with pytest.raises(kinident.InputError, match="--holdout"):
         split(data_exp, 1.5, 0)
 
 
@@ -192,7 +192,7 @@ def test_holdout_is_seeded_and_disjoint():
 def test_joint_readings_held_out_spread_is_at_the_noise(case):
     sigma = 2e-5
     _, _, data_exp, obs = _truth_and_data(case, noise=(sigma, sigma / 1.0))
-    cal = identify.calibrate(data_exp, observation=obs, holdout=0.3)
+    cal = kinident.calibrate(data_exp, observation=obs, holdout=0.3)
     v = cal.validation
     rows = data_exp.rows_per_pose - (2 if case == "closed-loop" else 0)  # the loop's 2 tilt rows are angles
     assert v.rms_after < 2 * sigma * np.sqrt(rows)  # per-pose norm of `rows` length rows of noise σ
@@ -222,8 +222,8 @@ def test_closed_form_starts():
 def test_every_solver_converges_from_mm_errors():
     _, _, data_exp, obs = _truth_and_data("position", noise=(2e-5, 2e-5))
     costs = {}
-    for solver in identify.estimation.SOLVERS:
-        cal = identify.calibrate(data_exp, observation=obs, solver=solver)
+    for solver in kinident.estimation.SOLVERS:
+        cal = kinident.calibrate(data_exp, observation=obs, solver=solver)
         assert cal.converged, (solver, cal.result.message)
         costs[solver] = cal.result.cost
     assert max(costs.values()) <= min(costs.values()) * (1 + 1e-6)  # the same minimum
@@ -232,7 +232,7 @@ def test_every_solver_converges_from_mm_errors():
 def test_solver_log_goes_to_the_callback():
     _, _, data_exp, obs = _truth_and_data("position", noise=(2e-5, 2e-5))
     lines = []
-    identify.calibrate(data_exp, observation=obs, solver="sr-kelmar", log=lines.append)
+    kinident.calibrate(data_exp, observation=obs, solver="sr-kelmar", log=lines.append)
     assert any("iter" in ln and "ω/ω0" in ln for ln in lines) and "done" in lines[-1]
 
 
@@ -241,9 +241,9 @@ def test_solver_log_goes_to_the_callback():
 def test_pose_order_does_not_change_the_estimate(order):
     _, _, data_exp, obs = _truth_and_data("position", noise=(2e-5, 2e-5))
     sub = np.arange(30)
-    a = identify.calibrate(data_exp.subset(sub), observation=obs.subset(sub))
+    a = kinident.calibrate(data_exp.subset(sub), observation=obs.subset(sub))
     rows = np.array(order)
-    b = identify.calibrate(data_exp.subset(rows), observation=obs.subset(rows))
+    b = kinident.calibrate(data_exp.subset(rows), observation=obs.subset(rows))
     assert np.allclose([p.estimate for p in a.parameters], [p.estimate for p in b.parameters], atol=1e-10)
 
 
@@ -255,9 +255,9 @@ def test_the_measuring_frame_goes_into_the_base_only(x, y, yaw, z):
     # held base parameters (D1 carries D1 + base_z, θ1 carries θ1 + base_yaw): base_z = 0 in a
     # tilted tracker frame is another point along axis 1, a different split of the same FK.
     _, _, data_exp, obs = _truth_and_data("position-base-tool", noise=(1e-5, 1e-5))
-    a = identify.calibrate(data_exp, observation=obs)
+    a = kinident.calibrate(data_exp, observation=obs)
     T = frame_matrix((x, y, z), (0.1, -0.05, yaw))
-    b = identify.calibrate(data_exp, observation=Points(obs.xyz @ T[:3, :3].T + T[:3, 3]))
+    b = kinident.calibrate(data_exp, observation=Points(obs.xyz @ T[:3, :3].T + T[:3, 3]))
     carriers = {g.carrier.name for g in a.estimated.regroupings
                 if any(p.family is Family.BASE for p, _ in g.carried)}
     assert carriers == {"d1", "theta1"}
@@ -276,9 +276,9 @@ def test_units_of_the_robot_file_do_not_change_the_calibration(tmp_path):
     path = tmp_path / "puma-mm.yaml"
     write_robot(dataclasses.replace(r, units={"length": "mm", "angle": "rad"}), path)
     mm = load_robot(str(path))
-    e_mm = identify.experiment(mm, "position", poses=data_exp.Q)
-    a = identify.calibrate(data_exp, observation=obs)
-    b = identify.calibrate(e_mm, observation=obs)
+    e_mm = kinident.experiment(mm, "position", poses=data_exp.Q)
+    a = kinident.calibrate(data_exp, observation=obs)
+    b = kinident.calibrate(e_mm, observation=obs)
     assert np.allclose(a.values, b.values, atol=1e-10)
     out = tmp_path / "cal.yaml"
     write_robot(b.robot, out)

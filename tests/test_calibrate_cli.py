@@ -10,8 +10,8 @@ import json
 import numpy as np
 import pytest
 
-import identify
-from identify.cli import main
+import kinident
+from kinident.cli import main
 from cli_helpers import run
 
 
@@ -31,9 +31,9 @@ def test_simulate_then_calibrate_recovers_the_truth(data, tmp_path, capsys):
     rep = json.loads(out)
     assert rep["solver"]["converged"] and rep["validation"]["rms_after"] < 1e-4
     assert rep["residuals"]["after"]["rms"] < 0.02 * rep["residuals"]["before"]["rms"]
-    cal, truth = identify.load_robot(str(tmp_path / "cal.yaml")), identify.load_robot(str(data / "truth.yaml"))
+    cal, truth = kinident.load_robot(str(tmp_path / "cal.yaml")), kinident.load_robot(str(data / "truth.yaml"))
     Q = np.random.default_rng(0).uniform(-1, 1, (50, 6))
-    err = np.linalg.norm(identify.fk(cal, Q)[:, :3, 3] - identify.fk(truth, Q)[:, :3, 3], axis=1)
+    err = np.linalg.norm(kinident.fk(cal, Q)[:, :3, 3] - kinident.fk(truth, Q)[:, :3, 3], axis=1)
     assert np.sqrt(np.mean(err ** 2)) < 5e-5  # 20 µm noise, 30 poses: tens of µm at most
 
 

@@ -10,9 +10,9 @@ import dataclasses
 import numpy as np
 import pytest
 
-import identify
-from identify.kinematics import fk, jacobian, numeric_jacobian
-from identify.model import Family
+import kinident
+from kinident.kinematics import fk, jacobian, numeric_jacobian
+from kinident.model import Family
 from test_method_contract import CASES, RTOL, _central, _perturbed, build
 
 COMPLIANT = {k: v for k, v in CASES.items() if k in ("pose-base-gains", "position-xz-base-tool", "fixed-point",
@@ -48,7 +48,7 @@ def test_contract_holds_with_compliance(case, size):
 
 @pytest.mark.parametrize("name", ["ur5", "puma560", "stanford"])
 def test_identification_jacobian_with_compliance_matches_differences(name):
-    r = identify.load_robot(name).with_families(Family.COMPLIANCE, Family.BASE, Family.TOOL, Family.GAIN)
+    r = kinident.load_robot(name).with_families(Family.COMPLIANCE, Family.BASE, Family.TOOL, Family.GAIN)
     rng = np.random.default_rng(0)
     v = r.values + 1e-2 * rng.standard_normal(r.values.size)
     Q = rng.uniform(-2, 2, (7, r.n))
@@ -64,7 +64,7 @@ def test_deflection_by_hand():
            "joints": [{"type": "R", "a": 0, "alpha": 0, "d": 0, "theta": 0},
                       {"type": "R", "a": 0, "alpha": 90, "d": 0, "theta": 0, "compliance": 0.05}],
            "tool": {"xyz": [0.8, 0, 0]}}
-    r = identify.io.robot_from_dict(doc, "arm.yaml")
+    r = kinident.io.robot_from_dict(doc, "arm.yaml")
     c = 0.05 * np.pi / 180.0  # file units: deg per m
     T = fk(r, np.zeros((1, 2)))[0]
     lever = -0.8  # the tool 0.8 m out along x; axis 2 is −y after α1 = 90°: ĝ·(z × p) = (0,0,−1)·(0,0,0.8)
@@ -76,11 +76,11 @@ def test_deflection_by_hand():
 
 
 def test_compliance_round_trips_through_the_robot_file(tmp_path):
-    r = identify.load_robot("ur5")
+    r = kinident.load_robot("ur5")
     r = r.with_values({"c2": 1.5e-3, "c3": -7e-4})
     path = tmp_path / "c.yaml"
-    identify.io.write_robot(r, path)
-    back = identify.load_robot(str(path))
+    kinident.io.write_robot(r, path)
+    back = kinident.load_robot(str(path))
     Q = np.random.default_rng(1).uniform(-3, 3, (10, 6))
     assert np.abs(fk(back, Q) - fk(r, Q)).max() < 1e-12
-    assert np.abs(fk(back, Q) - fk(identify.load_robot("ur5"), Q)).max() > 1e-4  # the deflection acts
+    assert np.abs(fk(back, Q) - fk(kinident.load_robot("ur5"), Q)).max() > 1e-4  # the deflection acts

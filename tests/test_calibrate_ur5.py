@@ -10,19 +10,19 @@ import dataclasses
 import numpy as np
 import pytest
 
-import identify
-from identify.estimation.fit import fit
-from identify.io import ur5_lasertracker, ur5_lasertracker_file
-from identify.io.datasets import UR5_TOOL
-from identify.methods import Points
-from identify.model import Family
+import kinident
+from kinident.estimation.fit import fit
+from kinident.io import ur5_lasertracker, ur5_lasertracker_file
+from kinident.io.datasets import UR5_TOOL
+from kinident.methods import Points
+from kinident.model import Family
 
 
 @pytest.fixture(scope="module")
 def ur5(ur5_data_dir):
     grid = ur5_lasertracker(ur5_lasertracker_file(ur5_data_dir, "grid"))
     rand = ur5_lasertracker(ur5_lasertracker_file(ur5_data_dir, "random"))
-    robot = dataclasses.replace(identify.load_robot("ur5"), tool_xyz=UR5_TOOL)
+    robot = dataclasses.replace(kinident.load_robot("ur5"), tool_xyz=UR5_TOOL)
     return robot, grid, rand
 
 
@@ -31,14 +31,14 @@ def _rms(e):
 
 
 def _calibrate(robot, grid, rand, **kw):
-    exp = identify.experiment(robot, "position", {"base": "free", "tool": "free"}, poses=grid["Q"])
+    exp = kinident.experiment(robot, "position", {"base": "free", "tool": "free"}, poses=grid["Q"])
     val = (exp.with_poses(rand["Q"]), Points(rand["measured"]))
-    return exp, identify.calibrate(exp, observation=Points(grid["measured"]), validate_data=val, **kw)
+    return exp, kinident.calibrate(exp, observation=Points(grid["measured"]), validate_data=val, **kw)
 
 
 def test_ur5_reference_figures(ur5):
     robot, grid, rand = ur5
-    assert _rms(identify.fk(robot, rand["Q"])[:, :3, 3] - rand["measured"]) == pytest.approx(2.58e-3, abs=0.01e-3)
+    assert _rms(kinident.fk(robot, rand["Q"])[:, :3, 3] - rand["measured"]) == pytest.approx(2.58e-3, abs=0.01e-3)
     exp, cal = _calibrate(robot, grid, rand)
     assert cal.converged
     # Base and tool alone (the tracker frame and the reflector), fitted from the same start.

@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from identify import experiment
-from identify.analysis import Cause, Status, analyze
-from identify.io import load_robot
-from identify.model import Joint, Robot, convert
-from identify.report.analysis_report import note_text
+from kinident import experiment
+from kinident.analysis import Cause, Status, analyze
+from kinident.io import load_robot
+from kinident.model import Joint, Robot, convert
+from kinident.report.analysis_report import note_text
 
 
 def param(a, name):

@@ -8,7 +8,7 @@ import json
 
 import pytest
 
-from identify.cli import main
+from kinident.cli import main
 from cli_helpers import markdown_rows, run
 
 PUMA_PARAMS = ",".join([f"a{i}" for i in range(6)] + [f"d{i}" for i in range(1, 7)]

@@ -10,10 +10,10 @@ import math
 import numpy as np
 import pytest
 
-from identify import experiment, jacobian, load_robot, numeric_jacobian
-from identify.cli import main
-from identify.io import builtin_names
-from identify.report.jacobian_table import ZERO_TOL
+from kinident import experiment, jacobian, load_robot, numeric_jacobian
+from kinident.cli import main
+from kinident.io import builtin_names
+from kinident.report.jacobian_table import ZERO_TOL
 from cli_helpers import run
 
 

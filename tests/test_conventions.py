@@ -11,10 +11,10 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from identify import Family, fk, load_robot
-from identify.model import Joint, Robot
-from identify.model.conventions import (PARALLEL_TOL, convert, dh_to_mdh, hayati_to_mdh, mdh_to_dh, mdh_to_hayati)
-from identify.model.rotations import frame_matrix, rpy_from_rotation
+from kinident import Family, fk, load_robot
+from kinident.model import Joint, Robot
+from kinident.model.conventions import (PARALLEL_TOL, convert, dh_to_mdh, hayati_to_mdh, mdh_to_dh, mdh_to_hayati)
+from kinident.model.rotations import frame_matrix, rpy_from_rotation
 
 TOL = 1e-12
 FIXTURES = Path(__file__).parent / "fixtures"

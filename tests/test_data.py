@@ -5,9 +5,9 @@ import dataclasses
 
 import numpy as np
 
-from identify import fk, load_robot
-from identify.io import ur5_lasertracker, ur5_lasertracker_file
-from identify.io.datasets import UR5_TOOL
+from kinident import fk, load_robot
+from kinident.io import ur5_lasertracker, ur5_lasertracker_file
+from kinident.io.datasets import UR5_TOOL
 
 
 def test_ur5_nominal_model_reproduces_the_data_sets_targets(ur5_data_dir):

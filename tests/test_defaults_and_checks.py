@@ -7,11 +7,11 @@ import json
 import numpy as np
 import pytest
 
-from identify import InputError, experiment, load_robot
-from identify.cli import main
-from identify.io import poses_csv, robot_from_dict
-from identify.kinematics import random_configurations, tool_pose
-from identify.methods.checks import GROSS, QUIET
+from kinident import InputError, experiment, load_robot
+from kinident.cli import main
+from kinident.io import poses_csv, robot_from_dict
+from kinident.kinematics import random_configurations, tool_pose
+from kinident.methods.checks import GROSS, QUIET
 
 pytestmark = pytest.mark.filterwarnings("error")  # no numpy warning on the way
 

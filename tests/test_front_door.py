@@ -3,9 +3,9 @@ with the same message (the cases listed in the restructuring issue, and their ki
 import numpy as np
 import pytest
 
-import identify
-from identify.cli import main
-from identify.errors import InputError
+import kinident
+from kinident.cli import main
+from kinident.errors import InputError
 
 # (CLI arguments after `analyze`, the same experiment through the API)
 CASES = {
@@ -41,7 +41,7 @@ def _api_error(kw) -> str:
     kw = dict(kw)
     robot, method = kw.pop("robot"), kw.pop("method")
     with pytest.raises(InputError) as err:
-        identify.experiment(robot, method, **kw)
+        kinident.experiment(robot, method, **kw)
     return str(err.value)
 
 
@@ -63,7 +63,7 @@ def test_an_unused_option_names_the_methods_that_use_it():
 
 
 def test_a_known_gain_is_known(capsys):
-    exp = identify.experiment("puma560", "pose", fix=["k2=1.001"], gains=True)
+    exp = kinident.experiment("puma560", "pose", fix=["k2=1.001"], gains=True)
     assert exp.known["k2"] == 1.001 and "k2" not in exp.names
     assert exp.model.joints[1].gain == 1.001
     assert main(["analyze", "puma560", "--gains", "--fix", "k2=1.001", "--no-profile", "--format", "json"]) == 0
@@ -74,19 +74,19 @@ def test_the_joint_limit_check_is_the_same_for_arrays_and_files(tmp_path, capsys
     Q = np.zeros((4, 6))
     Q[2, 1] = 3.5  # q2 beyond the PUMA's [-225°, 45°]
     with pytest.raises(InputError, match=r"q2 = 3\.5 is outside the joint limits") as err:
-        identify.experiment("puma560", "pose", poses=Q)
+        kinident.experiment("puma560", "pose", poses=Q)
     assert "poses[2]" in str(err.value)
     path = tmp_path / "p.csv"
-    path.write_text(identify.io.poses_csv(Q))
+    path.write_text(kinident.io.poses_csv(Q))
     assert main(["analyze", "puma560", "--poses-file", str(path), "--no-profile"]) == 2
     err = capsys.readouterr().err
     assert f"{path}: row 4" in err and "q2 = 3.5 is outside the joint limits" in err
 
 
 def test_analyze_and_select_poses_refuse_arguments_beside_an_experiment():
-    exp = identify.experiment("puma560", "fixed-point", poses=40)
+    exp = kinident.experiment("puma560", "fixed-point", poses=40)
     with pytest.raises(InputError, match="method"):
-        identify.analyze(exp, "pose")
+        kinident.analyze(exp, "pose")
     with pytest.raises(InputError, match="method"):
-        identify.select_poses(exp, 20)
-    assert identify.select_poses(exp, count=20).count == 20
+        kinident.select_poses(exp, 20)
+    assert kinident.select_poses(exp, count=20).count == 20

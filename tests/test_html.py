@@ -1,4 +1,4 @@
-"""The HTML report (`--format html`, identify/report/html.py): one self-contained page with the
+"""The HTML report (`--format html`, kinident/report/html.py): one self-contained page with the
 table, the causes and remedies, the warnings and the plots inlined as data URIs.
 
 The page is checked as HTML (every parameter a table row, every image a PNG data URI, nothing
@@ -21,10 +21,10 @@ import pytest
 
 pytest.importorskip("matplotlib")
 
-import identify  # noqa: E402
-from identify.cli import main  # noqa: E402
-from identify.io import robot_from_dict  # noqa: E402
-from identify.report import formats, render  # noqa: E402
+import kinident  # noqa: E402
+from kinident.cli import main  # noqa: E402
+from kinident.io import robot_from_dict  # noqa: E402
+from kinident.report import formats, render  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 BROWSERS = ("chromium", "chromium-browser", "google-chrome", "google-chrome-stable")
@@ -72,11 +72,11 @@ class Page(HTMLParser):
 
 @pytest.fixture(scope="module")
 def analysis():
-    return identify.analyze("puma560", "fixed-point", profiles=False, sweep="8,16,32")
+    return kinident.analyze("puma560", "fixed-point", profiles=False, sweep="8,16,32")
 
 
 def test_html_is_a_registered_format():
-    assert "html" in formats(identify.Analysis) and "html" in formats(identify.Selection)
+    assert "html" in formats(kinident.Analysis) and "html" in formats(kinident.Selection)
 
 
 def test_page_is_self_contained(analysis):
@@ -101,12 +101,12 @@ def test_text_is_escaped(tmp_path):
     robot = robot_from_dict({"name": "<script>alert(1)</script>", "convention": "mdh",
                              "joints": [{"a": 0, "alpha": 0, "d": 0, "theta": 0}, {"a": 0.3, "alpha": 90, "d": 0.1,
                                                                                     "theta": 0}]})
-    text = render(identify.analyze(robot, "pose", profiles=False), "html")
+    text = render(kinident.analyze(robot, "pose", profiles=False), "html")
     assert "<script>" not in text and "&lt;script&gt;" in text
 
 
 def test_selection_page(tmp_path):
-    sel = identify.select_poses("puma560", "fixed-point", count=10, candidates=150)
+    sel = kinident.select_poses("puma560", "fixed-point", count=10, candidates=150)
     page = Page(render(sel, "html"))
     assert len(page.images) == 2 and page.rows == 5  # coverage and criterion; O1..O5
 

@@ -1,4 +1,4 @@
-"""The identification Jacobian (identify/kinematics/jacobian.py) and batched FK (identify/kinematics/fk.py).
+"""The identification Jacobian (kinident/kinematics/jacobian.py) and batched FK (kinident/kinematics/fk.py).
 
 Random robots (1..7 joints, DH / MDH / Hayati, mixed R/P, random base and tool, every parameter
 family on) are checked against central differences, against an independent matrix-product FK,
@@ -15,8 +15,8 @@ import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from identify import Family, Joint, Robot, fk, jacobian, load_robot, numeric_jacobian
-from identify.model import CONVENTIONS
+from kinident import Family, Joint, Robot, fk, jacobian, load_robot, numeric_jacobian
+from kinident.model import CONVENTIONS
 
 FAMILIES = (Family.GAIN, Family.BASE, Family.TOOL)
 MEASURES = {"position": 3, "pose": 6}  # rows per pose

@@ -9,9 +9,9 @@ Tolerance: 1e-7 relative to the largest entry. Central differences with h = 1e-6
 import numpy as np
 import pytest
 
-import identify
-from identify.io import robot_from_dict
-from identify.kinematics import random_configurations
+import kinident
+from kinident.io import robot_from_dict
+from kinident.kinematics import random_configurations
 
 H = 1e-6
 RTOL = 1e-7
@@ -53,14 +53,14 @@ def build(case):
     the contact methods get random joint values (every point and rod used), the others the
     method's own valid poses."""
     robot, method, options, gains = CASES[case]
-    robot = robot if isinstance(robot, identify.Robot) else identify.load_robot(robot)
+    robot = robot if isinstance(robot, kinident.Robot) else kinident.load_robot(robot)
     if method in ("pose", "position", "closed-loop"):
-        return identify.experiment(robot, method, options, gains=gains, poses=12, seed=3)
+        return kinident.experiment(robot, method, options, gains=gains, poses=12, seed=3)
     Q = random_configurations(robot, 12, np.random.default_rng(5))
     k = np.arange(12)
     group = k % 2 if method == "multi-point" else None
     rod = np.where(k % 2, 0.1, 0.07) if method == "multi-rod" else None
-    return identify.experiment(robot, method, options, gains=gains, poses=Q, group=group, rod=rod)
+    return kinident.experiment(robot, method, options, gains=gains, poses=Q, group=group, rod=rod)
 
 
 def _perturbed(exp, size, seed):

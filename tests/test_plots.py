@@ -1,4 +1,4 @@
-"""Plots (identify/report/plots.py): every figure has a title, labelled axes with units, shows
+"""Plots (kinident/report/plots.py): every figure has a title, labelled axes with units, shows
 the data it is given (in the units it says), and saves to the same PNG bytes for the same
 data; `--plots DIR` writes them for analyze and poses and fails cleanly without a folder or
 without matplotlib.
@@ -12,9 +12,9 @@ import pytest
 
 pytest.importorskip("matplotlib")
 
-import identify  # noqa: E402
-from identify.cli import main  # noqa: E402
-from identify.report import plots  # noqa: E402
+import kinident  # noqa: E402
+from kinident.cli import main  # noqa: E402
+from kinident.report import plots  # noqa: E402
 
 PNG = b"\x89PNG\r\n\x1a\n"
 
@@ -61,7 +61,7 @@ def test_rank_sweep_and_criterion_figures():
     fig = plots.rank_sweep_figure([4, 8, 16], [10, 20, 23], 24, "sweep")
     (ax,) = labelled(fig)
     np.testing.assert_array_equal(ax.get_lines()[0].get_ydata(), [10, 20, 23])
-    from identify.design import CriterionCurve
+    from kinident.design import CriterionCurve
 
     curve = CriterionCurve("O1", np.array([5, 10]), np.array([0.2, 0.3]), np.array([0.1, 0.2]), np.array([0.05, 0.15]),
                            np.array([0.15, 0.25]), 10, 0.31, 100)
@@ -175,14 +175,14 @@ def test_plots_folder_that_is_a_file(tmp_path, capsys):
 def test_without_matplotlib(monkeypatch, tmp_path, capsys):
     monkeypatch.setitem(sys.modules, "matplotlib", None)
     assert main(["analyze", "puma560", "--method", "pose", "--no-profile", "--plots", str(tmp_path / "p")]) == 2
-    assert "pip install 'identify[plots]'" in capsys.readouterr().err
-    from identify.report import render
+    assert "pip install 'kinident[plots]'" in capsys.readouterr().err
+    from kinident.report import render
 
-    page = render(identify.analyze("puma560", "pose", profiles=False), "html")
+    page = render(kinident.analyze("puma560", "pose", profiles=False), "html")
     assert "The plots need matplotlib" in page and "<img" not in page
 
 
 def test_sweep_from_the_api_is_nested_and_monotone():
-    a = identify.analyze("puma560", "fixed-point", sweep="3,6,12,24", profiles=False)
+    a = kinident.analyze("puma560", "fixed-point", sweep="3,6,12,24", profiles=False)
     assert a.poses == 24 and list(a.sweep.counts) == [3, 6, 12, 24]
     assert list(a.sweep.ranks) == sorted(a.sweep.ranks) and a.sweep.ranks[-1] == a.rank

@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from identify import fk, load_robot
-from identify.io import builtin_names
+from kinident import fk, load_robot
+from kinident.io import builtin_names
 from cli_helpers import run
 
 GOOD_ROW = "{type: R, alpha: 0, a: 0.1, d: 0, theta: 0}"
@@ -44,7 +44,7 @@ BAD_FILES = [
     ("tool-xyz-length", doc(tail="tool: {xyz: [0, 0]}\n"), ["tool.xyz"]),
     ("beta-outside-hayati", doc(joints="  - {type: R, alpha: 0, a: 0, beta: 0, theta: 0}\n"), ["joints[0].beta"]),
     ("not-a-mapping", "- 1\n- 2\n", ["expected a mapping"]),
-    # Once known failures in identify/robot_file.py, fixed since: kept as regression tests.
+    # Once known failures in kinident/robot_file.py, fixed since: kept as regression tests.
     pytest.param("unknown-top-level-field", doc(head="name: t\nconvension: dh\n"), ["convension", "unknown field"],
                  id="unknown-top-level-field"),
     pytest.param("configurations-not-a-mapping", doc(tail="configurations: [0, 0]\n"), ["configurations"],

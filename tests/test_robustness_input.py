@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from identify import experiment
-from identify.cli import main
+from kinident import experiment
+from kinident.cli import main
 from cli_helpers import run
 
 pytestmark = pytest.mark.filterwarnings("error")
@@ -164,12 +164,24 @@ def test_three_or_more_points_select_without_an_internal_error(tmp_path, capsys)
 
 
 def test_version_and_help(capsys):
-    from identify import __version__
+    from kinident import __version__
     code, out, _ = run(["--version"], capsys)
     assert code == 0 and out.strip() == f"identify {__version__}"
     for cmd in ("robots", "show", "jacobian", "analyze", "poses"):
         code, out, _ = run([cmd, "--help"], capsys)
         assert code == 0 and "--output" in out and "the notes" not in out
+
+
+def test_one_version_for_the_command_and_the_package_metadata():
+    """The distribution's metadata reads kinident/version.py (pyproject: dynamic version), and
+    `python -m kinident` is the console command."""
+    import importlib.metadata
+    import subprocess
+    import sys
+    from kinident import __version__
+    assert importlib.metadata.version("kinident") == __version__
+    out = subprocess.run([sys.executable, "-m", "kinident", "--version"], capture_output=True, text=True)
+    assert out.returncode == 0 and out.stdout.strip() == f"identify {__version__}"
 
 
 class _Terminal:
@@ -192,7 +204,7 @@ class _Terminal:
 
 
 def test_progress_on_a_terminal_only(monkeypatch, capsys):
-    from identify.cli import progress as progress_module
+    from kinident.cli import progress as progress_module
 
     term = _Terminal()
     monkeypatch.setattr("sys.stderr", term)
@@ -211,7 +223,7 @@ def test_progress_on_a_terminal_only(monkeypatch, capsys):
 
 
 def test_memory_estimate_refuses_with_the_figures():
-    from identify.design.memory import available_memory, bytes_per_candidate, check_candidates_memory
+    from kinident.design.memory import available_memory, bytes_per_candidate, check_candidates_memory
 
     avail = available_memory()
     assert avail is None or avail > 0

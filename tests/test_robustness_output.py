@@ -50,7 +50,7 @@ def made(tmp_path_factory):
 @pytest.fixture
 def work(tmp_path, made):
     """A folder with a robot file, a poses file (p.csv) and a summary (s.md)."""
-    (tmp_path / "rob.yaml").write_bytes((ROOT / "identify" / "models" / "planar3r.yaml").read_bytes())
+    (tmp_path / "rob.yaml").write_bytes((ROOT / "kinident" / "models" / "planar3r.yaml").read_bytes())
     for name in ("p.csv", "s.md"):
         (tmp_path / name).write_bytes((made / name).read_bytes())
     return tmp_path
@@ -88,7 +88,7 @@ def test_a_hard_link_or_a_symlink_to_an_input_is_the_input(work):
 
 
 def test_the_builtin_robot_file_is_an_input_too(tmp_path):
-    model = ROOT / "identify" / "models" / "puma560.yaml"
+    model = ROOT / "kinident" / "models" / "puma560.yaml"
     before = model.read_bytes()
     code, _, err = run(["show", "puma560", "--output", str(model)], tmp_path)
     assert code == 2
@@ -110,7 +110,7 @@ def test_a_folder_is_refused_naming_the_option(work):
                                              ("", "empty")])
 def test_an_output_that_cannot_be_written_is_found_before_the_work(work, target, reason, monkeypatch, capsys):
     """In-process, with the selection replaced by one that fails the test if it is reached."""
-    import identify.cli.poses_cmd as poses_cmd
+    import kinident.cli.poses_cmd as poses_cmd
     from cli_helpers import run as run_in_process
 
     def no_work(*args, **kwargs):

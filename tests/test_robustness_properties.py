@@ -9,9 +9,9 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from identify import experiment
-from identify.io import poses_csv, read_poses, robot_from_dict, to_ascii
-from identify.io.text import ASCII, ascii_json
+from kinident import experiment
+from kinident.io import poses_csv, read_poses, robot_from_dict, to_ascii
+from kinident.io.text import ASCII, ascii_json
 
 finite = st.floats(min_value=-1e3, max_value=1e3, allow_nan=False, allow_infinity=False)
 
@@ -86,7 +86,7 @@ def test_the_pose_check_does_not_depend_on_the_files_units(tmp_path_factory, noi
 
 
 def test_the_ascii_marks_are_the_statuses_own():
-    from identify.analysis import Status
+    from kinident.analysis import Status
 
     for status in Status:
         assert to_ascii(status.mark) == status.ascii_mark

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from identify import Joint, Robot, fk, load_robot
+from kinident import Joint, Robot, fk, load_robot
 
 FIXTURES = Path(__file__).parent / "fixtures"
 FILES = {"puma560-dh": "rtb_puma560_dh.json", "ur5": "rtb_ur5.json", "ur10": "rtb_ur10.json",

@@ -6,15 +6,15 @@ import json
 import numpy as np
 import pytest
 
-from identify import experiment
-from identify.analysis import Status, rank
-from identify.analysis.classify import classify
-from identify.cli import main
-from identify.design import exchange as ex
-from identify.design import select as sel
-from identify.design.indices import criterion_from_eigenvalues, logdet_pd, observability
-from identify.errors import InputError
-from identify.kinematics import tool_points
+from kinident import experiment
+from kinident.analysis import Status, rank
+from kinident.analysis.classify import classify
+from kinident.cli import main
+from kinident.design import exchange as ex
+from kinident.design import select as sel
+from kinident.design.indices import criterion_from_eigenvalues, logdet_pd, observability
+from kinident.errors import InputError
+from kinident.kinematics import tool_points
 from cli_helpers import markdown_rows
 
 
@@ -239,7 +239,7 @@ def test_selected_fixed_point_poses_give_the_notes_table(tmp_path):
     one-point table (statuses from the analysis of the chosen poses, not from the defaults)."""
     import json
 
-    from identify.cli import main
+    from kinident.cli import main
 
     poses = tmp_path / "poses.csv"
     report = tmp_path / "report.json"

@@ -1,5 +1,5 @@
 """The selection is never beaten by the plain algorithm (issue 8): greedy forward selection then
-Fedorov's exchange, written independently of identify.design (tests/plain_fedorov.py). Both are
+Fedorov's exchange, written independently of kinident.design (tests/plain_fedorov.py). Both are
 compared by the exact log det of the projected Jacobian of the chosen poses (singular values),
 to 1e-9 relative.
 """
@@ -7,8 +7,8 @@ from __future__ import annotations
 
 import pytest
 
-from identify import experiment
-from identify.design import select as sel
+from kinident import experiment
+from kinident.design import select as sel
 from plain_fedorov import blocks, exact_logdet, plain
 
 CASES = [("position", s) for s in (0, 1, 2)] + [("fixed-point", s) for s in (0, 1)] + \

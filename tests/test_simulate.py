@@ -9,16 +9,16 @@ import json
 import numpy as np
 import pytest
 
-import identify
-from identify.cli import main
-from identify.design.accuracy import predict_accuracy, validation_poses
-from identify.estimation import montecarlo
-from identify.estimation.calibrate import load_data
-from identify.estimation.data import data_text
-from identify.estimation.simulate import perturb, simulate
-from identify.io.quantities import Sizes, sizes
-from identify.methods import Poses
-from identify.model import Unit
+import kinident
+from kinident.cli import main
+from kinident.design.accuracy import predict_accuracy, validation_poses
+from kinident.estimation import montecarlo
+from kinident.estimation.calibrate import load_data
+from kinident.estimation.data import data_text
+from kinident.estimation.simulate import perturb, simulate
+from kinident.io.quantities import Sizes, sizes
+from kinident.methods import Poses
+from kinident.model import Unit
 
 ERR = Sizes(1e-3, np.radians(0.1))
 
@@ -31,7 +31,7 @@ def test_errors_parse_by_unit():
 
 
 def test_perturb_leaves_known_and_computed_alone():
-    exp = identify.experiment("puma560", "closed-loop", poses=4)
+    exp = kinident.experiment("puma560", "closed-loop", poses=4)
     v = perturb(exp, ERR, np.random.default_rng(0))
     nominal = exp.model.values
     moved = {exp.model.all_parameter_names[k] for k in np.flatnonzero(v != nominal)}
@@ -44,7 +44,7 @@ def test_perturb_leaves_known_and_computed_alone():
 @pytest.mark.parametrize("method", ["fixed-point", "multi-point", "plane", "closed-loop"])
 def test_the_true_robot_misses_its_constraint_by_the_noise(method):
     sigma = 3e-5
-    exp = identify.experiment("puma560", method, poses=60, seed=2)
+    exp = kinident.experiment("puma560", method, poses=60, seed=2)
     rng = np.random.default_rng(4)
     truth = perturb(exp, ERR, rng)
     data_exp, obs = simulate(exp, truth, (sigma, sigma / exp.model.reach), rng)
@@ -56,7 +56,7 @@ def test_the_true_robot_misses_its_constraint_by_the_noise(method):
 
 
 def test_pose_data_round_trip(tmp_path):
-    exp = identify.experiment("puma560", "pose", poses=10, seed=1)
+    exp = kinident.experiment("puma560", "pose", poses=10, seed=1)
     rng = np.random.default_rng(0)
     data_exp, obs = simulate(exp, perturb(exp, ERR, rng), (2e-5, 1e-5), rng)
     path = tmp_path / "pose.csv"
@@ -67,8 +67,8 @@ def test_pose_data_round_trip(tmp_path):
 
 
 def test_prediction_is_linear_in_the_noise_and_halves_its_variance_for_duplicated_poses():
-    exp = identify.experiment("puma560", "position", poses=40, seed=3)
-    names = identify.estimation.estimated_set(identify.analyze(exp, profiles=False)).names
+    exp = kinident.experiment("puma560", "position", poses=40, seed=3)
+    names = kinident.estimation.estimated_set(kinident.analyze(exp, profiles=False)).names
     QV = validation_poses(exp.model, 300, 0)
     a = predict_accuracy(exp, names, (2e-5, 2e-5), QV)
     b = predict_accuracy(exp, names, (4e-5, 4e-5), QV)
@@ -81,7 +81,7 @@ def test_prediction_is_linear_in_the_noise_and_halves_its_variance_for_duplicate
 
 def test_prediction_agrees_with_monte_carlo_within_20_percent():
     # 40 trials of 60 poses: the RMS over trials is good to ~±3% here (16 estimated parameters).
-    exp = identify.experiment("puma560", "position", poses=60, seed=1)
+    exp = kinident.experiment("puma560", "position", poses=60, seed=1)
     mc = montecarlo.run(exp, 40, ERR, (2e-5, 2e-5), ["lm", "gn", "sr-nakamura", "sr-kelmar"], seed=0)
     rows = mc.summary()
     assert [r["solver"] for r in rows] == ["lm", "gn", "sr-nakamura", "sr-kelmar"]
@@ -118,7 +118,7 @@ def test_what_the_plane_cannot_see_is_the_floor_of_the_monte_carlo():
     # A horizontal plane cannot see horizontal offsets (A1, D2, D3 are ×): their true errors stay
     # in the tool position. The noise prediction misses them; the floor (a noise-free calibration
     # on the same poses) measures them, and observed² ≈ predicted² + floor².
-    exp = identify.experiment("puma560", "plane", poses=60, seed=1)
+    exp = kinident.experiment("puma560", "plane", poses=60, seed=1)
     mc = montecarlo.run(exp, 12, ERR, (2e-5, 2e-5), ["lm"], seed=0)
     r = mc.summary()[0]
     assert r["floor_rms"] > 10 * r["predicted_rms"]

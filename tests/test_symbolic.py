@@ -13,11 +13,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import identify
-from identify import Family
-from identify.kinematics import symbolic as S
-from identify.model import convert
-from identify.report.symbolic import symbolic_report
+import kinident
+from kinident import Family
+from kinident.kinematics import symbolic as S
+from kinident.model import convert
+from kinident.report.symbolic import symbolic_report
 
 sympy = pytest.importorskip("sympy")
 
@@ -25,35 +25,35 @@ ROOT = Path(__file__).resolve().parents[1]
 MEASURES = ("position", "pose")
 
 
-def _families_robot() -> identify.Robot:
+def _families_robot() -> kinident.Robot:
     """PUMA 560 with a full tool frame (rpy), an offset base, and gains/base/tool switched on."""
-    base = identify.load_robot("puma560")
+    base = kinident.load_robot("puma560")
     r = dataclasses.replace(base, name="puma560+families", base_xyz=(0.1, -0.2, 0.3),
                             base_rpy=(0.05, -0.1, 0.2), tool_xyz=(0.02, -0.03, 0.12),
                             tool_rpy=(0.3, -0.2, 0.5))
     return r.with_families(Family.GAIN, Family.BASE, Family.TOOL)
 
 
-def _calibrated_scara() -> identify.Robot:
+def _calibrated_scara() -> kinident.Robot:
     """A "calibrated" robot: every geometric parameter off its round value by ~1e-3, so no angle
     is a multiple of π/12 and the nominal walk takes the float_trig path."""
-    base = identify.load_robot("scara")
+    base = kinident.load_robot("scara")
     rng = np.random.default_rng(5)
     return base.with_values({nm: base.nominal()[nm] + 1e-3 * rng.normal() for nm in base.parameter_names})
 
 
-def _hayati() -> identify.Robot:
+def _hayati() -> kinident.Robot:
     """A Hayati-convention arm (Rx(α)·Ry(β)·Tx(a)·Rz(θ) rows) with nearly parallel axes 2, 3."""
-    J = identify.Joint
-    return identify.Robot("hayati3", "hayati",
+    J = kinident.Joint
+    return kinident.Robot("hayati3", "hayati",
                           (J("R", a=0.0, alpha=0.0, beta=0.0), J("R", a=0.5, alpha=math.pi / 2, beta=0.01),
                            J("R", a=0.4, alpha=0.0, beta=-0.02, theta=0.1)), tool_xyz=(0.3, 0.0, 0.1))
 
 
 ROBOTS = {
-    "puma560": lambda: identify.load_robot("puma560"),  # mdh
-    "puma560-dh": lambda: identify.load_robot("puma560-dh"),  # dh
-    "stanford": lambda: identify.load_robot("stanford"),  # dh with a prismatic joint
+    "puma560": lambda: kinident.load_robot("puma560"),  # mdh
+    "puma560-dh": lambda: kinident.load_robot("puma560-dh"),  # dh
+    "stanford": lambda: kinident.load_robot("stanford"),  # dh with a prismatic joint
     "families": _families_robot,  # gains, base, tool (with rpy) switched on
     "calibrated-scara": _calibrated_scara,  # mdh with a prismatic joint, no round angles
     "hayati": _hayati,
@@ -61,7 +61,7 @@ ROBOTS = {
 
 
 @lru_cache(maxsize=None)
-def robot(key: str) -> identify.Robot:
+def robot(key: str) -> kinident.Robot:
     return ROBOTS[key]()
 
 
@@ -75,12 +75,12 @@ def fk_fn(key: str):
     return S.lambdify_fk(robot(key))
 
 
-def _poses(r: identify.Robot, seed: int, N: int = 5) -> np.ndarray:
+def _poses(r: kinident.Robot, seed: int, N: int = 5) -> np.ndarray:
     lim = r.limits
     return np.random.default_rng(seed).uniform(lim[:, 0], lim[:, 1], size=(N, r.n))
 
 
-def _perturbed(r: identify.Robot, seed: int) -> np.ndarray:
+def _perturbed(r: kinident.Robot, seed: int) -> np.ndarray:
     """Nominal values plus a random perturbation (gains away from 1 too), to exercise every
     symbol rather than only the nominal point."""
     rng = np.random.default_rng(seed + 1000)
@@ -104,7 +104,7 @@ def test_lambdified_jacobian_matches_numeric(key, measure, seed, perturb):
     Q = _poses(r, seed)
     values = _perturbed(r, seed) if perturb else None
     got = jac_fn(key, measure)(Q, values)
-    want = identify.jacobian(r, Q, measure, values=values)
+    want = kinident.jacobian(r, Q, measure, values=values)
     _close(got, want)
 
 
@@ -119,7 +119,7 @@ def test_jacobian_layout(key):
     names = r.parameter_names[::3]
     f = S.lambdify_jacobian(r, names=names)
     q = _poses(r, 1, N=1)[0]
-    _close(f(q), identify.jacobian(r, q, names=names))
+    _close(f(q), kinident.jacobian(r, q, names=names))
 
 
 @pytest.mark.parametrize("simplify", [None, False])  # None: the default (simplified) path
@@ -136,7 +136,7 @@ def test_nominal_jacobian_matches_numeric(key, simplify):
         f = sympy.lambdify([q], list(J), "numpy")
         for qv in _poses(r, 7, N=3):
             got = np.array([float(v) for v in f(qv)]).reshape(J.shape)
-            _close(got, identify.jacobian(r, qv, measure))
+            _close(got, kinident.jacobian(r, qv, measure))
 
 
 @pytest.mark.parametrize("key", list(ROBOTS))
@@ -149,7 +149,7 @@ def test_nominal_fk_matches_numeric(key):
         f = sympy.lambdify([q], list(R.row_join(p)), "numpy")
         for qv in _poses(r, 11, N=3):
             got = np.array([float(v) for v in f(qv)]).reshape(3, 4)
-            _close(got, identify.fk(r, qv)[0][:3, :])
+            _close(got, kinident.fk(r, qv)[0][:3, :])
 
 
 def test_nominal_keep_leaves_those_symbolic():
@@ -172,7 +172,7 @@ def test_symbolic_fk_matches_numeric(key, seed, perturb):
     r = robot(key)
     Q = _poses(r, seed)
     values = _perturbed(r, seed) if perturb else None
-    _close(fk_fn(key)(Q, values), identify.fk(r, Q, values))
+    _close(fk_fn(key)(Q, values), kinident.fk(r, Q, values))
 
 
 def test_symbolic_fk_shapes_and_symbols():
@@ -185,7 +185,7 @@ def test_symbolic_fk_shapes_and_symbols():
     Rn, pn = S.symbolic_fk(r, nominal=True)
     q = S.joint_symbols(r)
     assert (Rn.free_symbols | pn.free_symbols) <= set(q)
-    T = identify.fk(r, np.zeros(r.n))[0]
+    T = kinident.fk(r, np.zeros(r.n))[0]
     at0 = {s: 0 for s in q}
     _close(np.array(Rn.xreplace(at0), dtype=float), T[:3, :3])
     _close(np.array(pn.xreplace(at0), dtype=float).ravel(), T[:3, 3])
@@ -201,8 +201,8 @@ def test_exact_values():
 
 def test_latex_names():
     # latex_names(robot): symbol -> LaTeX, from the parameter records (and q_{i} for joints)
-    puma = identify.load_robot("puma560").with_families(Family.GAIN, Family.BASE)
-    hay = convert(identify.load_robot("ur5"), "hayati")  # has beta2
+    puma = kinident.load_robot("puma560").with_families(Family.GAIN, Family.BASE)
+    hay = convert(kinident.load_robot("ur5"), "hayati")  # has beta2
     ln = {s.name: tex for s, tex in S.latex_names(puma).items()}
     ln.update({s.name: tex for s, tex in S.latex_names(hay).items() if s.name == "beta2"})
     assert ln["alpha2"] == r"\alpha_{2}"
@@ -230,7 +230,7 @@ def test_planar3r_hand_derivation():
     # and in the MDH table l1 = a1, l2 = a2 (a_{i-1} on rows 2, 3), l3 = tool_x. So
     #     ∂x/∂a1 = cos q1,   ∂x/∂a2 = cos(q1 + q2)
     # (and ∂y/∂a1 = sin q1, ∂y/∂a2 = sin(q1 + q2)).
-    r = identify.load_robot("planar3r")
+    r = kinident.load_robot("planar3r")
     q1, q2, q3 = S.joint_symbols(r)
     names = r.parameter_names
     expect = {"a1": (sympy.cos(q1), sympy.sin(q1)), "a2": (sympy.cos(q1 + q2), sympy.sin(q1 + q2))}
@@ -252,7 +252,7 @@ def test_planar3r_hand_derivation():
 
 # -- the report ------------------------------------------------------------------------------
 def test_report_puma560_md():
-    r = identify.load_robot("puma560")
+    r = kinident.load_robot("puma560")
     text = symbolic_report(r)
     assert text.startswith("# Symbolic position Jacobian: puma560")
     assert "substituted" in text.splitlines()[2]
@@ -271,7 +271,7 @@ def test_report_puma560_md():
 
 
 def test_report_text_and_errors():
-    r = identify.load_robot("planar3r")
+    r = kinident.load_robot("planar3r")
     text = symbolic_report(r, fmt="text")
     assert "A1 (a1):\n  x: cos(q1)\n  y: sin(q1)\n  z: 0" in text
     assert "A2 (a2):\n  x: cos(q1 + q2)" in text
@@ -294,7 +294,7 @@ def test_report_hayati_floats_are_rounded():
 
 
 def test_import_does_not_load_sympy():
-    code = ("import sys, identify; before = 'sympy' in sys.modules; import identify.kinematics.symbolic; "
+    code = ("import sys, kinident; before = 'sympy' in sys.modules; import kinident.kinematics.symbolic; "
             "print(before, 'sympy' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True)
     before, after = out.stdout.split()

@@ -13,8 +13,8 @@ import pytest
 
 pytest.importorskip("yourdfpy")
 
-import identify  # noqa: E402
-from identify.analysis import Status  # noqa: E402
+import kinident  # noqa: E402
+from kinident.analysis import Status  # noqa: E402
 
 FIXTURES = Path(__file__).parent / "fixtures"
 UR5 = str(FIXTURES / "ur5.urdf")
@@ -34,7 +34,7 @@ def _every_dependent_has_a_reason(a) -> None:
 
 
 def test_urdf_placements_identify_27():
-    a = identify.analyze(UR5, "position", OPTIONS, tip="marker", profiles=False)
+    a = kinident.analyze(UR5, "position", OPTIONS, tip="marker", profiles=False)
     assert a.experiment.model.convention == "urdf" and len(a.experiment.free) == 6 * 7 + 6 + 6
     assert a.rank == EXPECTED == 27 and _count(a) == 27
     for name in ("tool_roll", "tool_pitch", "tool_yaw"):  # a point does not see the tool's turn
@@ -43,27 +43,27 @@ def test_urdf_placements_identify_27():
 
 
 def test_hayati_yaml_identifies_27():
-    a = identify.analyze(HAYATI, "position", OPTIONS, profiles=False)
+    a = kinident.analyze(HAYATI, "position", OPTIONS, profiles=False)
     assert a.experiment.model.convention == "hayati" and len(a.experiment.free) == 33
     assert a.rank == 27 and _count(a) == 27
     _every_dependent_has_a_reason(a)
 
 
 def test_hayati_from_the_urdf_identifies_27_and_dh_does_not():
-    hay = identify.analyze(UR5, "position", OPTIONS, tip="marker", convention="hayati", profiles=False)
+    hay = kinident.analyze(UR5, "position", OPTIONS, tip="marker", convention="hayati", profiles=False)
     assert hay.rank == 27
     for conv in ("mdh", "dh"):  # d along parallel axes: one rank lost per parallel pair
-        assert identify.analyze(UR5, "position", OPTIONS, tip="marker", convention=conv, profiles=False).rank == 25
+        assert kinident.analyze(UR5, "position", OPTIONS, tip="marker", convention=conv, profiles=False).rank == 25
 
 
 def test_marker_on_the_last_axis_loses_rank():
     """On the flange (tool0, on axis 6) the last joint's turn does not move the point."""
-    a = identify.analyze(UR5, "position", OPTIONS, tip="tool0", profiles=False)
+    a = kinident.analyze(UR5, "position", OPTIONS, tip="tool0", profiles=False)
     assert a.rank < EXPECTED
 
 
 def test_cli_prints_27(capsys):
-    from identify.cli import main
+    from kinident.cli import main
 
     assert main(["analyze", UR5, "--tip", "marker", "--method", "position", "--base", "free", "--tool", "free",
                  "--no-profile"]) == 0

@@ -10,9 +10,9 @@ import pytest
 
 pytest.importorskip("yourdfpy")
 
-import identify  # noqa: E402
-from identify.cli import main  # noqa: E402
-from identify.io import read_chain, urdf_fk  # noqa: E402
+import kinident  # noqa: E402
+from kinident.cli import main  # noqa: E402
+from kinident.io import read_chain, urdf_fk  # noqa: E402
 
 URDF = Path(__file__).resolve().parent / "fixtures" / "ur5.urdf"
 OPTIONS = {"base": "free", "tool": "free"}
@@ -31,14 +31,14 @@ def test_urdf_in_simulate_calibrate_urdf_out(tmp_path, capsys):
                  "--output", str(data), "--truth", str(truth)]) == 0
     assert main(["calibrate", *ARGS, "--data", str(data), "--output-robot", str(cal)]) == 0
     capsys.readouterr()
-    nominal = identify.load_robot(str(URDF), tip="marker")
-    result = identify.calibrate(str(URDF), "position", OPTIONS, data=str(data), tip="marker")
+    nominal = kinident.load_robot(str(URDF), tip="marker")
+    result = kinident.calibrate(str(URDF), "position", OPTIONS, data=str(data), tip="marker")
     Q = result.experiment.Q
     # The written file is the input URDF with new origins: the same joints, links and names.
     assert [j.name for j in read_chain(cal, "marker").moving] == [j.name for j in read_chain(URDF, "marker").moving]
     assert cal.read_text().count("<link ") == URDF.read_text().count("<link ")
     written = urdf_fk(cal, Q, "marker")
-    own = identify.fk(_without_setup(result.robot, nominal), Q)
+    own = kinident.fk(_without_setup(result.robot, nominal), Q)
     assert np.abs(written[:, :3, 3] - own[:, :3, 3]).max() < 1e-9
     assert np.abs(written[:, :3, :3] - own[:, :3, :3]).max() < 1e-9
     # Data of a perturbed robot with 1 nm of noise: the fit goes down to the noise.

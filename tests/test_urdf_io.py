@@ -1,4 +1,4 @@
-"""URDF robots in (identify/io/urdf.py): the chain's FK equals yourdfpy's own FK in both
+"""URDF robots in (kinident/io/urdf.py): the chain's FK equals yourdfpy's own FK in both
 parameterisations (placements, and MDH/Hayati/DH through the joint-axis geometry), the UR5
 description reproduces UR's published DH table, and every bad chain is an exit 2 naming the
 joint or listing the candidate tips.
@@ -16,11 +16,11 @@ import pytest
 
 pytest.importorskip("yourdfpy")
 
-import identify  # noqa: E402
-from identify import convert, fk  # noqa: E402
-from identify.cli import main  # noqa: E402
-from identify.io import load_urdf, read_chain, urdf_fk  # noqa: E402
-from identify.model.rotations import frame_matrix  # noqa: E402
+import kinident  # noqa: E402
+from kinident import convert, fk  # noqa: E402
+from kinident.cli import main  # noqa: E402
+from kinident.io import load_urdf, read_chain, urdf_fk  # noqa: E402
+from kinident.model.rotations import frame_matrix  # noqa: E402
 
 FIXTURES = Path(__file__).parent / "fixtures"
 ARM = str(FIXTURES / "arm6r.urdf")
@@ -63,7 +63,7 @@ def test_fixed_joints_fold_into_their_neighbours():
     assert [j.type for j in robot.joints] == ["R"] * 6
     # `mount` (world -> base_link) folds into j1, `elbow_fixed` into j4, the flange and tool into the tool
     pairs = {"j1": ("mount", "j1"), "j4": ("elbow_fixed", "j4")}
-    from identify.model.placements import placement_matrix
+    from kinident.model.placements import placement_matrix
 
     for name, (a, b) in pairs.items():
         j = robot.joints[[r.name for r in robot.joints].index(name)]
@@ -81,7 +81,7 @@ def test_ur5_matches_the_published_dh_table():
     Rz(−π)·(the DH FK), and its geometric MDH table is the house's MDH conversion of the DH file
     up to the x axes' direction (a, α signs)."""
     robot = load_urdf(UR5, "tool0")
-    dh = identify.load_robot("ur5")
+    dh = kinident.load_robot("ur5")
     Q = random_q(robot)
     np.testing.assert_allclose(fk(robot, Q), frame_matrix((0, 0, 0), (0, 0, -np.pi)) @ fk(dh, Q), atol=FK_ATOL)
     mine, ref = convert(robot, "mdh"), convert(dh, "mdh")
@@ -95,14 +95,14 @@ def test_ur5_matches_the_published_dh_table():
 
 
 def test_load_robot_dispatches_urdf_and_front_door_takes_tip():
-    assert identify.load_robot(UR5, tip="marker") == load_urdf(UR5, "marker")
-    exp = identify.experiment(UR5, "position", {"tool": "free"}, tip="marker", poses=8)
+    assert kinident.load_robot(UR5, tip="marker") == load_urdf(UR5, "marker")
+    exp = kinident.experiment(UR5, "position", {"tool": "free"}, tip="marker", poses=8)
     assert exp.model.convention == "urdf" and "tool_x" in exp.names
-    exp = identify.experiment(UR5, "position", tip="marker", convention="hayati", poses=8)
+    exp = kinident.experiment(UR5, "position", tip="marker", convention="hayati", poses=8)
     assert exp.model.convention == "hayati"
-    with pytest.raises(identify.InputError, match="--tip"):  # a Robot has no chain to choose
-        identify.experiment(load_urdf(UR5, "marker"), "position", tip="marker", poses=8)
-    sel = identify.select_poses(UR5, "position", tip="marker", count=8, candidates=100)
+    with pytest.raises(kinident.InputError, match="--tip"):  # a Robot has no chain to choose
+        kinident.experiment(load_urdf(UR5, "marker"), "position", tip="marker", poses=8)
+    sel = kinident.select_poses(UR5, "position", tip="marker", count=8, candidates=100)
     assert sel.experiment.model.name == "ur5"
 
 

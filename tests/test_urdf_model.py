@@ -1,4 +1,4 @@
-"""The URDF placements convention ("urdf", identify/model/placements.py and compile.py): its
+"""The URDF placements convention ("urdf", kinident/model/placements.py and compile.py): its
 FK against an independent matrix product, its Jacobian against central differences, and its
 exact conversions to MDH, Hayati and DH rows and back.
 
@@ -15,11 +15,11 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from identify import Family, Joint, Robot, convert, fk, jacobian, numeric_jacobian
-from identify.model.compile import axis_turn
-from identify.model.placements import (NEAR_PARALLEL, PARALLEL_TOL, axis_angles, hayati_candidates, rows_to_urdf,
+from kinident import Family, Joint, Robot, convert, fk, jacobian, numeric_jacobian
+from kinident.model.compile import axis_turn
+from kinident.model.placements import (NEAR_PARALLEL, PARALLEL_TOL, axis_angles, hayati_candidates, rows_to_urdf,
                                       urdf_to_rows)
-from identify.model.rotations import rot3
+from kinident.model.rotations import rot3
 
 FAMILIES = (Family.GAIN, Family.BASE, Family.TOOL)
 FD_RTOL = 1e-7
@@ -230,7 +230,7 @@ def test_nearly_parallel_axes_are_exact_in_hayati(tilt):
 
 
 def test_rows_to_urdf_keeps_names_limits_and_gains():
-    from identify import load_robot
+    from kinident import load_robot
 
     puma = load_robot("puma560").with_values({"theta2": 0.1})
     u = rows_to_urdf(puma)

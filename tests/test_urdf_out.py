@@ -1,4 +1,4 @@
-"""URDF robots out (identify/io/urdf_out.py) and `identify convert`.
+"""URDF robots out (kinident/io/urdf_out.py) and `identify convert`.
 
 A calibrated robot (here: every placement and offset perturbed, standing in for a
 calibration) written back into its URDF: yourdfpy's FK of the written file equals the robot's
@@ -17,14 +17,14 @@ import yaml
 
 pytest.importorskip("yourdfpy")
 
-import identify  # noqa: E402
-from identify import fk  # noqa: E402
-from identify.cli import main  # noqa: E402
-from identify.errors import InputError  # noqa: E402
-from identify.io import (calibrated_urdf, load_urdf, robot_from_dict, robot_urdf, urdf_fk,  # noqa: E402
+import kinident  # noqa: E402
+from kinident import fk  # noqa: E402
+from kinident.cli import main  # noqa: E402
+from kinident.errors import InputError  # noqa: E402
+from kinident.io import (calibrated_urdf, load_urdf, robot_from_dict, robot_urdf, urdf_fk,  # noqa: E402
                          write_calibrated_urdf)
-from identify.model import Family  # noqa: E402
-from identify.model.rotations import frame_matrix  # noqa: E402
+from kinident.model import Family  # noqa: E402
+from kinident.model.rotations import frame_matrix  # noqa: E402
 
 FIXTURES = Path(__file__).parent / "fixtures"
 ARM = str(FIXTURES / "arm6r.urdf")
@@ -128,7 +128,7 @@ def test_calibrated_rows_go_back_into_the_urdf(tmp_path, convention, path, tip):
     """A robot calibrated in rows (--convention): every row parameter perturbed, the URDF's links
     follow the rows' joint axes, and the written file has the calibrated FK."""
     nominal = load_urdf(path, tip)
-    rows = identify.convert(nominal, convention).with_families(Family.BASE, Family.TOOL)
+    rows = kinident.convert(nominal, convention).with_families(Family.BASE, Family.TOOL)
     cal = perturbed(rows, seed=3)
     out = tmp_path / "cal.urdf"
     write_calibrated_urdf(path, cal, out, tip)
@@ -143,9 +143,9 @@ def test_calibrated_rows_go_back_into_the_urdf(tmp_path, convention, path, tip):
 
 
 def test_calibrated_urdf_rejects_another_robot():
-    from identify.model.conventions import mdh_to_hayati
+    from kinident.model.conventions import mdh_to_hayati
 
-    other = mdh_to_hayati(identify.convert(load_urdf(UR5, "marker"), "mdh"), joints=[3])  # β at row 3 only
+    other = mdh_to_hayati(kinident.convert(load_urdf(UR5, "marker"), "mdh"), joints=[3])  # β at row 3 only
     with pytest.raises(InputError, match="rows are not those"):
         calibrated_urdf(UR5, other, "marker")
     with pytest.raises(InputError, match="gains"):
@@ -153,7 +153,7 @@ def test_calibrated_urdf_rejects_another_robot():
     with pytest.raises(InputError, match="the URDF's chain"):
         calibrated_urdf(ARM, load_urdf(ARM, "camera_link"), "tool0")
     with pytest.raises(InputError, match="no fixed joint"):  # DH's a_n moves the tip; nothing to hold it
-        rows = identify.convert(load_urdf(ARM, "finger_left"), "dh")
+        rows = kinident.convert(load_urdf(ARM, "finger_left"), "dh")
         calibrated_urdf(ARM, rows.with_values({"a7": rows.joints[-1].a + 0.01}), "finger_left")
 
 
@@ -161,9 +161,9 @@ def test_calibrated_urdf_rejects_another_robot():
 @pytest.mark.parametrize("name, convention", [("puma560", None), ("puma560-dh", None), ("ur5", "hayati"),
                                               ("stanford", None), ("scara", None), ("ur10", None)])
 def test_robot_urdf_keeps_fk(tmp_path, name, convention):
-    robot = identify.load_robot(name)
+    robot = kinident.load_robot(name)
     if convention:
-        robot = identify.convert(robot, convention)
+        robot = kinident.convert(robot, convention)
     robot = robot.with_values({p.name: v + 0.01 for p, v in zip(robot.parameters, robot.values)
                                if p.family not in (Family.GAIN,) and p.name in robot.parameter_names})
     path = tmp_path / f"{name}.urdf"
@@ -178,7 +178,7 @@ def test_robot_urdf_keeps_fk(tmp_path, name, convention):
 
 def test_robot_urdf_rejects_closed_loops():
     with pytest.raises(InputError, match="closed loop"):
-        robot_urdf(identify.load_robot("fourbar"))
+        robot_urdf(kinident.load_robot("fourbar"))
 
 
 @pytest.mark.parametrize("source, extra, to", [(UR5, ["--tip", "marker"], "mdh"), (UR5, ["--tip", "marker"], "hayati"),
@@ -188,7 +188,7 @@ def test_convert_urdf_to_rows(tmp_path, capsys, source, extra, to):
     out = tmp_path / "robot.yaml"
     assert main(["convert", source, *extra, "--to", to, "--output", str(out)]) == 0
     assert capsys.readouterr().err == ""
-    rows = identify.load_robot(str(out))
+    rows = kinident.load_robot(str(out))
     assert rows.convention == to
     tip = extra[1]
     Q = random_q(rows)
@@ -198,12 +198,12 @@ def test_convert_urdf_to_rows(tmp_path, capsys, source, extra, to):
 def test_convert_yaml_to_urdf_and_back(tmp_path, capsys):
     out = tmp_path / "ur5.urdf"
     assert main(["convert", "ur5", "--to", "urdf", "--output", str(out)]) == 0
-    robot = identify.load_robot("ur5")
+    robot = kinident.load_robot("ur5")
     Q = random_q(robot)
     np.testing.assert_allclose(urdf_fk(out, Q, "tool0"), fk(robot, Q), rtol=0, atol=FK_ATOL)
     again = tmp_path / "again.yaml"
     assert main(["convert", str(out), "--tip", "tool0", "--to", "dh", "--output", str(again)]) == 0
-    np.testing.assert_allclose(fk(identify.load_robot(str(again)), Q), fk(robot, Q), rtol=0, atol=FK_ATOL)
+    np.testing.assert_allclose(fk(kinident.load_robot(str(again)), Q), fk(robot, Q), rtol=0, atol=FK_ATOL)
     doc = yaml.safe_load(again.read_text())
     assert doc["convention"] == "dh" and len(doc["joints"]) == 6
     assert robot_from_dict(doc).n == 6
@@ -230,7 +230,7 @@ def test_convert_bad_input_exits_2_without_output(tmp_path, capsys):
 
 
 def test_placements_base_frame_in_new_urdf(tmp_path):
-    robot = identify.load_robot("puma560")
+    robot = kinident.load_robot("puma560")
     from dataclasses import replace
 
     robot = replace(robot, base_xyz=(0.1, 0.2, 0.3), base_rpy=(0.1, 0.2, 0.3))

@@ -68,7 +68,7 @@ class Robot:
     any of Family.GAIN (θ = k·q + offset), Family.BASE (6) and Family.TOOL (3 for a point, 6
     for a frame) and Family.COMPLIANCE (joint compliance under gravity, c_i per revolute joint).
     `units` remembers the file's units ({"length": "mm", "angle": "deg"}), so that a robot
-    written back (identify.io.robot_writer) keeps them."""
+    written back (kinident.io.robot_writer) keeps them."""
 
     name: str
     convention: str

@@ -4,7 +4,7 @@ Scaling (stated once, used by every solver and by the covariance):
 - columns: x holds corrections in scaled units, SI = start + x·col, with col = L (the robot's
   reach, `Robot.reach`) for lengths, 1 for angles and gains, 1/L for compliances (rad/m). Every
   column of the Jacobian is then an arc or a displacement at the scale of the arm, as in the
-  analysis (identify/analysis/rank.py), so the same step tolerances mean the same thing on a
+  analysis (kinident/analysis/rank.py), so the same step tolerances mean the same thing on a
   SCARA and on a crane;
 - rows: residuals are divided by their noise: length rows by σ_length, angle rows by σ_angle.
   Without a stated noise, σ_angle = σ_length / L (the analysis's own weighting). Only the ratio

@@ -104,7 +104,7 @@ def calibrated_urdf(source, robot: Robot, tip: str | None = None, root: str | No
     calibration, the tracker's frame) is not part of the robot: `base=True` folds it into the
     first moving joint. The tool (a measured target, if the calibration estimated it) is not
     written unless `tool=True`, which sets the last fixed joint before the tip. The written
-    file's FK from root to tip is then `identify.fk(robot)` with the base (unless `base`) and
+    file's FK from root to tip is then `kinident.fk(robot)` with the base (unless `base`) and
     the tool (unless `tool`) as the file had them.
 
     `robot` may also be the chain in DH, MDH or Hayati rows (as `--convention` makes it): each

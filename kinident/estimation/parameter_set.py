@@ -57,7 +57,7 @@ class EstimatedSet:
 
 
 def estimated_set(analysis, include_weak: bool = False) -> EstimatedSet:
-    """The parameters to estimate and the regroupings, from `analysis` (identify.analyze at
+    """The parameters to estimate and the regroupings, from `analysis` (kinident.analyze at
     the data's poses). This is the one place that decides; see the module docstring."""
     estimated, held, statuses = [], {}, {}
     carried: dict[str, list] = {}

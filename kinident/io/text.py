@@ -1,6 +1,6 @@
 """Text for outputs that cannot take Unicode: the ASCII spelling of the tool's characters.
 
-The marks follow `identify.analysis.Status.ascii_mark` (o * @ x # =); Greek letters are
+The marks follow `kinident.analysis.Status.ascii_mark` (o * @ x # =); Greek letters are
 spelled out (α0 -> alpha0, the code names), mathematical signs get their usual ASCII forms.
 Markdown tables are re-aligned after the change of widths. JSON stays JSON: its non-ASCII
 characters become \\u escapes, so that the data are unchanged.

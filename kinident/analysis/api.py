@@ -1,4 +1,4 @@
-"""`identify.analyze`: the analysis pipeline as one call, mirroring `identify analyze`."""
+"""`kinident.analyze`: the analysis pipeline as one call, mirroring `identify analyze`."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
@@ -152,7 +152,7 @@ def analyze(robot, method=None, options=None, *, poses=None, poses_file=None, gr
     """Which parameters can `method` identify on `robot` with these poses?
 
     `robot` is a robot (name, path or `Robot`) built into an experiment with the other
-    arguments (see `identify.experiment`), or an `Experiment` itself. `order` changes the
+    arguments (see `kinident.experiment`), or an `Experiment` itself. `order` changes the
     incremental order (code names or table symbols, each free parameter once). `profiles`
     runs the finite-move checks (the estimated set, question 2). `progress`, if given, is called
     with a short message during every step that can take more than a few seconds.

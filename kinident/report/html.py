@@ -61,7 +61,7 @@ def _figures(make) -> list[str]:
     try:
         import matplotlib  # noqa: F401
     except ImportError:
-        return ['<p class="note">The plots need matplotlib (pip install \'identify[plots]\').</p>']
+        return ['<p class="note">The plots need matplotlib (pip install \'kinident[plots]\').</p>']
     out = []
     for stem, (fig, caption) in make().items():
         data = base64.b64encode(png_bytes(fig)).decode("ascii")

@@ -180,7 +180,7 @@ def select_poses(robot, method=None, options=None, *, count: int | None = None, 
     """Choose `count` poses (default: the method's; `minimum`: the fewest that give full rank)
     for a measurement method from candidate poses, maximising `criterion` (O1..O5).
 
-    `robot` and the experiment arguments go through `identify.experiment`: the candidates are
+    `robot` and the experiment arguments go through `kinident.experiment`: the candidates are
     `candidates` random valid poses (default 1,000) or the poses of `candidates_file`; `robot`
     may also be an `Experiment` whose poses are the candidates. `noise` ("20um", or
     "20um,0.005deg"): also predict the accuracy after calibration (design/accuracy.py) for the

@@ -5,7 +5,7 @@ at every joint value (to rounding, ~1e-15 relative). Joint types, limits, passiv
 parameter families, configurations and the closed-loop flag carry over; the parameter names
 follow the target convention (`Robot` derives them from the convention).
 
-Conventions (see `identify.robot`)::
+Conventions (see `kinident.robot`)::
 
     dh      Rz(θ_i) Tz(d_i) Tx(a_i) Rx(α_i)                      row i holds a_i, α_i
     mdh     Rx(α_{i-1}) Tx(a_{i-1}) Rz(θ_i) Tz(d_i)              row i holds a_{i-1}, α_{i-1}
@@ -105,7 +105,7 @@ def _tool_kw(robot: Robot, pre: np.ndarray) -> dict:
 def _expect(robot: Robot, conv: str, fn: str) -> None:
     if robot.convention != conv:
         raise ValueError(f"{fn}: {robot.name} is in {robot.convention!r}, expected {conv!r} "
-                         f"(use identify.conventions.convert)")
+                         f"(use kinident.conventions.convert)")
 
 
 # -- DH <-> MDH --------------------------------------------------------------------------

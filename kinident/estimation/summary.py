@@ -1,5 +1,5 @@
 """Calibrations and Monte Carlo runs as plain data: the JSON report, from which the Markdown and
-CSV reports (identify/report/calibration_report.py) are drawn. SI units throughout."""
+CSV reports (kinident/report/calibration_report.py) are drawn. SI units throughout."""
 from __future__ import annotations
 
 import math

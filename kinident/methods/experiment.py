@@ -170,7 +170,7 @@ def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=
     """Build and validate an experiment.
 
     `robot`: a `Robot`, a built-in name, a YAML path, or a URDF path with the chain from `root` to
-    `tip` (see `identify.io.load_urdf`). `method`: a method name (default
+    `tip` (see `kinident.io.load_urdf`). `method`: a method name (default
     "pose", or "closed-loop" for a `loop: closed` robot). `options`: the method's options, a
     mapping (text or numbers) or its Options instance. `fix`: known parameters, a mapping
     {name or symbol: SI value} or "NAME=VALUE" strings. `poses`: a count of random valid poses

@@ -3,7 +3,7 @@
 The chain's elementary transforms (`robot.steps`) are walked with sympy expressions instead of
 arrays: the frame is carried as its three axis columns and its origin, and every step records
 its world axis and the origin of the frame it acts in. The Jacobian column of a parameter is
-then, exactly as in `identify.jacobian`,
+then, exactly as in `kinident.jacobian`,
 
 * rotation step about world axis w through o:  ∂p/∂θ = w × (p − o),  ∂r/∂θ = w;
 * translation step along w:                    ∂p/∂d = w,            ∂r/∂d = 0;

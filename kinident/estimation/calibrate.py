@@ -1,7 +1,7 @@
-"""`identify.calibrate`: measured data in, the calibrated robot out (the notes' identification
+"""`kinident.calibrate`: measured data in, the calibrated robot out (the notes' identification
 step), for every measurement method.
 
-1. The experiment at the data's poses goes through the front door (identify.experiment), so
+1. The experiment at the data's poses goes through the front door (kinident.experiment), so
    the API and `identify calibrate` accept and reject the same things.
 2. The analysis at the data's own poses decides what is estimated (parameter_set.py).
 3. The fit (fit.py): closed-form starts, a solver on the scaled problem, the covariance and
@@ -53,7 +53,7 @@ class ParameterEstimate:
 class Calibration:
     """The result of a calibration. Arrays are per pose of the fit (in data order) unless said."""
 
-    robot: Robot  # the calibrated user robot (write it with identify.io.write_robot)
+    robot: Robot  # the calibrated user robot (write it with kinident.io.write_robot)
     experiment: Experiment  # the fit's experiment
     analysis: Analysis  # at the fit's poses
     estimated: EstimatedSet
@@ -83,7 +83,7 @@ class Calibration:
         return self.result.converged
 
     def to_dict(self) -> dict:
-        """The JSON report (identify/estimation/summary.py)."""
+        """The JSON report (kinident/estimation/summary.py)."""
         return calibration_dict(self)
 
     def parameter(self, name: str) -> ParameterEstimate:

@@ -1,4 +1,4 @@
-"""Reading robot files (YAML) and the built-in models in `identify/models/`.
+"""Reading robot files (YAML) and the built-in models in `kinident/models/`.
 
 The schema is documented in README.md. Every problem is an `InputError` naming the file and
 the field, e.g. ``my.yaml: joints[2].alpha: not a number``. A key given twice is an error

@@ -82,7 +82,7 @@ class MonteCarlo:
     angle_rows: bool = False  # the method has rotation rows (pose, general loop)
 
     def to_dict(self) -> dict:
-        """The JSON report (identify/estimation/summary.py)."""
+        """The JSON report (kinident/estimation/summary.py)."""
         return monte_carlo_dict(self)
 
     def summary(self) -> list[dict]:

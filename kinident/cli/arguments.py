@@ -62,7 +62,7 @@ def add_experiment_arguments(p: argparse.ArgumentParser, poses: bool = True) -> 
 
 def add_plots_argument(p: argparse.ArgumentParser) -> None:
     p.add_argument("--plots", metavar="DIR", help="also write the plots as PNG files into DIR (created if missing; "
-                   "needs matplotlib: pip install 'identify[plots]')")
+                   "needs matplotlib: pip install 'kinident[plots]')")
 
 
 def plots_folder(args) -> Path | None:
@@ -72,7 +72,7 @@ def plots_folder(args) -> Path | None:
     try:
         import matplotlib  # noqa: F401
     except ImportError:
-        raise InputError("plots need matplotlib: pip install 'identify[plots]'", "--plots") from None
+        raise InputError("plots need matplotlib: pip install 'kinident[plots]'", "--plots") from None
     folder = Path(args.plots)
     if folder.exists() and not folder.is_dir():
         raise InputError("not a folder", f"--plots {args.plots}")

@@ -12,7 +12,7 @@ def lambdify_jacobian(robot: Robot, names=None, measure: str = "position"):
 
     Q is (N, n) or (n,); `values` the full parameter vector in `robot.all_parameter_names`
     order (default: the nominal values). Rows are pose-major (x, y, z [, rx, ry, rz] per pose)
-    and columns follow `names` (default `robot.parameter_names`), as in `identify.jacobian`.
+    and columns follow `names` (default `robot.parameter_names`), as in `kinident.jacobian`.
     """
     J = symbolic_jacobian(robot, names, measure, nominal=False)
     k, ncol = J.shape

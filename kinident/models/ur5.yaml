@@ -1,6 +1,6 @@
 # Universal Robots UR5 (CB-series), standard DH as published by Universal Robots
 # ("DH parameters for calculations of kinematics and dynamics", UR support article), which the
-# UR5 laser-tracker data set (identify/data/ur5-lasertracker) also uses.
+# UR5 laser-tracker data set (kinident/data/ur5-lasertracker) also uses.
 # Note: Robotics Toolbox for Python 1.5.0 (models.DH.UR5) has d1 = 0.089459; UR publishes 0.089159.
 # Joints 2, 3 and 4 are parallel: the textbook parallel-axis case.
 name: ur5

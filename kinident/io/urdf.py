@@ -1,9 +1,9 @@
 """URDF robots in and out.
 
 In: the serial chain from the root link (or `root`) to `tip`, parsed with yourdfpy (the
-optional extra ``identify[urdf]``, imported only here). Fixed joints fold into their
+optional extra ``kinident[urdf]``, imported only here). Fixed joints fold into their
 neighbours: those before a moving joint into its placement, those after the last one into the
-tool frame. The result is a robot in convention "urdf" (`identify.model.placements`): per
+tool frame. The result is a robot in convention "urdf" (`kinident.model.placements`): per
 moving joint its placement x, y, z, roll, pitch, yaw and its offset, the parameters URDF-based
 calibration tools use. Mimic joints and closed chains on the way are errors naming the joint;
 a missing, branching or ambiguous tip is an error listing the candidate tips.
@@ -54,7 +54,7 @@ def _parse(path: str):
     try:
         import yourdfpy
     except ImportError:
-        raise InputError("reading URDF files needs yourdfpy: pip install 'identify[urdf]'", path) from None
+        raise InputError("reading URDF files needs yourdfpy: pip install 'kinident[urdf]'", path) from None
     if not Path(path).is_file():
         raise InputError("no such file", path)
     records: list[logging.LogRecord] = []
