@@ -38,7 +38,7 @@ import kinident  # noqa: E402
 from kinident.blas import single_thread_blas  # noqa: E402
 from kinident.estimation import montecarlo  # noqa: E402
 from kinident.estimation.fit import fit  # noqa: E402
-from kinident.estimation.parameter_set import estimated_set  # noqa: E402
+from kinident.estimation.parameter_set import fit_parameters  # noqa: E402
 from kinident.estimation.simulate import perturb, simulate  # noqa: E402
 from kinident.io.quantities import Sizes  # noqa: E402
 from kinident.model import Family  # noqa: E402
@@ -100,7 +100,7 @@ def bench_speed(repeat):
         exp = kinident.experiment(robot, "position", options, poses=100, seed=1)
         rng = np.random.default_rng(0)
         data, obs = simulate(exp, perturb(exp, MM, rng), (NOISE, NOISE), rng)
-        names = estimated_set(kinident.analyze(exp, profiles=False)).names
+        names = fit_parameters(kinident.analyze(exp, profiles=False)).names
         fit(data, obs, names, "lm")  # warm-up: scipy.optimize's import
         times = []
         with single_thread_blas():
@@ -111,7 +111,7 @@ def bench_speed(repeat):
         print(f"  {label}: median {1e3 * statistics.median(times):.1f} ms, min {1e3 * min(times):.1f} ms "
               f"({f.solution.iterations} iterations, {len(names)} parameters; target ≤ 300 ms)")
         t0 = time.perf_counter()
-        kinident.calibrate(data, observation=obs)
+        kinident.calibrate(data, obs)
         print(f"  {label}: the whole calibrate() (analysis at the data's poses, fit, covariance, report data): "
               f"{1e3 * (time.perf_counter() - t0):.0f} ms")
 
@@ -124,7 +124,7 @@ def bench_joint_readings(repeat):
             exp = kinident.experiment("puma560", method, poses=100, seed=seed + 1)
             rng = np.random.default_rng(seed)
             data, obs = simulate(exp, perturb(exp, MM, rng), (NOISE, NOISE / exp.model.reach), rng)
-            cal = kinident.calibrate(data, observation=obs, holdout=0.3, seed=seed)
+            cal = kinident.calibrate(data, obs, holdout=0.3, seed=seed)
             v = cal.validation
             k = sum(u.value == "length" for u in data.row_units)
             vals.append((v.rms_before / np.sqrt(k), v.rms_after / np.sqrt(k), v.kind))
@@ -159,7 +159,7 @@ def bench_prediction(trials):
 def bench_chosen(trials):
     print(f"(g) chosen against random poses, same count and trials ({trials} trials, 20 µm, 1 mm / 0.1°)")
     for robot, method, n in (("puma560", "position", 30), ("puma560", "fixed-point", 32)):
-        sel = kinident.select_poses(robot, method, count=n, candidates=1000, seed=1)
+        sel = kinident.select_poses(robot, method, count=n, poses=1000, seed=1)
         m = mc(robot, method, {}, n, MM, trials, ["lm"], chosen=sel.experiment)
         for r in m.summary():
             print(row(r))
@@ -182,8 +182,9 @@ def bench_real(folder):
                          ("+ compliance + gains", robot.with_families(Family.COMPLIANCE, Family.GAIN), {})):
         exp = kinident.experiment(r, "position", {"base": "free", "tool": "free"}, poses=grid["Q"])
         t0 = time.perf_counter()
-        cal = kinident.calibrate(exp, observation=Points(grid["measured"]),
-                                 validate_data=(exp.with_poses(rand["Q"]), Points(rand["measured"])), **kw)
+        cal = kinident.calibrate(exp, Points(grid["measured"]),
+                                 validate=kinident.Measurements.of(exp.with_poses(rand["Q"]), Points(rand["measured"])),
+                                 **kw)
         if label.startswith("geometric"):
             frames = [p.name for p in exp.free if p.family in (Family.BASE, Family.TOOL)]
             f = fit(exp, Points(grid["measured"]), frames)

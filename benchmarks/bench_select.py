@@ -154,7 +154,7 @@ def main(argv=None) -> None:
         lap("Jacobian, scaling, base set")
         des = sel.continuous_design(cand)
         lap("continuous design (Titterington)")
-        prefix, _ = sel._greedy_rank(cand)
+        prefix, _ = sel.greedy_rank(cand)
         pool = sel.search_pool(cand, des, 30, prefix)
         sel._best_of_starts(cand, prefix, 30, "O1", des, pool, None)
         lap(f"greedy + exchange from every start (pool {pool.size})")
@@ -165,7 +165,7 @@ def main(argv=None) -> None:
 
 MEM = ("import sys, resource; sys.path.insert(0, {root!r}); from kinident.design import select_poses; "
        "b = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss; "
-       "select_poses('puma560', {method!r}, count=30, candidates={n}, n_random=0); "
+       "select_poses('puma560', {method!r}, count=30, poses={n}, n_random=0); "
        "print(b, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
 
 

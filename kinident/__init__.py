@@ -10,13 +10,14 @@ from __future__ import annotations
 from .analysis import Analysis, analyze
 from .design import Selection, select_poses
 from .errors import InputError
-from .estimation import Calibration, calibrate
+from .estimation import Calibration, Measurements, calibrate, load_data
 from .io import builtin_names, load_robot
 from .kinematics import fk, jacobian, numeric_jacobian
-from .methods import METHODS, Experiment, JointReadings, Points, Poses, experiment
+from .methods import METHODS, Experiment, JointReadings, Points, Poses, experiment, plan
 from .model import Family, Joint, Parameter, Robot, Unit, convert
 from .version import __version__
 
-__all__ = ["Analysis", "Calibration", "Experiment", "Family", "InputError", "JointReadings", "Joint", "METHODS", "Parameter",
-           "Points", "Poses", "Robot", "Selection", "Unit", "__version__", "analyze", "builtin_names", "calibrate", "convert",
-           "experiment", "fk", "jacobian", "load_robot", "numeric_jacobian", "select_poses"]
+__all__ = ["Analysis", "Calibration", "Experiment", "Family", "InputError", "JointReadings", "Joint", "METHODS",
+           "Measurements", "Parameter", "Points", "Poses", "Robot", "Selection", "Unit", "__version__", "analyze",
+           "builtin_names", "calibrate", "convert", "experiment", "fk", "jacobian", "load_data", "load_robot",
+           "numeric_jacobian", "plan", "select_poses"]

@@ -12,7 +12,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from kinident import Family, experiment, fk
-from kinident.analysis import Cause, Status, analyze
+from kinident.analysis import Cause, FiniteMoves, RelationKind, Status, analyze
 from kinident.cli import main
 from kinident.io.robot_file import MODELS_DIR, load_robot
 from kinident.methods.contact import with_rod
@@ -99,7 +99,7 @@ def test_fixed_point_relations(fixed_point):
     d3 = param(a, "d3").relation
     assert set(d3.partners) == {"d2"} and d3.partners["d2"] == pytest.approx(1.0, rel=1e-9)
     assert param(a, "d6").relation is None  # known: no relation of its own
-    assert param(a, "d6").if_free.relation.kind == "scale"
+    assert param(a, "d6").if_free.relation.kind is RelationKind.SCALE
     # Hand-derived: in frame 5 the tip is Rx(α5)·(a5, 0, d6) = (a5, −d6 sin α5, d6 cos α5), so
     # with α5 = −90°, a5 = 0: ∂p/∂α5 = (0, 0, d6) = d6·∂p/∂d5 and ∂p/∂θ5 = ẑ × p = (−d6, 0, 0)
     # = −d6·∂p/∂a5, with d6 = 0.1 m (the probe rod).
@@ -166,7 +166,7 @@ def test_multi_rod(multi_rod):
     assert {nm for nm, s in st_.items() if s is Status.COMBINATION} == {"d3"}
     assert {nm for nm, s in st_.items() if s is Status.UNIDENTIFIABLE} == PUMA_X
     assert st_["d6"] is st_["alpha5"] is st_["theta5"] is Status.IDENTIFIABLE
-    assert not any(p.profile_flat for p in a.parameters)
+    assert not any(p.finite_moves is FiniteMoves.ABSORBED for p in a.parameters)
     assert sum(s is Status.IDENTIFIABLE for s in st_.values()) == 18
 
 
@@ -229,7 +229,7 @@ def test_planar_fixed_point_tool_length_known():
     assert st_["d3"] is Status.KNOWN and param(a, "d3").if_free.status is Status.UNIDENTIFIABLE
     assert {nm for nm, s in st_.items() if s is Status.UNIDENTIFIABLE} == set(st_) - ident - {"d3"}
     assert a.rank == 6
-    assert not any(p.relation is not None and p.relation.kind == "scale" for p in a.parameters)
+    assert not any(p.relation is not None and p.relation.kind is RelationKind.SCALE for p in a.parameters)
 
 
 @pytest.fixture(scope="module")
@@ -250,7 +250,7 @@ def test_planar_fixed_point_scale_coefficients(planar_fp_tool):
 
 def test_planar_fixed_point_scale_relation_kind(planar_fp_tool):
     p = param(planar_fp_tool, "tool_x")
-    assert p.relation.kind == "scale"
+    assert p.relation.kind is RelationKind.SCALE
     assert p.cause is Cause.LINEAR_ENTRY
 
 
@@ -268,7 +268,7 @@ def test_scale_relations_are_proportional_to_nominal():
             (twin, c), = p.relation.partners.items()
             if abs(c - 1) < 1e-9:
                 nominal[twin] += nominal[p.name]
-    scales = [p for p in rows if p.relation is not None and p.relation.kind == "scale"]
+    scales = [p for p in rows if p.relation is not None and p.relation.kind is RelationKind.SCALE]
     assert [p.name for p in scales] == ["d6"]
     for p in scales:
         for nm, b in p.relation.partners.items():
@@ -374,7 +374,7 @@ def test_table(fixed_point):
     assert isinstance(t, pd.DataFrame)
     # The JSON row's columns plus the note; the known rod d6 adds its value and its if-free row.
     assert list(t.columns) == ["name", "symbol", "status", "mark", "rank", "relation", "relation_kind", "group",
-                               "cause", "estimated", "finite_moves", "absorbed_by", "profile_flat", "note",
+                               "cause", "estimated", "finite_moves", "absorbed_by", "note",
                                "known_value", "if_free"]
     assert t.set_index("name").loc["d6", "status"] == "known"
     assert t.set_index("name").loc["d6", "if_free"] == "combination"
@@ -385,7 +385,7 @@ def test_table(fixed_point):
 
 
 ROW_KEYS = {"name", "symbol", "status", "mark", "rank", "relation", "relation_kind", "group", "cause", "note",
-            "estimated", "finite_moves", "absorbed_by", "profile_flat"}
+            "estimated", "finite_moves", "absorbed_by"}
 TOP_KEYS = {"robot", "method", "poses", "rank", "complete_rank", "missing_directions", "condition_number",
             "singular_values", "rank_tolerance", "parameters", "conventions", "version", "seed", "reach_L",
             "convention", "settings", "options", "unknowns", "known", "poses_source", "notes", "warnings"}
@@ -407,7 +407,7 @@ def test_to_dict_schema(fixture, request):
         assert ROW_KEYS <= set(p) and extra <= {"finite_check", "rounding_note", "known_value", "if_free"}
         if p["status"] == "known":  # the known value, and the row it would have were it unknown
             assert isinstance(p["known_value"], float)
-        assert isinstance(p["profile_flat"], bool) and p["finite_moves"] in (None, "identified", "absorbed")
+        assert "profile_flat" not in p and p["finite_moves"] in (None, "identified", "absorbed")
         assert p["estimated"] == (p["name"] in d.get("estimated_set", {}).get("parameters", []))
     known = {p["name"]: p for p in d["parameters"] if p["status"] == "known"}
     if fixture in ("fixed_point", "closed_loop"):  # the rod d6 is the known length
@@ -428,3 +428,20 @@ def test_same_seed_same_json_bytes(tmp_path):
     assert outs[0].read_bytes() == outs[1].read_bytes()
     doc = json.loads(outs[0].read_text())
     assert doc["rank"] == 15 and doc["poses"] == 32
+
+
+@pytest.mark.parametrize("s", [1e-3, 1e3])
+def test_a_similar_robot_has_the_same_scaled_analysis_compliance_included(s):
+    """The one column-scaling rule (`Unit.scale`): a geometrically similar robot (every length
+    ×s, joint values of prismatic joints ×s) gives the same scaled singular values and statuses,
+    also with compliance on (a compliance column is ∂x/∂θ·τ, ×s² in SI; its unit 1/L takes that
+    out, where the earlier per-copy rule of scaling it by 1 left a factor s)."""
+    from robots import joint_scale, scaled
+
+    robot = load_robot("puma560").with_families(Family.COMPLIANCE)
+    big = scaled(robot, s)
+    Q = experiment(robot, "position", seed=3).Q
+    a = analyze(robot, "position", poses=Q, profiles=False)
+    b = analyze(big, "position", poses=Q * joint_scale(robot, s), profiles=False)
+    assert statuses(a) == statuses(b) and a.rank == b.rank
+    np.testing.assert_allclose(b.singular_values, a.singular_values, rtol=1e-9, atol=1e-12 * a.singular_values[0])

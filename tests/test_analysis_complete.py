@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from kinident import experiment
-from kinident.analysis import Cause, Status, analyze, factor
+from kinident.analysis import Cause, RelationKind, Status, analyze, factor
 from kinident.analysis.classify import classify
 from kinident.io import load_robot
 from kinident.kinematics import tool_pose
@@ -118,7 +118,7 @@ def test_partial_scale_and_the_reference_that_does_not_pin_it():
     (the point scales with them); the vertical rod fixes no horizontal scale."""
     a = analyze("scara", "fixed-point", {"point": "0.435,0.341,0.137"}, profiles=False)
     rel = a.parameter("a2").relation
-    assert rel.kind == "partial-scale" and set(rel.scaled) == {"a1", "a2"}
+    assert rel.kind is RelationKind.PARTIAL_SCALE and set(rel.scaled) == {"a1", "a2"}
     assert a.parameter("a2").cause is Cause.LINEAR_ENTRY
     assert "does not pin" in a.parameter("a2").note
     assert any("Joint 3 does not move" in n for n in a.notes)  # the quill never moves on contact poses
@@ -128,7 +128,7 @@ def test_closed_loop_d7_is_the_scale_not_a_list():
     """D6 (the rod) known: D7 lies on the same axis, so a change of it is a scale of all lengths."""
     a = analyze("puma560", "closed-loop", profiles=False)
     d7 = a.parameter("d7")
-    assert d7.relation.kind == "scale" and d7.cause is Cause.LINEAR_ENTRY
+    assert d7.relation.kind is RelationKind.SCALE and d7.cause is Cause.LINEAR_ENTRY
     assert "duplicates" not in d7.note
     assert "D7 takes its place" in a.parameter("d6").note
 
@@ -137,7 +137,7 @@ def test_known_tool_offset_keeps_the_scale():
     robot = dataclasses.replace(load_robot("puma560"), tool_xyz=(0.0, 0.0, 0.1))
     a = analyze(robot, "fixed-point", profiles=False)
     free = a.parameter("d6").if_free
-    assert free.relation.kind == "scale" and free.cause is Cause.LINEAR_ENTRY
+    assert free.relation.kind is RelationKind.SCALE and free.cause is Cause.LINEAR_ENTRY
 
 
 def test_fourbar_scale_names_no_fixed_length():
@@ -210,7 +210,7 @@ def test_scara_multi_rod_partial_scale_of_three_lengths():
     p = fk(with_rod(robot, 0.1), np.array([[0.3, 0.8, 0.1, 0.4]]))[0, :3, 3]
     a = analyze(robot, "multi-rod", {"point": ",".join(repr(float(v)) for v in p)}, profiles=False)
     rel = a.parameter("a3").relation
-    assert rel.kind == "partial-scale" and set(rel.scaled) == {"a1", "a2", "a3"}
+    assert rel.kind is RelationKind.PARTIAL_SCALE and set(rel.scaled) == {"a1", "a2", "a3"}
     # Kept partner a1 carries a2 (col_a2 = β·col_a1 on these two-configuration poses), so the scale
     # reads b = −(φ_a1 + β·φ_a2)/φ_a3: a change of a3 is the common scale of all three.
     beta = a.parameter("a2").relation.partners["a1"]

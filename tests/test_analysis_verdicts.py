@@ -8,7 +8,7 @@ import pytest
 import yaml
 
 from kinident import experiment, fk
-from kinident.analysis import Status, analyze
+from kinident.analysis import FiniteMoves, Status, analyze
 from kinident.io import load_robot
 from kinident.model import Joint, Robot
 from kinident.methods.contact import with_rod
@@ -82,8 +82,8 @@ def test_verdicts_stable_over_seeds_and_pose_counts(name, method, tmp_path):
     for a in runs:
         for p in a.parameters:  # question 1 and question 2 never contradict each other in a row
             if p.status is Status.IDENTIFIABLE:
-                assert p.finite_moves in ("identified", "absorbed")
-                assert p.estimated == (p.finite_moves == "identified")
+                assert p.finite_moves in (FiniteMoves.IDENTIFIED, FiniteMoves.ABSORBED)
+                assert p.estimated == (p.finite_moves is FiniteMoves.IDENTIFIED)
             else:
                 assert not p.estimated
             if p.relation is not None:  # relations name only kept parameters
@@ -125,7 +125,7 @@ def test_weak_parameter_absorbed_when_the_rod_is_free():
     and height of the tip circle), so α5 cannot be added even alone."""
     a = analyze("puma560", "position", {"rod": 0.1}, seed=0)
     p = a.parameter("alpha5")
-    assert p.finite_moves == "absorbed" and set(p.absorbed_by[:2]) == {"d5", "d6"}
+    assert p.finite_moves is FiniteMoves.ABSORBED and set(p.absorbed_by[:2]) == {"d5", "d6"}
 
 
 def test_fixed_point_estimated_set():
@@ -139,15 +139,14 @@ def test_fixed_point_estimated_set():
     est = a.estimated
     ident = {nm for nm, s in ((p.name, p.status) for p in a.parameters) if s is Status.IDENTIFIABLE}
     assert set(est.names) == ident and not est.left
-    assert all(a.parameter(nm).estimated and a.parameter(nm).finite_moves == "identified" for nm in ident)
-    assert all(est.verdicts[u].verdict == "identified" for u in est.unknowns)
+    assert all(a.parameter(nm).estimated and a.parameter(nm).finite_moves is FiniteMoves.IDENTIFIED for nm in ident)
+    assert all(est.verdicts[u].verdict is FiniteMoves.IDENTIFIED for u in est.unknowns)
     for w, partner in (("alpha5", "d5"), ("theta5", "a5")):
         p = a.parameter(w)
-        assert not p.estimated and p.finite_moves == "absorbed"
+        assert not p.estimated and p.finite_moves is FiniteMoves.ABSORBED
         assert p.absorbed_by[0] == partner
         assert {"a2", "d4", "point1_x"} <= set(p.absorbed_by)  # the scale moves too
         assert set(p.finite_check.scale) == {"a2", "a3", "d4", "point1_x", "point1_y", "point1_z"}
-        assert p.profile_flat  # the old JSON field: absorbed for finite moves
     assert est.can_add_alone() == [] and est.weak_groups == []
     for p in a.parameters:  # no row says both "identifiable" and "not identifiable"
-        assert not (p.status is Status.IDENTIFIABLE and p.estimated and p.finite_moves == "absorbed")
+        assert not (p.status is Status.IDENTIFIABLE and p.estimated and p.finite_moves is FiniteMoves.ABSORBED)

@@ -54,7 +54,7 @@ def _truth_and_data(case, noise=EXACT, seed=3):
 @pytest.mark.parametrize("case", [c for c in METHODS if c != "closed-loop-general"])  # a perturbed 4R jams
 def test_noise_free_data_give_a_robot_that_fits_exactly(case):
     _, truth, data_exp, obs = _truth_and_data(case)
-    cal = kinident.calibrate(data_exp, observation=obs)
+    cal = kinident.calibrate(data_exp, obs)
     assert cal.converged, cal.result.message
     L = data_exp.model.reach
     # Zero residual up to what the held parameters leave: a held ● parameter, or a ◎ whose relation
@@ -83,7 +83,7 @@ def test_pose_recovers_the_truth_up_to_the_parallel_axis_regrouping():
     m = exp.model
     truth[m.index("alpha2")] = m.nominal()["alpha2"]
     data_exp, obs = simulate(exp, truth, EXACT, rng)
-    cal = kinident.calibrate(data_exp, observation=obs)
+    cal = kinident.calibrate(data_exp, obs)
     tv = dict(zip(m.all_parameter_names, truth))
     assert [g.text for g in cal.estimated.regroupings] == ["D2 carries D2 + D3"]
     for p in cal.parameters:
@@ -102,7 +102,7 @@ def test_pose_recovers_the_truth_up_to_the_parallel_axis_regrouping():
                                   "plane", "closed-loop", "closed-loop-general"])
 def test_the_written_robot_reproduces_the_calibrated_fk(case, tmp_path):
     _, truth, data_exp, obs = _truth_and_data(case, noise=(2e-5, 2e-5))
-    cal = kinident.calibrate(data_exp, observation=obs)
+    cal = kinident.calibrate(data_exp, obs)
     path = tmp_path / "cal.yaml"
     write_robot(cal.robot, path)
     back = load_robot(str(path))
@@ -143,7 +143,7 @@ def test_sigma_matches_the_scatter_over_noise_draws():
     est, sig = [], []
     for k in range(40):
         data_exp, obs = simulate(exp, truth, (2e-5, 2e-5), np.random.default_rng(100 + k))
-        cal = kinident.calibrate(data_exp, observation=obs)
+        cal = kinident.calibrate(data_exp, obs)
         est.append([p.estimate for p in cal.parameters if p.estimated])
         sig.append([p.sigma for p in cal.parameters if p.estimated])
     ratio = np.std(est, axis=0, ddof=1) / np.median(sig, axis=0)
@@ -154,7 +154,7 @@ def test_sigma_matches_the_scatter_over_noise_draws():
 
 def test_noise_is_estimated_from_the_residual():
     _, _, data_exp, obs = _truth_and_data("position", noise=(3e-5, 3e-5))
-    cal = kinident.calibrate(data_exp, observation=obs)
+    cal = kinident.calibrate(data_exp, obs)
     assert cal.noise["length"] == pytest.approx(3e-5, rel=0.15)  # 120 rows: ±7% (1σ)
 
 
@@ -164,14 +164,14 @@ def test_outliers_are_reported_by_row_and_dropped():
     bad = [4, 17, 30]
     xyz[bad] += [[5e-3, 0, 0], [0, -4e-3, 0], [0, 0, 3e-3]]
     obs = Points(xyz)
-    cal = kinident.calibrate(data_exp, observation=obs)
+    cal = kinident.calibrate(data_exp, obs)
     assert sorted(cal.outliers.tolist()) == [b + 1 for b in bad]  # pose numbers from 1 (arrays)
     assert not cal.dropped and any("outlier" in w for w in cal.warnings)
-    dropped = kinident.calibrate(data_exp, observation=obs, drop_outliers=True)
+    dropped = kinident.calibrate(data_exp, obs, drop_outliers=True)
     assert dropped.dropped and dropped.experiment.n_poses == data_exp.n_poses - 3
     assert np.sqrt(np.mean(dropped.after ** 2)) < 0.2 * np.sqrt(np.mean(cal.after ** 2))
     # A robust loss down-weights them without dropping them.
-    huber = kinident.calibrate(data_exp, observation=obs, loss="huber")
+    huber = kinident.calibrate(data_exp, obs, loss="huber")
     plain = [p.estimate for p in cal.parameters]
     truthish = [p.estimate for p in dropped.parameters]
     robust = [p.estimate for p in huber.parameters]
@@ -192,7 +192,7 @@ def test_holdout_is_seeded_and_disjoint():
 def test_joint_readings_held_out_spread_is_at_the_noise(case):
     sigma = 2e-5
     _, _, data_exp, obs = _truth_and_data(case, noise=(sigma, sigma / 1.0))
-    cal = kinident.calibrate(data_exp, observation=obs, holdout=0.3)
+    cal = kinident.calibrate(data_exp, obs, holdout=0.3)
     v = cal.validation
     rows = data_exp.rows_per_pose - (2 if case == "closed-loop" else 0)  # the loop's 2 tilt rows are angles
     assert v.rms_after < 2 * sigma * np.sqrt(rows)  # per-pose norm of `rows` length rows of noise σ
@@ -223,7 +223,7 @@ def test_every_solver_converges_from_mm_errors():
     _, _, data_exp, obs = _truth_and_data("position", noise=(2e-5, 2e-5))
     costs = {}
     for solver in kinident.estimation.SOLVERS:
-        cal = kinident.calibrate(data_exp, observation=obs, solver=solver)
+        cal = kinident.calibrate(data_exp, obs, solver=solver)
         assert cal.converged, (solver, cal.result.message)
         costs[solver] = cal.result.cost
     assert max(costs.values()) <= min(costs.values()) * (1 + 1e-6)  # the same minimum
@@ -232,7 +232,7 @@ def test_every_solver_converges_from_mm_errors():
 def test_solver_log_goes_to_the_callback():
     _, _, data_exp, obs = _truth_and_data("position", noise=(2e-5, 2e-5))
     lines = []
-    kinident.calibrate(data_exp, observation=obs, solver="sr-kelmar", log=lines.append)
+    kinident.calibrate(data_exp, obs, solver="sr-kelmar", log=lines.append)
     assert any("iter" in ln and "ω/ω0" in ln for ln in lines) and "done" in lines[-1]
 
 
@@ -241,9 +241,9 @@ def test_solver_log_goes_to_the_callback():
 def test_pose_order_does_not_change_the_estimate(order):
     _, _, data_exp, obs = _truth_and_data("position", noise=(2e-5, 2e-5))
     sub = np.arange(30)
-    a = kinident.calibrate(data_exp.subset(sub), observation=obs.subset(sub))
+    a = kinident.calibrate(data_exp.subset(sub), obs.subset(sub))
     rows = np.array(order)
-    b = kinident.calibrate(data_exp.subset(rows), observation=obs.subset(rows))
+    b = kinident.calibrate(data_exp.subset(rows), obs.subset(rows))
     assert np.allclose([p.estimate for p in a.parameters], [p.estimate for p in b.parameters], atol=1e-10)
 
 
@@ -255,9 +255,9 @@ def test_the_measuring_frame_goes_into_the_base_only(x, y, yaw, z):
     # held base parameters (D1 carries D1 + base_z, θ1 carries θ1 + base_yaw): base_z = 0 in a
     # tilted tracker frame is another point along axis 1, a different split of the same FK.
     _, _, data_exp, obs = _truth_and_data("position-base-tool", noise=(1e-5, 1e-5))
-    a = kinident.calibrate(data_exp, observation=obs)
+    a = kinident.calibrate(data_exp, obs)
     T = frame_matrix((x, y, z), (0.1, -0.05, yaw))
-    b = kinident.calibrate(data_exp, observation=Points(obs.xyz @ T[:3, :3].T + T[:3, 3]))
+    b = kinident.calibrate(data_exp, Points(obs.xyz @ T[:3, :3].T + T[:3, 3]))
     carriers = {g.carrier.name for g in a.estimated.regroupings
                 if any(p.family is Family.BASE for p, _ in g.carried)}
     assert carriers == {"d1", "theta1"}
@@ -277,8 +277,8 @@ def test_units_of_the_robot_file_do_not_change_the_calibration(tmp_path):
     write_robot(dataclasses.replace(r, units={"length": "mm", "angle": "rad"}), path)
     mm = load_robot(str(path))
     e_mm = kinident.experiment(mm, "position", poses=data_exp.Q)
-    a = kinident.calibrate(data_exp, observation=obs)
-    b = kinident.calibrate(e_mm, observation=obs)
+    a = kinident.calibrate(data_exp, obs)
+    b = kinident.calibrate(e_mm, obs)
     assert np.allclose(a.values, b.values, atol=1e-10)
     out = tmp_path / "cal.yaml"
     write_robot(b.robot, out)

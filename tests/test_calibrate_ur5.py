@@ -32,8 +32,8 @@ def _rms(e):
 
 def _calibrate(robot, grid, rand, **kw):
     exp = kinident.experiment(robot, "position", {"base": "free", "tool": "free"}, poses=grid["Q"])
-    val = (exp.with_poses(rand["Q"]), Points(rand["measured"]))
-    return exp, kinident.calibrate(exp, observation=Points(grid["measured"]), validate_data=val, **kw)
+    val = kinident.Measurements.of(exp.with_poses(rand["Q"]), Points(rand["measured"]))
+    return exp, kinident.calibrate(exp, Points(grid["measured"]), validate=val, **kw)
 
 
 def test_ur5_reference_figures(ur5):

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from kinident import experiment
-from kinident.analysis import Cause, Status, analyze
+from kinident.analysis import Cause, RelationKind, Status, analyze
 from kinident.io import load_robot
 from kinident.model import Joint, Robot, convert
 from kinident.report.analysis_report import note_text
@@ -41,7 +41,7 @@ def test_linear_entry(puma_fixed_point):
     d6 = param(puma_fixed_point, "d6")
     assert d6.status is Status.KNOWN  # the rod is the method's known length; were it unknown:
     d6 = d6.if_free
-    assert d6.status is Status.COMBINATION and d6.relation.kind == "scale"
+    assert d6.status is Status.COMBINATION and d6.relation.kind is RelationKind.SCALE
     assert d6.cause is Cause.LINEAR_ENTRY
     assert "multi-rod" in d6.note
 

@@ -107,13 +107,13 @@ def test_markdown(reports):
 
 def test_csv_parses(reports):
     rows = list(csv.DictReader(io.StringIO(reports["csv"])))
-    assert list(rows[0]) == ["name", "symbol", "status", "mark", "rank", "relation", "cause", "profile_flat", "note",
+    assert list(rows[0]) == ["name", "symbol", "status", "mark", "rank", "relation", "cause", "note",
                              "estimated", "finite_moves", "absorbed_by", "group"]
     assert len(rows) == 24
     by = {r["name"]: r for r in rows}
     assert by["a0"]["status"] == "unidentifiable" and by["a0"]["cause"] == "absorbed"  # by the unknown point
     assert by["d3"]["relation"] == "d2 + d3"
-    assert {r["profile_flat"] for r in rows} == {"true", "false"}
+    assert {r["finite_moves"] for r in rows} >= {"identified", "absorbed"}
 
 
 def test_json_parses_and_agrees_with_csv(reports):
@@ -122,7 +122,7 @@ def test_json_parses_and_agrees_with_csv(reports):
     rows = list(csv.DictReader(io.StringIO(reports["csv"])))
     assert [p["name"] for p in doc["parameters"]] == [r["name"] for r in rows]
     assert [p["status"] for p in doc["parameters"]] == [r["status"] for r in rows]
-    assert [str(p["profile_flat"]).lower() for p in doc["parameters"]] == [r["profile_flat"] for r in rows]
+    assert [p["finite_moves"] or "" for p in doc["parameters"]] == [r["finite_moves"] or "" for r in rows]
 
 
 def test_stdout_when_no_output(capsys):

@@ -90,3 +90,45 @@ def test_analyze_and_select_poses_refuse_arguments_beside_an_experiment():
     with pytest.raises(InputError, match="method"):
         kinident.select_poses(exp, 20)
     assert kinident.select_poses(exp, count=20).count == 20
+
+
+def test_calibrate_refuses_arguments_beside_an_experiment_and_poses_in_its_setup(tmp_path):
+    exp = kinident.plan("puma560", "position")
+    with pytest.raises(InputError, match="given with an Experiment"):
+        kinident.calibrate(exp, str(tmp_path / "x.csv"), method="pose")
+    with pytest.raises(InputError, match="the poses of a calibration are the data's"):
+        kinident.calibrate("puma560", str(tmp_path / "x.csv"), method="position", poses=10)
+    with pytest.raises(TypeError, match="unexpected keyword"):  # a typo is not dropped
+        kinident.analyze("puma560", "pose", seeds=3)
+
+
+def test_every_option_that_changes_the_model_is_the_experiments():
+    """gains, compliance, fix, convention, the rod, the noise and the prior: set once on the
+    experiment, seen by every algorithm (the analysis and the calibration model agree)."""
+    exp = kinident.experiment("puma560", "position", {"rod": 0.1}, compliance=True, gains=True, convention="hayati",
+                              fix={"d1": 0.0}, noise="20um", prior="0.5mm,0.05deg", poses=40)
+    names = set(exp.names)
+    assert {"c2", "k2"} <= names and "d1" not in names and exp.robot.convention == "hayati"
+    assert exp.noise.length == pytest.approx(2e-5) and exp.prior.length == pytest.approx(5e-4)
+    assert exp.prior.angle == pytest.approx(np.radians(0.05))
+    a = kinident.analyze(exp, profiles=False)
+    assert {p.name for p in a.parameters} >= {"c2", "k2"}
+    sel = kinident.select_poses(exp, count=30)
+    assert sel.accuracy is not None and sel.accuracy["noise_length"] == pytest.approx(2e-5)  # from the experiment
+    assert set(sel.experiment.names) == names
+
+
+def test_analyze_takes_compliance_on_the_command_line(capsys):
+    assert main(["analyze", "puma560", "--method", "position", "--compliance", "--no-profile", "--format",
+                 "json"]) == 0
+    import json
+    doc = json.loads(capsys.readouterr().out)
+    assert {"c2", "c3"} <= {p["name"] for p in doc["parameters"]}
+
+
+def test_results_are_built_by_keyword():
+    sel = kinident.select_poses("puma560", "pose", count=8, poses=60)
+    with pytest.raises(TypeError):
+        type(sel)(sel.indices, sel.experiment)  # no positional construction
+    with pytest.raises(AttributeError):  # built once: not filled in afterwards
+        sel.accuracy = {}

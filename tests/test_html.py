@@ -106,7 +106,7 @@ def test_text_is_escaped(tmp_path):
 
 
 def test_selection_page(tmp_path):
-    sel = kinident.select_poses("puma560", "fixed-point", count=10, candidates=150)
+    sel = kinident.select_poses("puma560", "fixed-point", count=10, poses=150)
     page = Page(render(sel, "html"))
     assert len(page.images) == 2 and page.rows == 5  # coverage and criterion; O1..O5
 

@@ -2,7 +2,8 @@
 
 Random robots (1..7 joints, DH / MDH / Hayati, mixed R/P, random base and tool, every parameter
 family on) are checked against central differences, against an independent matrix-product FK,
-and for the invariants that follow from the geometry: pose order, units, base frame, gains.
+and for the gains; the invariants of the geometry (pose order, units, base frame) are in
+tests/test_invariants.py, for these robots and for URDF-placement robots alike.
 """
 from __future__ import annotations
 
@@ -16,10 +17,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from kinident import Family, Joint, Robot, fk, jacobian, load_robot, numeric_jacobian
-from kinident.model import CONVENTIONS
 
-FAMILIES = (Family.GAIN, Family.BASE, Family.TOOL)
-MEASURES = {"position": 3, "pose": 6}  # rows per pose
+from robots import FAMILIES, MEASURES, check_scaling, poses, row_robots
 
 # Central differences with h = 1e-6 (numeric_jacobian's default) are good to ~1e-9 relative:
 # truncation is h²/6·|f'''| ~ 1e-12·reach, and rounding is ~eps·|f|/h, where |f| (the tool
@@ -31,40 +30,10 @@ MEASURES = {"position": 3, "pose": 6}  # rows per pose
 # catching any wrong axis, sign, lever arm or missing factor, which are O(1) errors.
 FD_RTOL = 1e-7
 
-angles = st.floats(-math.pi, math.pi, allow_nan=False, allow_infinity=False)
-lengths = st.floats(-1.0, 1.0, allow_nan=False, allow_infinity=False)
-xyz = st.tuples(lengths, lengths, lengths)
-rpy = st.tuples(angles, angles, angles)
-
-
-ROW_CONVENTIONS = tuple(c for c in CONVENTIONS if c != "urdf")  # URDF placements: tests/test_urdf_model.py
-
-
-@st.composite
-def robots(draw, min_joints: int = 1, max_joints: int = 7, conventions=ROW_CONVENTIONS) -> Robot:
-    conv = draw(st.sampled_from(conventions))
-    n = draw(st.integers(min_joints, max_joints))
-    joints = []
-    for _ in range(n):
-        hayati_row = conv == "hayati" and draw(st.booleans())
-        jtype = "R" if hayati_row else draw(st.sampled_from("RP"))
-        joints.append(Joint(type=jtype, a=draw(lengths), d=draw(lengths), alpha=draw(angles),
-                            theta=draw(angles), beta=draw(angles) if hayati_row else None))
-    robot = Robot(name="random", convention=conv, joints=tuple(joints), base_xyz=draw(xyz),
-                  base_rpy=draw(rpy), tool_xyz=draw(xyz), tool_rpy=draw(st.none() | rpy))
-    return robot.with_families(*FAMILIES)
-
-
-@st.composite
-def poses(draw, robot: Robot, min_n: int = 1, max_n: int = 5) -> np.ndarray:
-    N = draw(st.integers(min_n, max_n))
-    rows = [[draw(angles if j.type == "R" else lengths) for j in robot.joints] for _ in range(N)]
-    return np.array(rows, dtype=float).reshape(N, robot.n)
-
 
 @st.composite
 def robot_and_poses(draw, min_n: int = 1, max_n: int = 5, **kw):
-    robot = draw(robots(**kw))
+    robot = draw(row_robots(**kw))
     return robot, draw(poses(robot, min_n, max_n))
 
 
@@ -200,50 +169,7 @@ def test_parameter_names_with_all_families():
     assert jacobian(load_robot("puma560-dh"), np.zeros((2, 6))).shape == (6, 24)
 
 
-# -- invariants --------------------------------------------------------------------------------
-@settings(max_examples=25, deadline=None)
-@given(st.data(), st.sampled_from(sorted(MEASURES)))
-def test_permuting_poses_permutes_row_blocks(data, measure):
-    robot, Q = data.draw(robot_and_poses(min_n=2))
-    perm = np.array(data.draw(st.permutations(range(Q.shape[0]))))
-    k = MEASURES[measure]
-    J = jacobian(robot, Q, measure).reshape(Q.shape[0], k, -1)
-    Jp = jacobian(robot, Q[perm], measure).reshape(Q.shape[0], k, -1)
-    np.testing.assert_allclose(Jp, J[perm], rtol=0, atol=1e-13)
-
-
-def scaled(robot: Robot, s: float) -> Robot:
-    """The same robot with every length multiplied by s (a geometrically similar robot)."""
-    joints = tuple(replace(j, a=j.a * s, d=j.d * s) for j in robot.joints)
-    return replace(robot, joints=joints, base_xyz=tuple(v * s for v in robot.base_xyz),
-                   tool_xyz=tuple(v * s for v in robot.tool_xyz))
-
-
-def check_scaling(robot: Robot, big: Robot, Q, Qbig, s: float, measure: str) -> None:
-    """big = robot with lengths ×s: length columns unchanged, angle columns ×s in position rows
-    and unchanged in rotation rows (rotation rows of length columns are zero in both)."""
-    k = MEASURES[measure]
-    J = jacobian(robot, Q, measure).reshape(Q.shape[0], k, -1)
-    Jb = jacobian(big, Qbig, measure).reshape(Q.shape[0], k, -1)
-    assert robot.parameter_names == big.parameter_names
-    # rounding: ~eps·|p|, |p| <= ~17·max(s, 1) m
-    atol = 1e-12 * max(s, 1.0)
-    for c, name in enumerate(robot.parameter_names):
-        factor = 1.0 if robot.parameter(name).is_length else s
-        np.testing.assert_allclose(Jb[:, :3, c], factor * J[:, :3, c], rtol=0, atol=atol, err_msg=name)
-        if k == 6:
-            np.testing.assert_allclose(Jb[:, 3:, c], J[:, 3:, c], rtol=0, atol=1e-12, err_msg=name)
-
-
-@settings(max_examples=25, deadline=None)
-@given(robot_and_poses(), st.sampled_from(sorted(MEASURES)))
-def test_units_metres_to_millimetres(rq, measure):
-    robot, Q = rq
-    s = 1000.0
-    Qbig = Q * np.array([1.0 if j.type == "R" else s for j in robot.joints])
-    check_scaling(robot, scaled(robot, s), Q, Qbig, s, measure)
-
-
+# -- invariants (pose order, units, base frame: tests/test_invariants.py) ----------------------
 def _yaml_robot(tmp_path, robot: Robot, unit: str, s: float) -> Robot:
     """Write `robot` as YAML with lengths written ×s under `units: {length: unit}` and load it."""
     doc = {
@@ -275,26 +201,6 @@ def test_units_via_yaml_loader(tmp_path, builtin, measure):
     check_scaling(robot, small, Q, Qsmall, 1e-3, measure)
     # ... and conversely the m robot is the mm-numbers robot scaled 1000x
     check_scaling(small, robot, Qsmall, Q, 1000.0, measure)
-
-
-def rpy_matrix(r) -> np.ndarray:
-    return _rpy(r)[:3, :3]
-
-
-@settings(max_examples=25, deadline=None)
-@given(robot_and_poses(), xyz, rpy, st.sampled_from(sorted(MEASURES)))
-def test_base_frame_rotates_non_base_columns(rq, new_xyz, new_rpy, measure):
-    robot, Q = rq
-    moved = replace(robot, base_xyz=new_xyz, base_rpy=new_rpy)
-    R = rpy_matrix(new_rpy) @ rpy_matrix(robot.base_rpy).T  # old world -> new world
-    k = MEASURES[measure]
-    keep = [c for c, nm in enumerate(robot.parameter_names) if not nm.startswith("base_")]
-    J = jacobian(robot, Q, measure).reshape(Q.shape[0], k, -1)[:, :, keep]
-    Jm = jacobian(moved, Q, measure).reshape(Q.shape[0], k, -1)[:, :, keep]
-    atol = 1e-12 * max(1.0, np.abs(J).max())
-    np.testing.assert_allclose(Jm[:, :3], R @ J[:, :3], rtol=0, atol=atol)
-    if k == 6:  # world-frame rotation vectors rotate the same way
-        np.testing.assert_allclose(Jm[:, 3:], R @ J[:, 3:], rtol=0, atol=1e-12)
 
 
 # -- gains, prismatic joints -------------------------------------------------------------------

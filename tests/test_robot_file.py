@@ -223,7 +223,7 @@ def test_show_puma560_prints_the_notes_table(capsys):
     alpha = {i: float(r[col_alpha]) for i, r in by_row.items()}
     a = {i: float(r[col_a]) for i, r in by_row.items()}
     d = {i: float(r[col_d]) for i, r in by_row.items()}
-    # Craig's MDH PUMA as in the notes: α1 = −90 (row 2), a2 = 0.4318 (row 3), d4 = 0.4318 (row 4)
+    # Craig's MDH PUMA as in the reference tables: α1 = −90 (row 2), a2 = 0.4318 (row 3), d4 = 0.4318 (row 4)
     assert alpha == {1: 0, 2: -90, 3: 0, 4: -90, 5: 90, 6: -90}
     assert a == {1: 0, 2: 0, 3: 0.4318, 4: 0.1254, 5: 0, 6: 0}
     assert d == {1: 0, 2: 0, 3: 0.0203, 4: 0.4318, 5: 0, 6: 0}

@@ -91,21 +91,21 @@ def test_candidate_gains_equal_direct_schur_determinants(fixed300):
     # on M and M_nn) equal log det of the projected information computed from scratch.
     c = sel.prepare_candidates(fixed300)
     chosen = list(range(0, 60, 3))
-    M = ex._info(c, chosen)
+    M = ex.information(c, chosen)
     g = sel.d_gains(c, M)
     for i in (1, 7, 150, 299):
-        direct = ex._logdet_schur(c, ex._info(c, chosen + [i])) - ex._logdet_schur(c, M)
+        direct = ex.logdet_schur(c, ex.information(c, chosen + [i])) - ex.logdet_schur(c, M)
         assert g[i] == pytest.approx(direct, rel=1e-8, abs=1e-10)
     # and the Schur complement is the projected Jacobian's information (σ² = its eigenvalues)
     s, r = sel.exact_sigma(c, chosen)
-    S, _ = ex._schur(c, ex._info(c, chosen))
+    S, _ = ex._schur(c, ex.information(c, chosen))
     assert r == c.pb
     assert np.sort(np.linalg.eigvalsh(S))[::-1] == pytest.approx(s ** 2, rel=1e-6)
 
 
 def test_base_set_is_the_analysis_identifiable_set(fixed300):
     c = sel.prepare_candidates(fixed300)
-    statuses = classify(fixed300, profiles=False)
+    statuses = classify(fixed300)
     assert set(c.base_names) == {p.name for p in statuses.parameters if p.status is Status.IDENTIFIABLE}
 
 

@@ -13,7 +13,7 @@ import kinident
 from kinident.cli import main
 from kinident.design.accuracy import predict_accuracy, validation_poses
 from kinident.estimation import montecarlo
-from kinident.estimation.calibrate import load_data
+from kinident.estimation import load_data
 from kinident.estimation.data import data_text
 from kinident.estimation.simulate import perturb, simulate
 from kinident.io.quantities import Sizes, sizes
@@ -61,14 +61,15 @@ def test_pose_data_round_trip(tmp_path):
     data_exp, obs = simulate(exp, perturb(exp, ERR, rng), (2e-5, 1e-5), rng)
     path = tmp_path / "pose.csv"
     path.write_text(data_text(data_exp, obs))
-    back_exp, back = load_data("puma560", "pose", data=str(path))
+    m = load_data(kinident.plan("puma560", "pose"), str(path))
+    back_exp, back = m.experiment, m.observation
     assert isinstance(back, Poses)
     assert np.abs(back.T - obs.T).max() < 1e-15 and np.array_equal(back_exp.Q, data_exp.Q)
 
 
 def test_prediction_is_linear_in_the_noise_and_halves_its_variance_for_duplicated_poses():
     exp = kinident.experiment("puma560", "position", poses=40, seed=3)
-    names = kinident.estimation.estimated_set(kinident.analyze(exp, profiles=False)).names
+    names = kinident.estimation.fit_parameters(kinident.analyze(exp, profiles=False)).names
     QV = validation_poses(exp.model, 300, 0)
     a = predict_accuracy(exp, names, (2e-5, 2e-5), QV)
     b = predict_accuracy(exp, names, (4e-5, 4e-5), QV)

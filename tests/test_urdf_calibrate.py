@@ -32,7 +32,7 @@ def test_urdf_in_simulate_calibrate_urdf_out(tmp_path, capsys):
     assert main(["calibrate", *ARGS, "--data", str(data), "--output-robot", str(cal)]) == 0
     capsys.readouterr()
     nominal = kinident.load_robot(str(URDF), tip="marker")
-    result = kinident.calibrate(str(URDF), "position", OPTIONS, data=str(data), tip="marker")
+    result = kinident.calibrate(str(URDF), str(data), method="position", options=OPTIONS, tip="marker")
     Q = result.experiment.Q
     # The written file is the input URDF with new origins: the same joints, links and names.
     assert [j.name for j in read_chain(cal, "marker").moving] == [j.name for j in read_chain(URDF, "marker").moving]

@@ -102,7 +102,7 @@ def test_load_robot_dispatches_urdf_and_front_door_takes_tip():
     assert exp.model.convention == "hayati"
     with pytest.raises(kinident.InputError, match="--tip"):  # a Robot has no chain to choose
         kinident.experiment(load_urdf(UR5, "marker"), "position", tip="marker", poses=8)
-    sel = kinident.select_poses(UR5, "position", tip="marker", count=8, candidates=100)
+    sel = kinident.select_poses(UR5, "position", tip="marker", count=8, poses=100)
     assert sel.experiment.model.name == "ur5"
 
 

@@ -21,54 +21,13 @@ from kinident.model.placements import (NEAR_PARALLEL, PARALLEL_TOL, axis_angles,
                                       urdf_to_rows)
 from kinident.model.rotations import rot3
 
-FAMILIES = (Family.GAIN, Family.BASE, Family.TOOL)
+from robots import AXES, FAMILIES, urdf_robots
+from robots import random_poses as poses
+
 FD_RTOL = 1e-7
 FK_ATOL = 1e-12
 
-angles = st.floats(-math.pi, math.pi, allow_nan=False, allow_infinity=False)
-small = st.floats(-0.05, 0.05, allow_nan=False, allow_infinity=False)
-lengths = st.floats(-0.5, 0.5, allow_nan=False, allow_infinity=False)
-AXES = [(1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0), (-1.0, 0.0, 0.0), (0.0, -1.0, 0.0), (0.0, 0.0, -1.0),
-        (0.0, 0.6, 0.8), (0.48, -0.6, 0.64)]
 
-
-@st.composite
-def axes(draw):
-    if draw(st.booleans()):
-        return draw(st.sampled_from(AXES))
-    v = np.array([draw(st.floats(-1, 1)) for _ in range(3)])
-    if np.linalg.norm(v) < 0.1:
-        return (0.0, 0.0, 1.0)
-    return tuple(float(x) for x in v / np.linalg.norm(v))
-
-
-@st.composite
-def urdf_robots(draw, min_joints=1, max_joints=7, parallel_runs=False):
-    joints = []
-    n = draw(st.integers(min_joints, max_joints))
-    for i in range(n):
-        kind = draw(st.sampled_from("RRRP"))
-        if parallel_runs and i and draw(st.booleans()):  # an axis parallel to the previous one
-            frame, axis = (0.0, 0.0, 0.0), joints[-1].axis
-        else:
-            frame, axis = (draw(angles), draw(angles), draw(angles)), draw(axes())
-        joints.append(Joint(kind, theta=draw(small) if kind == "R" else 0.0, d=draw(small) if kind == "P" else 0.0,
-                            x=draw(lengths), y=draw(lengths), z=draw(lengths), roll=draw(small), pitch=draw(small),
-                            yaw=draw(small), frame_rpy=frame, axis=axis, name=f"j{i + 1}",
-                            limits=(-0.3, 0.3) if kind == "P" else None))
-    return Robot("random-urdf", "urdf", tuple(joints), base_xyz=(draw(lengths), draw(lengths), draw(lengths)),
-                 base_rpy=(draw(angles), draw(angles), draw(angles)),
-                 tool_xyz=(draw(lengths), draw(lengths), draw(lengths)),
-                 tool_rpy=draw(st.none() | st.tuples(angles, angles, angles)))
-
-
-def poses(robot: Robot, count: int, seed: int) -> np.ndarray:
-    rng = np.random.default_rng(seed)
-    return np.column_stack([rng.uniform(-math.pi, math.pi, count) if j.type == "R" else rng.uniform(-0.3, 0.3, count)
-                            for j in robot.joints])
-
-
-# -- an independent FK: 4x4 products, Rodrigues for the joint axis ---------------------------
 def _frame(xyz, rpy) -> np.ndarray:
     T = np.eye(4)
     T[:3, 3] = xyz
@@ -250,53 +209,4 @@ def test_urdf_robot_rejects_row_fields():
         Robot("bad", "urdf", (Joint("R", axis=(0.0, 0.0, 2.0)),))
 
 
-# -- invariants: units, base frame, pose order ---------------------------------------------------
-def scaled(robot: Robot, s: float) -> Robot:
-    """The same robot with every length ×s (placements, prismatic offsets, base, tool)."""
-    from dataclasses import replace
-
-    joints = tuple(replace(j, x=j.x * s, y=j.y * s, z=j.z * s, d=j.d * s,
-                           limits=None if j.limits is None or j.type == "R" else (j.limits[0] * s, j.limits[1] * s))
-                   for j in robot.joints)
-    return replace(robot, joints=joints, base_xyz=tuple(v * s for v in robot.base_xyz),
-                   tool_xyz=tuple(v * s for v in robot.tool_xyz))
-
-
-@settings(max_examples=30, deadline=None)
-@given(urdf_robots(), st.integers(0, 1000))
-def test_metres_to_millimetres(robot, seed):
-    """Lengths ×1000: length columns unchanged, angle columns ×1000 in the position rows."""
-    robot = robot.with_families(Family.BASE, Family.TOOL)
-    s = 1000.0
-    big = scaled(robot, s)
-    Q = poses(robot, 4, seed)
-    Qbig = Q * np.array([1.0 if j.type == "R" else s for j in robot.joints])
-    J = jacobian(robot, Q, "pose").reshape(len(Q), 6, -1)
-    Jb = jacobian(big, Qbig, "pose").reshape(len(Q), 6, -1)
-    for c, p in enumerate(robot.active_parameters):
-        factor = 1.0 if p.is_length else s
-        np.testing.assert_allclose(Jb[:, :3, c], factor * J[:, :3, c], rtol=0, atol=1e-12 * s, err_msg=p.name)
-        np.testing.assert_allclose(Jb[:, 3:, c], J[:, 3:, c], rtol=0, atol=1e-12, err_msg=p.name)
-
-
-@settings(max_examples=30, deadline=None)
-@given(urdf_robots(), st.tuples(lengths, lengths, lengths), st.tuples(angles, angles, angles), st.integers(0, 99))
-def test_base_frame_rotates_the_other_columns(robot, xyz, rpy, seed):
-    from dataclasses import replace
-
-    moved = replace(robot, base_xyz=xyz, base_rpy=rpy)
-    R = _frame((0, 0, 0), rpy)[:3, :3] @ _frame((0, 0, 0), robot.base_rpy)[:3, :3].T
-    Q = poses(robot, 4, seed)
-    J = jacobian(robot, Q, "pose").reshape(len(Q), 6, -1)
-    Jm = jacobian(moved, Q, "pose").reshape(len(Q), 6, -1)
-    np.testing.assert_allclose(Jm[:, :3], R @ J[:, :3], rtol=0, atol=1e-12 * max(1.0, np.abs(J).max()))
-    np.testing.assert_allclose(Jm[:, 3:], R @ J[:, 3:], rtol=0, atol=1e-12)
-
-
-@settings(max_examples=20, deadline=None)
-@given(urdf_robots(min_joints=2), st.data())
-def test_permuting_poses_permutes_rows(robot, data):
-    Q = poses(robot, 5, data.draw(st.integers(0, 99)))
-    perm = np.array(data.draw(st.permutations(range(5))))
-    J = jacobian(robot, Q, "position").reshape(5, 3, -1)
-    np.testing.assert_allclose(jacobian(robot, Q[perm], "position").reshape(5, 3, -1), J[perm], rtol=0, atol=1e-13)
+# -- invariants (units, base frame, pose order): tests/test_invariants.py

@@ -3,11 +3,12 @@
 (classify.py, relations.py) and the higher-order test (nonlinear.py); question 2, the estimated
 set by batched finite-move refits (estimated.py, finite.py, lsq.py); completeness against a
 complete error model (complete.py); rounding of nominal values (structure.py); causes
-(causes.py); the report's wording (wording.py); statuses and causes as types (status.py); and
+(causes.py); the table's rows, each built once (table.py); the report's wording (wording.py); statuses and causes as types (status.py); and
 the one call (api.py); rank against the number of poses (sweep.py)."""
 from .api import Analysis, analyze, parse_order
-from .classify import ParameterStatus
-from .status import Cause, Status
+from .status import Cause, FiniteMoves, RelationKind, Status
 from .sweep import RankSweep, rank_sweep
+from .table import ParameterStatus
 
-__all__ = ["Analysis", "Cause", "ParameterStatus", "RankSweep", "Status", "analyze", "parse_order", "rank_sweep"]
+__all__ = ["Analysis", "Cause", "FiniteMoves", "ParameterStatus", "RankSweep", "RelationKind", "Status", "analyze",
+           "parse_order", "rank_sweep"]

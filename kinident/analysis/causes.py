@@ -1,6 +1,6 @@
 """Why a parameter is not identifiable: detectors that look at the mechanism's geometry, the
-poses and the Jacobian — never at the robot's name. Each sets `cause` and a plain note with
-the remedy. In the order they are tried:
+poses and the Jacobian — never at the robot's name. Each gives a cause and a plain note with
+the remedy (an `Explanation`). In the order they are tried:
 
 - immobility: the parameter sits next to a joint that does not move in these poses (its
   readings span less than IMMOBILE); the note gives the joint's travel.
@@ -26,7 +26,8 @@ from ..kinematics.ik import TOL as IK_TOL
 from .classify import classify, first_order_statuses
 from .rank import RTOL, orthonormal_basis
 from .relations import combination
-from .status import Cause, Status
+from .status import Cause, RelationKind, Status
+from .table import Explanation
 
 IMMOBILE = 1e-9  # rad or m: a joint whose readings span less than this does not move
 ROUNDING_TRAVEL = IK_TOL  # rad or m: a travel below the IK's own tolerance is its rounding, printed as 0
@@ -117,10 +118,10 @@ def _group_combination(result, gid) -> str | None:
 
 def scale_note(setup, p, known_lengths: list[str]) -> str:
     rel = p.relation
-    what = "all lengths" if rel.kind == "scale" else ", ".join(rel.scaled_symbols)
+    what = "all lengths" if rel.kind is RelationKind.SCALE else ", ".join(rel.scaled_symbols)
     scaled = list(rel.scaled_symbols) if p.symbol in rel.scaled_symbols else [*rel.scaled_symbols, p.symbol]
     head = (f"the lengths enter linearly: {', '.join(scaled)} can be scaled together without changing the "
-            f"measurements{' (all lengths)' if rel.kind == 'scale' else ''}, and a change of {p.symbol} is one of "
+            f"measurements{' (all lengths)' if rel.kind is RelationKind.SCALE else ''}, and a change of {p.symbol} is one of "
             "that scale")
     if known_lengths:
         ref = (f"the known {', '.join(known_lengths)} {'does' if len(known_lengths) == 1 else 'do'} not pin this "
@@ -131,20 +132,21 @@ def scale_note(setup, p, known_lengths: list[str]) -> str:
             "measure with two known, different lengths (rods of known lengths: --method multi-rod)")
 
 
-def assign_causes(setup, result, reference: dict | None, comp=None, reference_exp=None, only=None) -> None:
-    """Fill `cause` and `note` of every parameter of a classification `result`.
+def explain(setup, result, reference: dict | None, comp=None, reference_exp=None, only=None) -> dict:
+    """name -> Explanation (cause and note) of every parameter of a classification `result`
+    that is not identifiable.
     `reference`: name -> independent (bool) in an analysis with many well-spread poses (or None).
     `comp`: the completeness analysis (for the convention remedies it can vouch for);
     `reference_exp`: the reference poses themselves (a joint that the method never moves, such
     as a SCARA's quill on contact poses, is immobile there too: the cause is still immobility).
     `only`: explain only these parameters (names)."""
     try:
-        _explain(setup, result, reference, comp, reference_exp, only)
+        return _explain(setup, result, reference, comp, reference_exp, only)
     finally:
         _WALKS.clear()  # the cached walk must not keep the experiment alive
 
 
-def _explain(setup, result, reference, comp, reference_exp, only) -> None:
+def _explain(setup, result, reference, comp, reference_exp, only) -> dict:
     still = immobile_joints(setup)
     fused = {nm: i for i in still for nm in fused_parameters(setup.model, i)}
     ref_still = set(immobile_joints(reference_exp)) if reference_exp is not None else set()
@@ -152,8 +154,9 @@ def _explain(setup, result, reference, comp, reference_exp, only) -> None:
     F = result.factor
     known_lengths = [setup.model.parameter(nm).symbol for nm in setup.known if setup.model.parameter(nm).is_length]
     rows = [p for p in result.parameters if only is None or p.name in only]
-    parallel = any(p.relation is not None and p.relation.kind == "linear" for p in rows)
+    parallel = any(p.relation is not None and p.relation.kind is RelationKind.LINEAR for p in rows)
     hayati = _hayati_gain(setup, result, comp) if parallel else ""
+    out = {}
     for p in rows:
         rel = p.relation
         if p.status is Status.IDENTIFIABLE:
@@ -161,46 +164,48 @@ def _explain(setup, result, reference, comp, reference_exp, only) -> None:
         absorbed = absorbing_unknowns(setup, F, pos[p.name]) if F is not None and rel is None else []
         if p.name in fused and (reference is None or reference.get(p.name)):
             i = fused[p.name]
-            p.cause = Cause.IMMOBILITY
-            p.note = (f"joint {i + 1} does not move in these poses ({travel_text(setup, i)}): move it, or merge "
-                      "its neighbouring links into one virtual link")
+            cause = Cause.IMMOBILITY
+            note = (f"joint {i + 1} does not move in these poses ({travel_text(setup, i)}): move it, or merge "
+                    "its neighbouring links into one virtual link")
         elif reference is not None and reference.get(p.name):
-            p.cause = Cause.EXCITATION
-            p.note = ("these poses do not excite it; it is identifiable with a large set of well-spread poses: "
-                      "measure more or better-spread poses")
+            cause = Cause.EXCITATION
+            note = ("these poses do not excite it; it is identifiable with a large set of well-spread poses: "
+                    "measure more or better-spread poses")
         elif absorbed:
-            p.cause = Cause.ABSORBED
-            p.note = (f"absorbed by the method's unknowns ({', '.join(absorbed)}): its effect is the same at every "
-                      "pose as a change of them")
+            cause = Cause.ABSORBED
+            note = (f"absorbed by the method's unknowns ({', '.join(absorbed)}): its effect is the same at every "
+                    "pose as a change of them")
         elif p.status is Status.UNIDENTIFIABLE:
-            p.cause = Cause.NO_EFFECT
-            p.note = "no effect on the measurement, at any order"
+            cause = Cause.NO_EFFECT
+            note = "no effect on the measurement, at any order"
         elif p.status is Status.WEAK:
-            p.cause = Cause.SECOND_ORDER
+            cause = Cause.SECOND_ORDER
             rel_txt = f" ({rel.symbols})" if rel else ""
-            p.note = (f"dependent at first order{rel_txt} but not exactly: the residual along the relation "
-                      f"grows like ε^{p.order}; converges, but not completely calibrated")
-        elif rel is not None and rel.kind in ("scale", "partial-scale"):
-            p.cause = Cause.LINEAR_ENTRY
-            p.note = scale_note(setup, p, known_lengths)
+            note = (f"dependent at first order{rel_txt} but not exactly: the residual along the relation "
+                    f"grows like ε^{p.order}; converges, but not completely calibrated")
+        elif rel is not None and rel.kind.is_scale:
+            cause = Cause.LINEAR_ENTRY
+            note = scale_note(setup, p, known_lengths)
         elif rel is not None and _parallel_translations(setup, [r.name for r in _group_rows(result, p.group)], 2):
-            p.cause = Cause.PARALLEL_AXIS
+            cause = Cause.PARALLEL_AXIS
             combo = _group_combination(result, p.group) or rel.symbols
-            p.note = f"translations along parallel joint axes: only {combo} is identifiable"
+            note = f"translations along parallel joint axes: only {combo} is identifiable"
             if hayati:
-                p.note += f"; {hayati}"
+                note += f"; {hayati}"
         elif rel is not None and setup.model.closed and _parallel_translations(setup, [p.name, *rel.partners], 0):
-            p.cause = Cause.FOUR_BAR
-            p.note = f"parallelogram loop: links stay parallel, only {rel.symbols} is identifiable"
+            cause = Cause.FOUR_BAR
+            note = f"parallelogram loop: links stay parallel, only {rel.symbols} is identifiable"
         elif p.name in fused and fused[p.name] in ref_still:  # the method itself never moves that joint
             i = fused[p.name]
-            p.cause = Cause.IMMOBILITY
-            p.note = (f"joint {i + 1} does not move in these poses ({travel_text(setup, i)}), nor "
-                      "in any this method makes: merge its neighbouring links into one virtual link")
+            cause = Cause.IMMOBILITY
+            note = (f"joint {i + 1} does not move in these poses ({travel_text(setup, i)}), nor "
+                    "in any this method makes: merge its neighbouring links into one virtual link")
         else:
-            p.cause = Cause.REDUNDANT
-            p.note = (f"duplicates {rel.symbols}: the same motion is described twice" if rel else
-                      "duplicates other parameters")
+            cause = Cause.REDUNDANT
+            note = (f"duplicates {rel.symbols}: the same motion is described twice" if rel else
+                    "duplicates other parameters")
+        out[p.name] = Explanation(cause=cause, note=note)
+    return out
 
 
 def _hayati_gain(setup, result, comp) -> str:
@@ -250,5 +255,5 @@ def immobility_notes(setup) -> list[str]:
     return out
 
 
-__all__ = ["absorbing_unknowns", "immobility_notes", "assign_causes", "fused_parameters", "immobile_joints", "reference_poses",
+__all__ = ["absorbing_unknowns", "immobility_notes", "explain", "fused_parameters", "immobile_joints", "reference_poses",
            "reference_statuses", "scale_note"]

@@ -24,28 +24,21 @@ from ..model import Parameter
 from . import factor as fac
 from . import nonlinear, rank
 from .relations import Relation, is_full_scale, make_relation, scale_of
-from .status import Cause, Status
+from .status import RelationKind, Status
 
 DROP = 1e-6  # a partner whose contribution |b_j|·‖c_j‖ is below DROP·‖c_k‖ is rounding, not relation
 
 
-@dataclass
-class ParameterStatus:
+@dataclass(frozen=True, kw_only=True)
+class FirstOrder:
+    """One row of question 1: a free parameter's status in the incremental table."""
+
     parameter: Parameter
     status: Status
     rank: int  # rank after this parameter was added (the reference tables' column)
     relation: Relation | None = None
-    cause: Cause | None = None
-    note: str = ""
     order: int | None = None  # order of the higher-order effect for ● (2 = ε²)
     group: int | None = None  # the relation group (relations sharing parameters), 1-based
-    estimated: bool = False  # in the estimated set (question 2)
-    finite_moves: str | None = None  # "identified" | "absorbed" | "undecided" | None (not tested)
-    absorbed_by: tuple = ()  # the parameters (and method unknowns) that moved to absorb it
-    finite_check: object = None  # the finite-move Verdict (status, message, iterations)
-    rounding_note: str = ""  # a structure that holds only within the rounding of nominal values
-    known_value: float | None = None  # SI, for a known parameter
-    if_free: "ParameterStatus | None" = None  # for a known parameter: its status were it unknown
 
     @property
     def name(self) -> str:
@@ -55,19 +48,10 @@ class ParameterStatus:
     def symbol(self) -> str:
         return self.parameter.symbol
 
-    @property
-    def mark(self) -> str:
-        return self.status.mark
 
-    @property
-    def profile_flat(self) -> bool:
-        """Kept for the old JSON/CSV field: a finite move of it is absorbed exactly."""
-        return self.finite_moves == "absorbed"
-
-
-@dataclass
+@dataclass(frozen=True, kw_only=True)
 class Classification:
-    parameters: list[ParameterStatus]
+    parameters: list[FirstOrder]
     rank: int
     singular_values: np.ndarray
     condition_number: float
@@ -79,10 +63,10 @@ class Classification:
 
 
 def classify(setup, order: list[str] | None = None, F: fac.Factor | None = None, progress=None,
-             higher: bool = True, profiles: bool = False) -> Classification:
+             higher: bool = True) -> Classification:
     """Classify the experiment's free parameters (`setup` is an Experiment), in `order`.
-    `F`: the first-order factor (computed here if not given). `profiles` is accepted for old
-    callers and ignored: the finite-move checks are question 2 (estimated.py)."""
+    `F`: the first-order factor (computed here if not given). The finite-move checks are
+    question 2 (estimated.py)."""
     F = fac.accumulate(setup, fac.robot_columns(setup), progress) if F is None else F
     params = list(setup.free)
     names = [p.name for p in params]
@@ -94,14 +78,15 @@ def classify(setup, order: list[str] | None = None, F: fac.Factor | None = None,
     smax = float(s[0]) if s.size else 0.0
     tol = rank.RTOL * smax
     ranks, base = rank.incremental_rank(R, col_order, smax)
-    statuses: dict[str, ParameterStatus] = {}
+    status: dict[str, Status] = {}
+    relation: dict[str, Relation] = {}
+    ho_order: dict[str, int | None] = {}
     kept: list[int] = []
     nulls: dict[str, np.ndarray] = {}
     jobs: list[tuple[str, np.ndarray]] = []
-    for k_ord, k in enumerate(col_order):
+    for k in col_order:
         nm = names[k]
-        st = ParameterStatus(params[k], Status.IDENTIFIABLE, ranks[k_ord])
-        statuses[nm] = st
+        status[nm] = Status.IDENTIFIABLE
         if k in base:
             kept.append(k)
             continue
@@ -114,26 +99,22 @@ def classify(setup, order: list[str] | None = None, F: fac.Factor | None = None,
                 v[partners] = -b
                 scale = scale_of(setup, F, R, v, list(nulls.values()), tol)
                 full = scale is not None and is_full_scale(setup, scale)
-                st.relation = make_relation(F, params, k, partners, b, scale, full)
+                relation[nm] = make_relation(F, params, k, partners, b, scale, full)
                 nulls[nm] = v
         jobs.append((nm, v))
+    exact = {nm: True for nm, _ in jobs}  # first order only: a dependency is taken as exact
     if higher:
-        verdicts = nonlinear.higher_order_all(setup, [v for _, v in jobs], progress)
-        for (nm, _), ho in zip(jobs, verdicts):
-            st = statuses[nm]
-            st.order = ho.order
-            if ho.exact:
-                st.status = Status.COMBINATION if st.relation is not None else Status.UNIDENTIFIABLE
-            else:
-                st.status = Status.WEAK
-    else:  # first order only: a dependency is taken as exact
-        for nm, _ in jobs:
-            st = statuses[nm]
-            st.status = Status.COMBINATION if st.relation is not None else Status.UNIDENTIFIABLE
-    _assign_groups(statuses, order)
+        for (nm, _), ho in zip(jobs, nonlinear.higher_order_all(setup, [v for _, v in jobs], progress)):
+            ho_order[nm], exact[nm] = ho.order, ho.exact
+    for nm, _ in jobs:
+        status[nm] = (Status.COMBINATION if nm in relation else Status.UNIDENTIFIABLE) if exact[nm] else Status.WEAK
+    groups = _groups(relation, order)
+    rows = [FirstOrder(parameter=params[pos[nm]], status=status[nm], rank=ranks[i], relation=relation.get(nm),
+                       order=ho_order.get(nm), group=groups.get(nm)) for i, nm in enumerate(order)]
     n_base = len(base)
     cond = float(smax / s[n_base - 1]) if n_base else float("inf")
-    return Classification([statuses[nm] for nm in order], n_base, s, cond, order, R, nulls, factor=F)
+    return Classification(parameters=rows, rank=n_base, singular_values=s, condition_number=cond, order=order, R=R,
+                          null_vectors=nulls, factor=F)
 
 
 def kept_relation(R: np.ndarray, k: int, kept: list[int], colnorm: float) -> tuple[list[int], np.ndarray]:
@@ -164,7 +145,7 @@ def duplicate_of(R: np.ndarray, k: int, kept: list[int]) -> int | None:
     return None
 
 
-def _assign_groups(statuses: dict, order: list[str]) -> None:
+def _groups(relation: dict[str, Relation], order: list[str]) -> dict[str, int]:
     """Relations that share a parameter form one group (union-find over the relation graph);
     groups are numbered in table order of their first member."""
     parent: dict[str, str] = {}
@@ -174,21 +155,22 @@ def _assign_groups(statuses: dict, order: list[str]) -> None:
             a = parent[a]
         return a
 
-    for nm, st in statuses.items():
-        if st.relation is not None and st.relation.kind == "linear":  # a scale is a group of its own
-            for other in st.relation.partners:
-                ra, rb = find(nm), find(other)
-                if ra != rb:
-                    parent[ra] = rb
+    linear = {nm: rel for nm, rel in relation.items() if rel.kind is RelationKind.LINEAR}  # a scale is its own group
+    for nm, rel in linear.items():
+        for other in rel.partners:
+            ra, rb = find(nm), find(other)
+            if ra != rb:
+                parent[ra] = rb
+    partners = {other for rel in linear.values() for other in rel.partners}
     members: dict[str, list[str]] = {}
     for nm in order:
-        st = statuses[nm]
-        if st.relation is not None or any(st2.relation is not None and st2.relation.kind == "linear"
-                                          and nm in st2.relation.partners for st2 in statuses.values()):
+        if nm in relation or nm in partners:
             members.setdefault(find(nm), []).append(nm)
+    out = {}
     for gid, (_, names) in enumerate(sorted(members.items(), key=lambda kv: order.index(kv[1][0])), start=1):
         for nm in names:
-            statuses[nm].group = gid
+            out[nm] = gid
+    return out
 
 
 def first_order_statuses(setup, order: list[str] | None = None) -> dict[str, bool]:
@@ -203,5 +185,5 @@ def first_order_statuses(setup, order: list[str] | None = None) -> dict[str, boo
     return {nm: k in base for k, nm in enumerate(setup.names)}
 
 
-__all__ = ["Classification", "ParameterStatus", "classify", "duplicate_of", "first_order_statuses",
+__all__ = ["Classification", "FirstOrder", "classify", "duplicate_of", "first_order_statuses",
            "kept_relation"]

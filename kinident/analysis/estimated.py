@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 from itertools import combinations
 
 from .finite import Test, Verdict, run
-from .status import Status
+from .status import FiniteMoves, Status
 
 
 @dataclass
@@ -37,7 +37,7 @@ class EstimatedSet:
     weak_together: tuple[str, ...] = ()  # ● that can all be added together (when no group conflicts)
 
     def can_add_alone(self) -> list[str]:
-        return [w for w, v in self.weak_alone.items() if v.verdict == "identified"]
+        return [w for w, v in self.weak_alone.items() if v.verdict is FiniteMoves.IDENTIFIED]
 
     def all_verdicts(self):
         yield from self.verdicts.values()
@@ -54,13 +54,13 @@ def estimated_set(exp, result, progress=None) -> EstimatedSet:
     weak = {t.name: got[(t.name, t.free)] for t in tests[len(E) + len(U):]}
     left: list[str] = []
     for _ in range(len(E)):
-        absorbed = [nm for nm in E if verdicts[nm].verdict == "absorbed"]
+        absorbed = [nm for nm in E if verdicts[nm].verdict is FiniteMoves.ABSORBED]
         if not absorbed:
             break
         out = absorbed[0]
         E.remove(out)
         left.append(out)
-        again = [nm for nm in absorbed[1:]] + [u for u in U if verdicts[u].verdict == "absorbed"]
+        again = [nm for nm in absorbed[1:]] + [u for u in U if verdicts[u].verdict is FiniteMoves.ABSORBED]
         tests = [Test(nm, tuple(x for x in E if x != nm)) for nm in again] + [Test(w, tuple(E)) for w in W]
         for t, v in zip(tests, run(exp, tests, progress)):
             (verdicts if t.name not in W else weak)[t.name] = v
@@ -72,13 +72,13 @@ def estimated_set(exp, result, progress=None) -> EstimatedSet:
         res = run(exp, tests, progress)
         n = len(pairs)
         for i, (a, b) in enumerate(pairs):
-            if res[i].verdict == "absorbed" or res[n + i].verdict == "absorbed":
+            if res[i].verdict is FiniteMoves.ABSORBED or res[n + i].verdict is FiniteMoves.ABSORBED:
                 est.weak_groups.append((a, b))
     if len(alone) >= 2 and not est.weak_groups:
         if len(alone) > 2:
             tests = [Test(w, tuple(E) + tuple(x for x in alone if x != w)) for w in alone]
             res = run(exp, tests, progress)
-            if any(v.verdict == "absorbed" for v in res):
+            if any(v.verdict is FiniteMoves.ABSORBED for v in res):
                 est.weak_groups.append(tuple(alone))
         if not est.weak_groups:
             est.weak_together = tuple(alone)

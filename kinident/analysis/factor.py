@@ -7,8 +7,8 @@ every inner product of the columns: their singular values, ranks, least-squares 
 projections are those of A (Householder QR is column-wise backward stable, so each column's
 own accuracy is kept). Memory beyond the poses themselves is O(c²) plus one chunk.
 
-Columns are ordered [method unknowns | free robot parameters | extra], each scaled as
-`rank.py` says: length rows divided by the reach L, length columns multiplied by L. The method's
+Columns are ordered [method unknowns | free robot parameters | extra], each scaled by the one
+rule, `Unit.scale` (length rows divided by the reach L, length columns multiplied by L). The method's
 unknowns are projected out in the small space (`Factor.reduced`), which is exactly the
 projection of the tall matrix: R is an isometric image of A.
 """
@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model import Unit
+from ..model.parameters import unit_scales
 from .rank import RTOL, orthonormal_basis
 
 CHUNK_ROWS = 12_000  # residual rows per chunk: 12,000 × ~60 columns ≈ 6 MB of float64 per chunk
@@ -77,13 +77,11 @@ def pose_chunks(n_poses: int, rows_per_pose: int, chunk_rows: int = CHUNK_ROWS):
 def scales(exp) -> tuple[float, np.ndarray, np.ndarray]:
     """(L, column scales of the free robot parameters, column scales of the unknowns)."""
     L = exp.model.reach
-    col = np.array([L if p.is_length else 1.0 for p in exp.free])
-    ncol = np.array([L if p.is_length else 1.0 for p in exp.unknowns])
-    return L, col, ncol
+    return L, unit_scales(exp.free, L), unit_scales(exp.unknowns, L)
 
 
 def row_scale(exp, rows: int, L: float) -> np.ndarray:
-    per_pose = np.array([1.0 / L if u is Unit.LENGTH else 1.0 for u in exp.row_units])
+    per_pose = 1.0 / unit_scales(exp.row_units, L)
     return np.tile(per_pose, rows // max(len(per_pose), 1))
 
 
@@ -112,7 +110,7 @@ def robot_columns(exp, extra=None, also=()):
     `also` names parameters (known ones) whose scaled columns follow those, from the same walk."""
     L, col, ncol = scales(exp)
     also = tuple(also)
-    acol = np.array([L if exp.model.parameter(nm).is_length else 1.0 for nm in also])
+    acol = unit_scales([exp.model.parameter(nm) for nm in also], L)
     p = len(exp.free)
 
     def columns(sub, row):

@@ -42,8 +42,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..kinematics import tool_points
+from ..model.parameters import unit_scales
 from . import factor as fac
 from .lsq import MAX_ITERATIONS, REACHED_FLOOR, batched_lm
+from .status import FiniteMoves
 
 DELTAS = (1e-3, 3e-3)
 FLOOR = 1e-12
@@ -70,7 +72,7 @@ class Test:
 @dataclass
 class Verdict:
     name: str
-    verdict: str  # "identified" | "absorbed" | "undecided"
+    verdict: FiniteMoves
     absorbed_by: tuple[str, ...] = ()
     leftover: tuple = ()  # ((δ, sign, best RMS leftover per row), ...)
     status: int = REACHED_FLOOR
@@ -96,8 +98,9 @@ class _Problems:
         L = exp.model.reach
         self.L = L
         by = {p.name: p for p in exp.free}
-        unit_len = [by[nm].is_length for nm in robot_names] + [p.is_length for p in exp.unknowns]
-        self.scale = np.array([L if il else 1.0 for il in unit_len])
+        params = [by[nm] for nm in robot_names] + list(exp.unknowns)
+        unit_len = [p.is_length for p in params]
+        self.scale = unit_scales(params, L)
         self.bound = np.array([LENGTH_BOUND if il else ANGLE_BOUND for il in unit_len])
         self.index = np.array([exp.model.index(nm) for nm in robot_names], dtype=int)
         rng = np.random.default_rng(20240611)
@@ -296,9 +299,9 @@ def _verdict(exp, t: Test, P: _Problems, res, rms, runs: dict, partial: bool) ->
         b = max(exact, key=lambda k: (P.owner[k][1], -k))  # the larger δ (clearer moves), first start
         movers = _movers(P, res.x[b])
         if partial and not _exact_on_all(exp, P, res.x[b:b + 1], np.array([b])):
-            return Verdict(t.name, "undecided", movers, leftover, int(res.status[b]),
+            return Verdict(t.name, FiniteMoves.UNDECIDED, movers, leftover, int(res.status[b]),
                            "exact on a subset of the poses only", int(res.iterations[b]), True)
-        return Verdict(t.name, "absorbed", movers, leftover, int(res.status[b]), res.message(b),
+        return Verdict(t.name, FiniteMoves.ABSORBED, movers, leftover, int(res.status[b]), res.message(b),
                        int(res.iterations[b]), True, _common_scale(exp, P, res.x[b], movers))
     big = max(DELTAS)
     doubtful = []
@@ -309,11 +312,11 @@ def _verdict(exp, t: Test, P: _Problems, res, rms, runs: dict, partial: bool) ->
     clear = all(rms[best[(big, s)]] > GAP * FLOOR for s in (1.0, -1.0))
     worst = max(best.values(), key=lambda k: res.iterations[k])
     if clear and not doubtful:
-        return Verdict(t.name, "identified", (), leftover, int(res.status[worst]), res.message(worst),
+        return Verdict(t.name, FiniteMoves.IDENTIFIED, (), leftover, int(res.status[worst]), res.message(worst),
                        int(res.iterations[worst]), True)
     b = doubtful[0] if doubtful else min((best[(big, s)] for s in (1.0, -1.0)), key=lambda k: rms[k])
     msg = res.message(b) if doubtful else "the refit ended between the floor and a clear leftover"
-    return Verdict(t.name, "undecided", _movers(P, res.x[b]), leftover, int(res.status[b]), msg,
+    return Verdict(t.name, FiniteMoves.UNDECIDED, _movers(P, res.x[b]), leftover, int(res.status[b]), msg,
                    int(res.iterations[b]), not doubtful)
 
 

@@ -1,11 +1,10 @@
-"""Scaled identification Jacobian, its SVD, numerical rank and the notes' incremental rank.
+"""Scaled identification Jacobian, its SVD, numerical rank and the incremental rank of the reference tables
+(docs/reference-tables.md).
 
-Column scaling. Lengths and angles are made comparable by a characteristic length L (the
-robot's reach, `Robot.reach`): length rows are divided by L and length columns multiplied by
-L, so every entry becomes dimensionless — a length parameter is measured in units of L and an
-angle in radians, i.e. as an arc of radius L. This is Kelmar & Khosla's normalisation (divide
-lengths by the largest a or d) and it makes the analysis unit-free: a file in mm and one in m
-give the same scaled matrix. Gains (dimensionless) are treated like angles.
+Column scaling: the one rule, `Unit.scale` (kinident/model/parameters.py): lengths in units of
+the reach L, angles as arcs of radius L, gains as they are, compliances in units of 1/L; rows
+divided likewise (length rows by L). Every entry is dimensionless, so a file in mm and one in
+m give the same scaled matrix.
 
 Rank tolerance. A singular value counts if σ > RTOL·σ_max with RTOL = 1e-8. Structural
 dependencies leave σ at rounding level (~√M·eps·σ_max ≈ 1e-14 for M = 10⁴ rows); a ratio of
@@ -17,6 +16,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
+from ..model.parameters import unit_scales
 
 RTOL = 1e-8
 
@@ -40,9 +41,8 @@ def scale_and_reduce(exp, obs=None, values=None, unknowns=None) -> Scaled:
     obs = exp.simulate() if obs is None else obs
     MJ = exp.jacobian(obs, values, unknowns)
     L = exp.model.reach
-    row = np.where(MJ.row_is_length, 1.0 / L, 1.0)
-    col = np.array([L if p.is_length else 1.0 for p in exp.free])
-    ncol = np.array([L if p.is_length else 1.0 for p in exp.unknowns])
+    row = MJ.row_scale(L)
+    col, ncol = unit_scales(exp.free, L), unit_scales(exp.unknowns, L)
     Js = MJ.robot * row[:, None] * col[None, :]
     Jns = MJ.unknowns * row[:, None] * ncol[None, :]
     Qn = orthonormal_basis(Jns)

@@ -26,13 +26,15 @@ from fractions import Fraction
 
 import numpy as np
 
+from .status import RelationKind
+
 SCALE_RTOL = 1e-6
 
 
 @dataclass
 class Relation:
     partners: dict  # name -> SI coefficient b_j (column k = Σ b_j column j)
-    kind: str  # "scale" (all lengths), "partial-scale" (a subset of lengths) or "linear"
+    kind: RelationKind
     text: str  # with code names: "d2 + d3"
     symbols: str  # with the table's names: "D2 + D3"
     scaled: tuple = field(default=())  # for a scale: the lengths scaled together (code names)
@@ -80,7 +82,7 @@ def scale_of(setup, F, R, v: np.ndarray, earlier: list[np.ndarray], tol: float):
     if not partners or not all(is_len[j] for j in partners):
         return None
     b_si = -v[partners] * F.col_scale[partners] / F.col_scale[k]
-    for eff, carried in (_plain(phi), _effective(phi, is_len, earlier, F)):
+    for eff, carried in ((phi, {}), _effective(phi, is_len, earlier, F)):
         ref = eff[partners]
         if np.any(ref == 0.0):
             continue
@@ -95,10 +97,6 @@ def scale_of(setup, F, R, v: np.ndarray, earlier: list[np.ndarray], tol: float):
                 scaled |= carried.get(j, set())
             return [params[j].name for j in sorted(scaled) if phi[j] != 0.0 or j == k]
     return None
-
-
-def _plain(phi):
-    return phi, {}
 
 
 def _effective(phi, is_len, earlier, F):
@@ -135,10 +133,10 @@ def make_relation(F, params, k: int, partners: list[int], b: np.ndarray, scaled=
     if scaled:
         sym = tuple(by_name[nm].symbol for nm in scaled)
         if full:
-            return Relation(coef, "scale", "all lengths (scale)", "all lengths (scale)", tuple(scaled), sym)
-        return Relation(coef, "partial-scale", f"scale of {', '.join(scaled)}", f"scale of {', '.join(sym)}",
+            return Relation(coef, RelationKind.SCALE, "all lengths (scale)", "all lengths (scale)", tuple(scaled), sym)
+        return Relation(coef, RelationKind.PARTIAL_SCALE, f"scale of {', '.join(scaled)}", f"scale of {', '.join(sym)}",
                         tuple(scaled), sym)
-    return Relation(coef, "linear", text, syms)
+    return Relation(coef, RelationKind.LINEAR, text, syms)
 
 
 __all__ = ["Relation", "SCALE_RTOL", "coefficient", "combination", "is_full_scale", "make_relation", "scale_of"]

@@ -43,4 +43,25 @@ class Cause(Enum):
     REDUNDANT = "redundant"  # an exact duplicate none of the above explains
 
 
-__all__ = ["Cause", "Status"]
+class FiniteMoves(Enum):
+    """The finite-move check's answer (question 2, finite.py): can another parameter set
+    reproduce the measurements exactly once the parameter is moved by a finite amount?"""
+
+    IDENTIFIED = "identified"  # every refit stays clearly above the rounding floor
+    ABSORBED = "absorbed"  # a refit reaches the floor: the others take up the move exactly
+    UNDECIDED = "undecided"  # neither, or a refit stopped at its iteration limit
+
+
+class RelationKind(Enum):
+    """What a first-order relation says (relations.py)."""
+
+    LINEAR = "linear"  # column k = Σ b_j column j over kept parameters
+    SCALE = "scale"  # a common scale of all lengths
+    PARTIAL_SCALE = "partial-scale"  # a common scale of a subset of the lengths
+
+    @property
+    def is_scale(self) -> bool:
+        return self is not RelationKind.LINEAR
+
+
+__all__ = ["Cause", "FiniteMoves", "RelationKind", "Status"]

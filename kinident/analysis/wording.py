@@ -11,7 +11,7 @@ absorbed" in the estimated column, two answers to two named questions.
 from __future__ import annotations
 
 from .finite import DELTAS, STARTS
-from .status import Status
+from .status import FiniteMoves, Status
 
 
 def _sym(exp, names) -> list[str]:
@@ -28,35 +28,21 @@ def absorbers(exp, v) -> str:
     return (", ".join(_sym(exp, rest)) + " and " + scale) if rest else scale
 
 
-def apply_estimated(result, est) -> None:
-    """Copy the estimated-set verdicts onto the table's rows."""
-    for p in result.parameters:
-        v = None
-        if p.name in est.names:
-            p.estimated, v = True, est.verdicts[p.name]
-        elif p.name in est.left:
-            v = est.verdicts[p.name]
-        elif p.name in est.weak_alone:
-            v = est.weak_alone[p.name]
-        if v is not None:
-            p.finite_moves, p.absorbed_by, p.finite_check = v.verdict, v.absorbed_by, v
-
-
 def estimated_text(exp, p) -> str:
     """The report's "Estimated" cell."""
     v = p.finite_check
     if p.status is Status.IDENTIFIABLE:
         if v is None:
             return "yes (finite moves not checked)" if p.estimated else ""
-        if p.finite_moves == "absorbed":
+        if p.finite_moves is FiniteMoves.ABSORBED:
             return f"no: absorbed by {absorbers(exp, v)}"
-        if p.finite_moves == "undecided":
+        if p.finite_moves is FiniteMoves.UNDECIDED:
             return f"yes, undecided for finite moves ({v.message})"
         return "yes"
     if p.status is Status.WEAK and v is not None:
-        if p.finite_moves == "identified":
+        if p.finite_moves is FiniteMoves.IDENTIFIED:
             return "can be added alone (--include-weak)"
-        if p.finite_moves == "absorbed":
+        if p.finite_moves is FiniteMoves.ABSORBED:
             return f"not even alone: absorbed by {absorbers(exp, v)}"
         return f"undecided alone ({v.message})"
     return ""
@@ -66,7 +52,7 @@ def finite_warnings(result, est) -> list[str]:
     if est is None:
         return []
     out = []
-    stuck = [v for v in est.all_verdicts() if v.verdict == "undecided"]
+    stuck = [v for v in est.all_verdicts() if v.verdict is FiniteMoves.UNDECIDED]
     if stuck:
         out.append("finite-move checks undecided for " + ", ".join(
             f"{v.name} ({v.message}, {v.iterations} iterations)" for v in stuck)
@@ -79,7 +65,7 @@ def estimated_notes(exp, result, est) -> list[str]:
         return []
     n_u = len(est.unknowns)
     unk = f" and the method's {n_u} unknowns" if n_u else ""
-    ok = all(est.verdicts[nm].verdict == "identified" for nm in est.names + est.unknowns)
+    ok = all(est.verdicts[nm].verdict is FiniteMoves.IDENTIFIED for nm in est.names + est.unknowns)
     out = [f"Estimated set: the {len(est.names)} identifiable parameters{unk}; "
            + ("every one is identified for finite moves" if ok else "see the Estimated column")
            + f" (each fixed at nominal ± {DELTAS[0]:g} and ± {DELTAS[1]:g} in scaled units, the rest refitted from "
@@ -88,13 +74,13 @@ def estimated_notes(exp, result, est) -> list[str]:
         v = est.verdicts[nm]
         out.append(f"{_sym(exp, [nm])[0]} left the estimated set: a finite move of it is absorbed exactly by "
                    f"{absorbers(exp, v)}.")
-    bad_u = [u for u in est.unknowns if est.verdicts[u].verdict == "absorbed"]
+    bad_u = [u for u in est.unknowns if est.verdicts[u].verdict is FiniteMoves.ABSORBED]
     if bad_u:
         out.append(f"The method's unknowns {', '.join(bad_u)} are not identifiable for finite moves.")
     weak = list(est.weak_alone)
     if weak:
         alone = est.can_add_alone()
-        never = [w for w in weak if est.weak_alone[w].verdict == "absorbed"]
+        never = [w for w in weak if est.weak_alone[w].verdict is FiniteMoves.ABSORBED]
         sw = {w: _sym(exp, [w])[0] for w in weak}
         if never:
             out.append("Weak parameters that cannot be added even alone: " + "; ".join(
@@ -131,4 +117,4 @@ def completeness_notes(exp, comp) -> list[str]:
     return out
 
 
-__all__ = ["apply_estimated", "completeness_notes", "estimated_notes", "estimated_text", "finite_warnings"]
+__all__ = ["completeness_notes", "estimated_notes", "estimated_text", "finite_warnings"]

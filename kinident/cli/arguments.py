@@ -1,4 +1,5 @@
-"""Arguments shared by the commands that build an experiment (analyze, poses).
+"""Arguments shared by the commands that build an experiment (analyze, poses, calibrate,
+simulate): every option that changes the model is here once, so every command has it.
 
 The method options are generated from each method's options dataclass: an option is added
 once, its help says which methods use it, and its value goes to the front door as given, so
@@ -11,6 +12,7 @@ from dataclasses import fields
 from pathlib import Path
 
 from ..errors import InputError
+from ..io.quantities import DEFAULT_PRIOR
 from ..io import check_output, robot_path
 from ..methods import METHODS, cli_name
 from ..model import CONVENTIONS
@@ -36,7 +38,10 @@ def add_robot_arguments(p: argparse.ArgumentParser) -> None:
                    "(hayati replaces d by a rotation beta about y at parallel axes; urdf: joint placements)")
 
 
-def add_experiment_arguments(p: argparse.ArgumentParser, poses: bool = True) -> None:
+def add_experiment_arguments(p: argparse.ArgumentParser, poses: bool = True, noise: str | None = None,
+                             noise_help: str = "") -> None:
+    """The experiment's options. `noise`: the command takes the measurement noise and the prior
+    (--noise, with `noise` its default text or "" for none, and --errors)."""
     add_robot_arguments(p)
     p.add_argument("--method", choices=list(METHODS), help="measurement method (default pose; closed-loop for a "
                    "robot file with loop: closed)")
@@ -44,6 +49,15 @@ def add_experiment_arguments(p: argparse.ArgumentParser, poses: bool = True) -> 
     p.add_argument("--fix", action="append", default=None, metavar="NAME=VALUE",
                    help="a known parameter, e.g. D6=0.1 or d6=0.1 (SI: m, rad); repeatable")
     p.add_argument("--gains", action="store_true", help="add joint gains k_i (θ = k·q + offset)")
+    p.add_argument("--compliance", action="store_true",
+                   help="add joint compliance under gravity c_i (rad per metre of gravity lever; docs/calibration.md)")
+    if noise is not None:
+        p.add_argument("--noise", default=noise or None, metavar="SIZE",
+                       help=f"measurement noise per coordinate, e.g. 20um or 20um,0.005deg: {noise_help}"
+                       + (f" (default {noise})" if noise else ""))
+        p.add_argument("--errors", default=None, metavar="SIZES",
+                       help=f"the prior: how far the real robot may be from nominal, per unit kind, e.g. "
+                       f"1mm,0.1deg[,1e-4][,1urad/m] (default {DEFAULT_PRIOR})")
     if poses:
         g = p.add_mutually_exclusive_group()
         g.add_argument("--poses", type=int, help="number of random valid poses (default: the method's)")
@@ -134,9 +148,12 @@ def method_options(args) -> dict:
 
 
 def experiment_kwargs(args) -> dict:
-    """The front door's arguments from parsed command-line arguments."""
-    return dict(method=args.method, options=method_options(args), fix=args.fix, seed=args.seed,
-                convention=args.convention, gains=args.gains, tip=args.tip, root=args.root)
+    """The front door's arguments (kinident.experiment) from parsed command-line arguments."""
+    out = dict(method=args.method, options=method_options(args), fix=args.fix, seed=args.seed,
+               convention=args.convention, gains=args.gains, compliance=args.compliance, tip=args.tip, root=args.root)
+    if hasattr(args, "errors"):
+        out.update(noise=args.noise, prior=args.errors)
+    return out
 
 
 __all__ = ["OPTION_FIELDS", "add_experiment_arguments", "add_output_arguments", "add_plots_argument",

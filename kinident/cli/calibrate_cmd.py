@@ -20,9 +20,8 @@ def add_calibrate(sub) -> None:
                        "(◎ regrouped onto their kept partner, × nominal, ● with --include-weak, --fix known) and "
                        "the method's unknowns, from a data CSV (q1..qn, the method's group/rod, and x,y,z[,qx,qy,qz,"
                        "qw] for position/pose), SI units. See docs/calibration.md.")
-    add_experiment_arguments(p, poses=False)
-    p.add_argument("--compliance", action="store_true",
-                   help="add joint compliance under gravity c_i (rad per metre of gravity lever; docs/calibration.md)")
+    add_experiment_arguments(p, poses=False, noise="", noise_help="weights rotation against position rows and sets "
+                             "the robust loss's scale (default: estimated from the residual)")
     p.add_argument("--data", required=True, metavar="CSV", help="the measured data")
     p.add_argument("--angles", choices=("rad", "deg"), default="rad", help="unit of the revolute joint columns")
     p.add_argument("--solver", choices=SOLVERS, default="lm", help="lm (default), gn, sr-nakamura, sr-kelmar")
@@ -34,8 +33,6 @@ def add_calibrate(sub) -> None:
     p.add_argument("--k-sigma", type=float, default=K_SIGMA, metavar="K",
                    help=f"poses whose residual exceeds K·σ are outliers (default {K_SIGMA:g})")
     p.add_argument("--drop-outliers", action="store_true", help="remove the outliers and refit")
-    p.add_argument("--noise", metavar="SIZE", help="measurement noise, e.g. 20um or 20um,0.005deg: weights rotation "
-                   "against position rows and sets the robust loss's scale")
     p.add_argument("--output-robot", metavar="FILE", help="write the calibrated robot: a robot YAML file (same schema "
                    "and units) or a URDF (.urdf; a URDF input is written back with corrected joint origins)")
     add_output_arguments(p, formats(Calibration), output_help="write the report to this file instead of stdout")
@@ -56,10 +53,10 @@ def run_calibrate(args) -> int:
     folder = plots_folder(args)
     log = (lambda line: print(line, file=sys.stderr)) if args.verbose else None
     with Progress("identify calibrate") as progress:
-        cal = calibrate(args.robot, data=args.data, angles=args.angles, compliance=args.compliance,
-                        solver=args.solver, loss=args.loss, include_weak=args.include_weak, holdout=args.holdout,
-                        validate_data=args.validate, k_sigma=args.k_sigma, drop_outliers=args.drop_outliers,
-                        noise=args.noise, log=log, progress=progress, **experiment_kwargs(args))
+        cal = calibrate(args.robot, args.data, angles=args.angles, solver=args.solver, loss=args.loss,
+                        include_weak=args.include_weak, holdout=args.holdout, validate=args.validate,
+                        k_sigma=args.k_sigma, drop_outliers=args.drop_outliers, log=log, progress=progress,
+                        **experiment_kwargs(args))
         outputs = plot_outputs(folder, calibration_figures(cal) if folder else {})
     if robot_target is not None:
         outputs.append((_robot_text(args, cal, urdf_in), robot_target, False))

@@ -9,6 +9,8 @@ the end, or not at all.
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 from ..design import CRITERIA, DEFAULT_CANDIDATES, Selection, criterion_curve, select_poses
 from ..io import emit, poses_csv
 from ..report import formats, render
@@ -23,7 +25,8 @@ def add_poses(sub) -> None:
                        description="Choose --count poses of ROBOT for a measurement method from candidate "
                        "poses, maximising an observability index on the identifiable parameters; compare "
                        "with random sets and the continuous D-optimal bound (docs/observability.md).")
-    add_experiment_arguments(p, poses=False)
+    add_experiment_arguments(p, poses=False, noise="", noise_help="also predict the accuracy after calibration "
+                             "for the chosen and for random poses")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--candidates", type=int, metavar="N",
                    help=f"number of random valid candidate poses (default {DEFAULT_CANDIDATES}); refused when the "
@@ -37,8 +40,6 @@ def add_poses(sub) -> None:
     add_output_arguments(p, formats(Selection), output_help="write the chosen poses to this poses file (CSV, SI)")
     p.add_argument("--summary", metavar="FILE", help="write the summary to this file instead of stdout")
     add_plots_argument(p)
-    p.add_argument("--noise", metavar="SIZE", help="also predict the accuracy after calibration at this measurement "
-                   "noise (e.g. 20um, or 20um,0.005deg), for the chosen and for random poses")
     p.set_defaults(run=run_poses)
 
 
@@ -47,14 +48,14 @@ def run_poses(args) -> int:
     output = checked_output(args, "output", others=("summary",))
     folder = plots_folder(args)
     with Progress("identify poses") as progress:
-        sel = select_poses(args.robot, count=args.count, minimum=args.min, candidates=args.candidates,
-                           candidates_file=args.candidates_file, criterion=args.criterion, progress=progress,
-                           noise=args.noise, **experiment_kwargs(args))
+        sel = select_poses(args.robot, count=args.count, minimum=args.min, poses=args.candidates,
+                           poses_file=args.candidates_file, criterion=args.criterion, progress=progress,
+                           **experiment_kwargs(args))
     for w in sel.warnings:
         warn("poses", w)
     outputs = plot_outputs(folder, selection_figures(sel, criterion_curve(sel, seed=sel.seed)) if folder else {})
     if output is not None:
-        sel.poses_file = args.output
+        sel = replace(sel, poses_file=args.output)
         outputs.append((poses_csv(sel.experiment.file_columns()), output, False))
     outputs.append((render(sel, args.format), summary, args.format == "json"))
     emit(outputs, args.ascii)

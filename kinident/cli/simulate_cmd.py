@@ -9,19 +9,17 @@ from ..design import select_poses
 from ..estimation import SOLVERS, MonteCarlo
 from ..estimation import montecarlo
 from ..estimation.data import data_text
-from ..io.quantities import noise_sizes, sizes
 from ..estimation.simulate import perturb, simulate
 from ..errors import InputError
 from ..io import calibrated_urdf, check_robot_output, emit, is_urdf, robot_yaml
-from ..methods import experiment, prepare_robot
-from ..model import Family
+from ..io.quantities import DEFAULT_PRIOR
+from ..methods import experiment
 from ..report import formats, render
 from ..report.plots import monte_carlo_figures
 from .arguments import (add_experiment_arguments, add_output_arguments, add_plots_argument, checked_output,
                         experiment_kwargs, plot_outputs, plots_folder)
 from .progress import Progress, warn
 
-ERRORS = "1mm,0.1deg"
 NOISE = "20um"
 
 
@@ -31,12 +29,8 @@ def add_simulate(sub) -> None:
                        "the data its method would measure, with --noise, in the format identify calibrate reads; "
                        "or, with --monte-carlo K, run K trials of simulate → calibrate and report accuracy, "
                        "convergence per solver and the predicted accuracy. See docs/calibration.md.")
-    add_experiment_arguments(p)
-    p.add_argument("--compliance", action="store_true", help="add joint compliance under gravity c_i")
-    p.add_argument("--errors", default=ERRORS, metavar="SIZES",
-                   help=f"parameter error sizes per unit kind, e.g. 1mm,0.1deg[,1e-4][,1urad/m] (default {ERRORS})")
-    p.add_argument("--noise", default=NOISE, metavar="SIZE",
-                   help=f"measurement noise per coordinate, e.g. 20um or 20um,0.005deg (default {NOISE})")
+    add_experiment_arguments(p, noise=NOISE, noise_help="added to the simulated measurements; the true robot's "
+                             "errors are drawn from N(0, e²) with e from --errors")
     p.add_argument("--angles", choices=("rad", "deg"), default="rad", help="unit of the revolute joint columns written")
     p.add_argument("--truth", metavar="FILE", help="also write the true (perturbed) robot (YAML; a URDF for a URDF input)")
     p.add_argument("--monte-carlo", type=int, metavar="K", help="run K trials of simulate → calibrate")
@@ -50,11 +44,6 @@ def add_simulate(sub) -> None:
     p.set_defaults(run=run_simulate)
 
 
-def _robot(args):
-    robot = prepare_robot(args.robot, args.convention, args.gains, args.tip, args.root)
-    return robot.with_families(Family.COMPLIANCE) if args.compliance else robot
-
-
 def run_simulate(args) -> int:
     if args.truth:
         if is_urdf(args.robot) != is_urdf(args.truth):
@@ -65,13 +54,10 @@ def run_simulate(args) -> int:
     target = checked_output(args, "output", others=("truth",))
     truth_target = checked_output(args, "truth", others=("output",))
     folder = plots_folder(args)
-    kw = experiment_kwargs(args)
-    kw.update(gains=False, convention=None, tip=None, root=None)  # already applied by _robot
-    exp = experiment(_robot(args), poses=args.poses, poses_file=args.poses_file, **kw)
-    errors = sizes(args.errors, "--errors")
-    noise = noise_sizes(args.noise, exp.model.reach)
+    exp = experiment(args.robot, poses=args.poses, poses_file=args.poses_file, **experiment_kwargs(args))
+    errors, noise = exp.prior, exp.noise
     if args.monte_carlo is not None:
-        return _monte_carlo(args, exp, errors, noise, kw, target, folder)
+        return _monte_carlo(args, exp, target, folder)
     if folder is not None:
         raise InputError("only with --monte-carlo", "--plots")
     for flag, name in ((args.solver, "--solver"), (args.chosen, "--chosen"), (args.candidates, "--candidates")):
@@ -88,7 +74,7 @@ def run_simulate(args) -> int:
                                         where="--truth"), truth_target, False))
     elif truth_target is not None:
         outputs.append((robot_yaml(exp.method.user_robot(exp, truth),
-                                   comment=f"true robot of identify simulate (errors {args.errors}, seed {exp.seed})"),
+                                   comment=f"true robot of identify simulate (errors {args.errors or DEFAULT_PRIOR}, seed {exp.seed})"),
                         truth_target, False))
     emit(outputs, args.ascii)
     return 0
@@ -103,7 +89,7 @@ def _degrees(exp):
     return replace(exp, Q=Q)
 
 
-def _monte_carlo(args, exp, errors, noise, kw, target, folder) -> int:
+def _monte_carlo(args, exp, target, folder) -> int:
     K = args.monte_carlo
     if K < 1 or K > 100_000:
         raise InputError(f"must be between 1 and 100000, got {K}", "--monte-carlo")
@@ -116,11 +102,11 @@ def _monte_carlo(args, exp, errors, noise, kw, target, folder) -> int:
             if args.poses_file:
                 raise InputError("give --chosen or a --poses-file of chosen poses, not both", "--chosen")
             progress("choosing poses")
-            chosen = select_poses(_robot(args), count=exp.n_poses, candidates=args.candidates, progress=progress,
-                                  **kw).experiment
+            chosen = select_poses(exp.robot, exp.method, exp.options, count=exp.n_poses, poses=args.candidates,
+                                  progress=progress, **{**exp.setup, "noise": None}).experiment
         elif args.poses_file:
-            chosen, exp = exp, experiment(_robot(args), poses=exp.n_poses, **kw)
-        mc = montecarlo.run(exp, K, errors, noise, solvers, chosen, exp.seed, progress)
+            chosen, exp = exp, exp.with_random_poses(exp.n_poses)
+        mc = montecarlo.run(exp, K, exp.prior, exp.noise, solvers, chosen, exp.seed, progress)
         plots = plot_outputs(folder, monte_carlo_figures(mc) if folder else {})
     emit([*plots, (render(mc, args.format), target, args.format == "json")], args.ascii)
     for w in mc.warnings[:5]:

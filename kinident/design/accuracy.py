@@ -5,7 +5,7 @@ Covariance. The rows are weighted by their noise (σ_length for length rows, σ_
 rows); with A the weighted Jacobian of the estimated robot parameters and the method's unknowns
 at the nominal robot, cov = (AᵀA)⁻¹ (first order: the estimate's error is the noise propagated
 through the linearised fit). Columns are scaled as the fit scales them (lengths by the reach L,
-compliances by 1/L) before the inversion, for conditioning only.
+compliances by 1/L: `Unit.scale`) before the inversion, for conditioning only.
 
 Error over the workspace. At V random validation configurations within the joint limits
 (uniform, the tool point of the method's model), the error is e = J_v·δφ with δφ ~ N(0, cov),
@@ -24,16 +24,11 @@ import numpy as np
 
 from ..kinematics import random_configurations, tool_points
 from ..methods import JointReadings
-from ..model import Unit
+from ..model.parameters import unit_scales
 
 SAMPLES = 400  # draws of δφ for the 95th percentile (±1% on its value for V = 1000 poses)
 VALIDATION_POSES = 1000
 COV_RTOL = 1e-10  # singular values below this (relative) count as not estimable: σ = ∞
-
-
-def unit_scale(unit: Unit, L: float) -> float:
-    """SI value per scaled unit: L for lengths, 1 for angles and gains, 1/L for compliances."""
-    return {Unit.LENGTH: L, Unit.ANGLE: 1.0, Unit.GAIN: 1.0, Unit.COMPLIANCE: 1.0 / L}[unit]
 
 
 @dataclass
@@ -63,8 +58,7 @@ def parameter_covariance(exp, names, noise, values=None, unknowns=None, obs=None
     MJ = exp.jacobian(obs, values, unknowns, names)
     w = np.where(MJ.row_is_length, 1.0 / noise[0], 1.0 / noise[1])
     L = exp.model.reach
-    col = np.array([unit_scale(exp.model.parameter(nm).unit, L) for nm in names]
-                   + [unit_scale(p.unit, L) for p in exp.unknowns])
+    col = unit_scales([exp.model.parameter(nm) for nm in names] + list(exp.unknowns), L)
     A = np.hstack([MJ.robot, MJ.unknowns]) * w[:, None] * col[None, :]
     _, s, Vt = np.linalg.svd(A, full_matrices=False)
     keep = s > COV_RTOL * (s[0] if s.size else 0.0)
@@ -123,16 +117,15 @@ def predict_accuracy(exp, names, noise, QV=None, seed: int = 0, count: int = VAL
 RANDOM_ACCURACY_SETS = 10  # random pose sets whose median predicted accuracy `identify poses` compares
 
 
-def predicted_accuracy(sel, noise) -> dict:
-    """For a Selection: the predicted accuracy of the chosen poses and the median over
-    RANDOM_ACCURACY_SETS random valid pose sets of the same count (SeedSequence([seed, 7])),
-    for the selection's base parameters; flat, for the summary."""
-    exp = sel.experiment
-    names = tuple(sel.base_names)
-    QV = validation_poses(exp.model, VALIDATION_POSES, sel.seed)
-    chosen = predict_accuracy(exp, names, noise, QV, sel.seed)
-    rng = np.random.default_rng(np.random.SeedSequence([sel.seed, 7]))
-    rand = [predict_accuracy(exp.make_poses(sel.count, rng), names, noise, QV, sel.seed)
+def predicted_accuracy(exp, names, seed: int, noise) -> dict:
+    """For chosen poses (`exp`): the predicted accuracy of calibrating `names` there and the
+    median over RANDOM_ACCURACY_SETS random valid pose sets of the same count
+    (SeedSequence([seed, 7])); flat, for the summary."""
+    names = tuple(names)
+    QV = validation_poses(exp.model, VALIDATION_POSES, seed)
+    chosen = predict_accuracy(exp, names, noise, QV, seed)
+    rng = np.random.default_rng(np.random.SeedSequence([seed, 7]))
+    rand = [predict_accuracy(exp.make_poses(exp.n_poses, rng), names, noise, QV, seed)
             for _ in range(RANDOM_ACCURACY_SETS)]
     return {"noise_length": noise[0], "noise_angle": noise[1], "validation_poses": len(QV),
             "up_to_rigid_motion": chosen.rigid, "chosen_rms": chosen.rms, "chosen_p95": chosen.p95,
@@ -140,5 +133,5 @@ def predicted_accuracy(sel, noise) -> dict:
             "random_p95": float(np.median([r.p95 for r in rand]))}
 
 
-__all__ = ["PredictedAccuracy", "RANDOM_ACCURACY_SETS", "predicted_accuracy", "parameter_covariance", "predict_accuracy", "rigid_basis", "unit_scale",
+__all__ = ["PredictedAccuracy", "RANDOM_ACCURACY_SETS", "predicted_accuracy", "parameter_covariance", "predict_accuracy", "rigid_basis",
            "validation_jacobian", "validation_poses"]

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..blas import single_thread_blas
-from .exchange import _greedy_continue, _greedy_rank, exact_sigma, exact_sigma_batch, prepare_candidates
+from .exchange import greedy_continue, greedy_rank, exact_sigma, exact_sigma_batch, prepare_candidates
 from .indices import observability, observability_batch
 from .select import RANDOM_SETS, Selection, random_sets
 
@@ -33,8 +33,8 @@ def criterion_curve(sel: Selection, n_random: int = RANDOM_SETS, seed: int = 0) 
     """The curve for a selection (its candidates are `sel.candidates`)."""
     with single_thread_blas():
         cand = prepare_candidates(sel.candidates)
-        prefix, _ = _greedy_rank(cand)
-        order = _greedy_continue(cand, prefix, max(sel.count, len(prefix)), sel.criterion)
+        prefix, _ = greedy_rank(cand)
+        order = greedy_continue(cand, prefix, max(sel.count, len(prefix)), sel.criterion)
         lo = max(1, min(len(prefix), sel.count))
         counts = np.unique(np.linspace(lo, sel.count, min(POINTS, sel.count - lo + 1)).round().astype(int))
         greedy = np.array([observability(exact_sigma(cand, order[:k])[0], k)[sel.criterion] for k in counts])

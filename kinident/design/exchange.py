@@ -11,6 +11,7 @@ from scipy.linalg import solve_triangular
 from ..analysis import rank
 from ..blas import single_thread_blas
 from ..errors import InputError
+from ..methods import Experiment
 from .indices import criterion_from_eigenvalues, logdet_pd
 
 SHORTLIST = 24  # exact evaluations per step for O2..O5 (after the first-order estimate)
@@ -18,11 +19,11 @@ RIDGE = 1e-10
 MAX_PASSES = 20
 
 
-@dataclass
+@dataclass(kw_only=True)
 class Candidates:
     """Candidate poses prepared for selection: scaled per-pose blocks and the base set."""
 
-    setup: object
+    experiment: Experiment  # the candidates
     N: int
     k: int  # rows per pose
     names: tuple[str, ...]
@@ -57,7 +58,7 @@ class MinRank:
 # Preparation and exact evaluation
 
 
-def prepare_candidates(setup) -> Candidates:
+def prepare_candidates(setup: Experiment) -> Candidates:
     """Scale the candidates' Jacobian as the analysis does and find the base set on them."""
     N = setup.n_poses
     if N < 1:
@@ -90,8 +91,8 @@ def prepare_candidates(setup) -> Candidates:
         sv_i = np.linalg.svd(C.reshape(N, k, rn), compute_uv=False)
         c_min = int(np.min(np.sum(sv_i > rank.RTOL * max(float(sv[0]), 1e-300), axis=1)))
     delta = RIDGE * max(float(np.einsum("nkd,nkd->", A, A)) / (N * A.shape[2]), 1e-300)
-    return Candidates(setup, N, k, names, base, Js.reshape(N, k, p), Jn.reshape(N, k, m), A,
-                      int(base.size), int(rn), delta, c_min)
+    return Candidates(experiment=setup, N=N, k=k, names=names, base=base, Js=Js.reshape(N, k, p),
+                      Jn=Jn.reshape(N, k, m), A=A, pb=int(base.size), rn=int(rn), delta=delta, c_min=c_min)
 
 
 def exact_sigma(cand: Candidates, idx) -> tuple[np.ndarray, int]:
@@ -127,12 +128,12 @@ def exact_sigma_batch(cand: Candidates, sets: np.ndarray) -> np.ndarray:
 # Rank-k updates on the joint information matrix
 
 
-def _info(cand: Candidates, idx) -> np.ndarray:
+def information(cand: Candidates, idx) -> np.ndarray:
     Af = cand.A[np.asarray(idx, dtype=int)].reshape(-1, cand.d)
     return cand.delta * np.eye(cand.d) + Af.T @ Af
 
 
-def _logdet_schur(cand: Candidates, M: np.ndarray) -> float:
+def logdet_schur(cand: Candidates, M: np.ndarray) -> float:
     """log det S = log det M − log det M_nn."""
     ld = float(logdet_pd(M))
     if cand.rn:
@@ -140,7 +141,7 @@ def _logdet_schur(cand: Candidates, M: np.ndarray) -> float:
     return ld
 
 
-def _whiten(L: np.ndarray, X: np.ndarray) -> np.ndarray:
+def whiten(L: np.ndarray, X: np.ndarray) -> np.ndarray:
     """Y with Y Yᵀ = X L⁻ᵀ L⁻¹ Xᵀ = X M⁻¹ Xᵀ, X (n, k, q), M = L Lᵀ (q, q)."""
     n, k, q = X.shape
     Linv = solve_triangular(L, np.eye(q), lower=True, check_finite=False)
@@ -152,11 +153,11 @@ def d_gains(cand: Candidates, M: np.ndarray, which=None, sign: float = 1.0) -> n
     matrix determinant lemma on M and on M_nn: log det(I ± A_i M⁻¹ A_iᵀ) − log det(I ± C_i M_nn⁻¹ C_iᵀ)."""
     A = cand.A if which is None else cand.A[np.asarray(which, dtype=int)]
     eye = np.eye(cand.k)
-    Y = _whiten(np.linalg.cholesky(M), A)
+    Y = whiten(np.linalg.cholesky(M), A)
     g = logdet_pd(eye + sign * (Y @ np.swapaxes(Y, 1, 2)))
     if cand.rn:
         pb = cand.pb
-        Yc = _whiten(np.linalg.cholesky(M[pb:, pb:]), np.ascontiguousarray(A[:, :, pb:]))
+        Yc = whiten(np.linalg.cholesky(M[pb:, pb:]), np.ascontiguousarray(A[:, :, pb:]))
         g = g - logdet_pd(eye + sign * (Yc @ np.swapaxes(Yc, 1, 2)))
     return g
 
@@ -189,7 +190,7 @@ def _schur_updates(cand: Candidates, M: np.ndarray, which=None):
         return S, B, None
     C = np.ascontiguousarray(A[:, :, pb:])
     Bt = B - C @ K
-    Yc = _whiten(np.linalg.cholesky(M[pb:, pb:]), C)
+    Yc = whiten(np.linalg.cholesky(M[pb:, pb:]), C)
     Cm = np.eye(cand.k) + Yc @ np.swapaxes(Yc, 1, 2)
     return S, Bt, Cm
 
@@ -225,7 +226,7 @@ def criterion_values(cand: Candidates, M: np.ndarray, crit: str, exclude=(), sho
 
 def criterion_of(cand: Candidates, M: np.ndarray, crit: str) -> float:
     if crit == "O1":
-        return _logdet_schur(cand, M)
+        return logdet_schur(cand, M)
     S, _ = _schur(cand, M)
     return float(criterion_from_eigenvalues(np.linalg.eigvalsh(S), crit))
 
@@ -234,7 +235,7 @@ def criterion_of(cand: Candidates, M: np.ndarray, crit: str) -> float:
 # Greedy, DETMAX, Fedorov
 
 
-def _full_rank(cand: Candidates, idx) -> bool:
+def is_full_rank(cand: Candidates, idx) -> bool:
     return exact_sigma(cand, idx)[1] >= cand.pb
 
 
@@ -243,7 +244,7 @@ def lower_bound(cand: Candidates) -> int:
     return max(1, -(-(cand.pb + cand.c_min) // cand.k))
 
 
-def _greedy_rank(cand: Candidates, limit: int | None = None, progress=None) -> tuple[list[int], bool]:
+def greedy_rank(cand: Candidates, limit: int | None = None, progress=None) -> tuple[list[int], bool]:
     """Greedy log det S (ridged) until the base set has full rank or `limit` poses."""
     chosen: list[int] = []
     M = cand.delta * np.eye(cand.d)
@@ -257,9 +258,9 @@ def _greedy_rank(cand: Candidates, limit: int | None = None, progress=None) -> t
         M += cand.A[i].T @ cand.A[i]
         if progress:
             progress(f"greedy {len(chosen)}")
-        if len(chosen) >= lo and _full_rank(cand, chosen):
+        if len(chosen) >= lo and is_full_rank(cand, chosen):
             return chosen, True
-    return chosen, _full_rank(cand, chosen) if chosen else False
+    return chosen, is_full_rank(cand, chosen) if chosen else False
 
 
 def min_full_rank(setup_or_cand, progress=None) -> MinRank:
@@ -267,16 +268,16 @@ def min_full_rank(setup_or_cand, progress=None) -> MinRank:
     with a counting lower bound; equal numbers prove the minimum."""
     with single_thread_blas():
         cand = setup_or_cand if isinstance(setup_or_cand, Candidates) else prepare_candidates(setup_or_cand)
-        chosen, ok = _greedy_rank(cand, progress=progress)
+        chosen, ok = greedy_rank(cand, progress=progress)
     if not ok:  # cannot happen: the base set is defined on these candidates
         raise RuntimeError("the candidates do not reach full rank on their own base set")
     return MinRank(len(chosen), np.array(chosen, dtype=int), lower_bound(cand), cand.pb)
 
 
-def _greedy_continue(cand: Candidates, chosen: list[int], count: int, crit: str, progress=None,
+def greedy_continue(cand: Candidates, chosen: list[int], count: int, crit: str, progress=None,
                      pool=None) -> list[int]:
     chosen = list(chosen)
-    M = _info(cand, chosen)
+    M = information(cand, chosen)
     while len(chosen) < count:
         if crit == "O1":
             g = _add_gains(cand, M, pool)
@@ -291,7 +292,7 @@ def _greedy_continue(cand: Candidates, chosen: list[int], count: int, crit: str,
     return chosen
 
 
-def _tol(value: float) -> float:
+def value_tolerance(value: float) -> float:
     return 1e-10 * max(1.0, abs(value))
 
 
@@ -301,12 +302,12 @@ def detmax(cand: Candidates, chosen: list[int], max_excursion: int = 3, max_iter
     removal costs least), kept when log det S grows; s = 1, then longer excursions after a
     failure, up to `max_excursion`. `pool`: the candidates that may enter (default all)."""
     chosen = list(chosen)
-    best = _logdet_schur(cand, _info(cand, chosen))
+    best = logdet_schur(cand, information(cand, chosen))
     for _ in range(max_iter):
         improved = False
         for s in range(1, max_excursion + 1):
             trial = list(chosen)
-            M = _info(cand, trial)
+            M = information(cand, trial)
             for _ in range(s):
                 g = _add_gains(cand, M, pool)
                 g[trial] = -np.inf
@@ -320,8 +321,8 @@ def detmax(cand: Candidates, chosen: list[int], max_excursion: int = 3, max_iter
                 j = int(np.argmax(loss))
                 i = trial.pop(j)
                 M -= cand.A[i].T @ cand.A[i]
-            value = _logdet_schur(cand, _info(cand, trial))
-            if value > best + _tol(best) and sorted(trial) != sorted(chosen):
+            value = logdet_schur(cand, information(cand, trial))
+            if value > best + value_tolerance(best) and sorted(trial) != sorted(chosen):
                 chosen, best, improved = trial, value, True
                 break
         if not improved:

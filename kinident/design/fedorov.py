@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import solve_triangular
 
-from .exchange import MAX_PASSES, Candidates, _info, _logdet_schur, _tol, _whiten, criterion_of, criterion_values, \
+from .exchange import MAX_PASSES, Candidates, information, logdet_schur, value_tolerance, whiten, criterion_of, criterion_values, \
     packed_information
 from .indices import logdet_pd
 
@@ -42,18 +42,18 @@ class _Swaps:
         self.L = np.linalg.cholesky(M)
         self.Li = solve_triangular(self.L, np.eye(cand.d), lower=True, check_finite=False)
         A = cand.A if pool is None else cand.A[self.cols]
-        Y = _whiten(self.L, A)
+        Y = whiten(self.L, A)
         self.base = logdet_pd(np.eye(cand.k) + Y @ np.swapaxes(Y, 1, 2))  # the gain of adding c to M
         self.Ln = self.base_n = None
         if cand.rn:  # the nuisance gains log det(I + Pn_c) on M_nn: the lower bound of its term
             self.Ln = np.linalg.cholesky(M[pb:, pb:])
-            Yn = _whiten(self.Ln, np.ascontiguousarray(A[:, :, pb:]))
+            Yn = whiten(self.Ln, np.ascontiguousarray(A[:, :, pb:]))
             self.base_n = logdet_pd(np.eye(cand.k) + Yn @ np.swapaxes(Yn, 1, 2))
 
     @staticmethod
     def _leaving(L, A):
         """Whitened blocks of leaving poses (m, k, q), log det(I − P_j) and W_j."""
-        Yj = _whiten(L, np.ascontiguousarray(A))
+        Yj = whiten(L, np.ascontiguousarray(A))
         D = np.eye(A.shape[1]) - Yj @ np.swapaxes(Yj, 1, 2)
         lam, V = np.linalg.eigh(D)
         ok = lam[:, 0] > 0
@@ -65,7 +65,7 @@ class _Swaps:
     @staticmethod
     def _exact(L, A_c, Yj, W) -> np.ndarray:
         """log det(I + P_c + X_cj W_j X_cjᵀ) for pairs (candidate blocks A_c, leaving Yj, W)."""
-        Yc = _whiten(L, np.ascontiguousarray(A_c))
+        Yc = whiten(L, np.ascontiguousarray(A_c))
         X = Yc @ np.swapaxes(Yj, 1, 2)
         k = X.shape[1]
         return logdet_pd(np.eye(k) + Yc @ np.swapaxes(Yc, 1, 2) + (X @ W) @ np.swapaxes(X, 1, 2))
@@ -100,17 +100,17 @@ def steepest_fedorov(cand: Candidates, chosen: list[int], max_swaps: int = 10_00
     the selection must never lose to (issue 8); `_Swaps.table` finds each step's best pair.
     `pool`: the candidates that may enter (default all)."""
     chosen = list(chosen)
-    M = _info(cand, chosen)
-    current = _logdet_schur(cand, M)
+    M = information(cand, chosen)
+    current = logdet_schur(cand, M)
     for it in range(max_swaps):
-        js, cs, delta = _Swaps(cand, M, pool).table(chosen, floor=_tol(current))
-        if delta.size == 0 or not delta.max() > _tol(current):
+        js, cs, delta = _Swaps(cand, M, pool).table(chosen, floor=value_tolerance(current))
+        if delta.size == 0 or not delta.max() > value_tolerance(current):
             break
         t = int(np.argmax(delta))
         j, i = int(js[t]), int(cs[t])
         trial = M - cand.A[chosen[j]].T @ cand.A[chosen[j]] + cand.A[i].T @ cand.A[i]
-        value = _logdet_schur(cand, trial)  # exact: the block formula only proposes
-        if not value > current + _tol(current):
+        value = logdet_schur(cand, trial)  # exact: the block formula only proposes
+        if not value > current + value_tolerance(current):
             break
         chosen[j], M, current = i, trial, value
         if progress:
@@ -128,7 +128,7 @@ def fedorov(cand: Candidates, chosen: list[int], crit: str = "O1", max_passes: i
     candidates that may enter (default all)."""
     chosen = list(chosen)
     for pas in range(max_passes):
-        M = _info(cand, chosen)
+        M = information(cand, chosen)
         current = criterion_of(cand, M, crit)
         swapped = False
         table = None
@@ -137,20 +137,20 @@ def fedorov(cand: Candidates, chosen: list[int], crit: str = "O1", max_passes: i
             others = chosen[:pos] + chosen[pos + 1:]
             if crit == "O1":
                 if table is None:  # the positions from here on, under the current M
-                    table = _Swaps(cand, M, pool).table(chosen, _tol(current), rows=range(pos, len(chosen)))
+                    table = _Swaps(cand, M, pool).table(chosen, value_tolerance(current), rows=range(pos, len(chosen)))
                 js, cs, delta = table
                 mine = js == pos
-                if not mine.any() or not delta[mine].max() > _tol(current):
+                if not mine.any() or not delta[mine].max() > value_tolerance(current):
                     continue
                 i = int(cs[mine][int(np.argmax(delta[mine]))])
             else:
                 Mj = M - cand.A[out].T @ cand.A[out]
                 i, value = criterion_values(cand, Mj, crit, exclude=others)
-                if i < 0 or i == out or value <= current + _tol(current):
+                if i < 0 or i == out or value <= current + value_tolerance(current):
                     continue
             trial = M - cand.A[out].T @ cand.A[out] + cand.A[i].T @ cand.A[i]
             value = criterion_of(cand, trial, crit)  # exact: the estimate only proposes
-            if value > current + _tol(current):
+            if value > current + value_tolerance(current):
                 chosen[pos], M, current, swapped, table = i, trial, value, True, None
         if progress:
             progress(f"exchange pass {pas + 1}")

@@ -44,12 +44,12 @@ import numpy as np
 from ..blas import single_thread_blas
 from ..errors import InputError
 from ..version import __version__
-from ..methods import Experiment, check_seed, experiment, only_experiment, plan
+from ..methods import Experiment, as_experiment, attach_poses, check_seed, plan, split_setup
 from .continuous import DESIGN_TOL, Design, continuous_design
-from .exchange import (MAX_PASSES, Candidates, MinRank, _full_rank, _greedy_continue, _greedy_rank, _tol,
-                       d_gains, detmax, exact_sigma, exact_sigma_batch, lower_bound, min_full_rank,
-                       prepare_candidates)
-from ..io.quantities import noise_sizes
+from .exchange import (MAX_PASSES, Candidates, MinRank, d_gains, detmax, exact_sigma, exact_sigma_batch,
+                       greedy_continue, greedy_rank, is_full_rank, lower_bound, min_full_rank, prepare_candidates,
+                       value_tolerance)
+from ..io.text import plain
 from .accuracy import predicted_accuracy
 from .fedorov import fedorov, steepest_fedorov
 from .indices import NAMES, criterion_from_eigenvalues, observability, observability_batch
@@ -61,12 +61,12 @@ RESTARTS = 2  # kicks of the best set (iterated local search, O1), besides the f
 RESTART_SEED = 0  # the selection is deterministic and does not depend on --seed
 
 
-@dataclass
+@dataclass(frozen=True, kw_only=True)
 class Selection:
     """The chosen poses and the summary figures (all indices from the exact SVD)."""
 
     indices: np.ndarray  # chosen candidate indices, ascending
-    setup: object  # the candidates' setup on the chosen poses
+    experiment: Experiment  # the experiment at the chosen poses
     criterion: str
     count: int
     n_candidates: int
@@ -88,18 +88,13 @@ class Selection:
     seed: int = 0
     warnings: list = field(default_factory=list)
     source: str = ""  # where the candidates came from
-    candidates: object = field(default=None, repr=False)  # the candidates' experiment (for plots)
-    accuracy: dict | None = None  # predicted accuracy after calibration (select_poses(noise=...)), flat
+    candidates: Experiment | None = field(default=None, repr=False)  # the candidates' experiment (for plots)
+    accuracy: dict | None = None  # predicted accuracy after calibration (the experiment's noise), flat
     poses_file: str | None = None  # where the CLI wrote the chosen poses (the summary then points there)
-
-    @property
-    def experiment(self) -> Experiment:
-        """The experiment at the chosen poses."""
-        return self.setup
 
     def poses(self) -> list[dict]:
         """The chosen poses as a poses file holds them (SI), with their candidate numbers."""
-        cols = self.setup.file_columns()
+        cols = self.experiment.file_columns()
         joints = [c for c in cols if c.startswith("q")]
         out = []
         for k, i in enumerate(self.indices):
@@ -110,7 +105,7 @@ class Selection:
 
     def to_dict(self) -> dict:
         """The summary as plain data (the JSON report; Markdown and CSV are drawn from it)."""
-        e = self.setup
+        e = self.experiment
         joints = [j for j in e.model.joints if not j.passive]
         return {
             "tool": "identify",
@@ -118,8 +113,8 @@ class Selection:
             "robot": e.robot.name,
             "model": e.model.name,
             "method": e.method.name,
-            "options": {k: _plain(v) for k, v in e.options.given().items()},
-            "settings": {k: _plain(v) for k, v in e.settings.items()},
+            "options": plain(e.options.given()),
+            "settings": plain(e.settings),
             "known": dict(e.known),
             "notes": list(e.notes),
             "candidates": self.source,
@@ -154,15 +149,6 @@ class Selection:
 # The whole selection
 
 
-def _plain(value):
-    """Settings and options as JSON takes them (tuples as lists, numpy numbers as floats)."""
-    if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
-    if isinstance(value, np.generic):
-        return value.item()
-    return value
-
-
 def random_sets(cand: Candidates, count: int, n_sets: int, rng: np.random.Generator) -> np.ndarray:
     if n_sets < 1:
         return np.zeros((0, count), dtype=int)
@@ -172,54 +158,45 @@ def random_sets(cand: Candidates, count: int, n_sets: int, rng: np.random.Genera
 DEFAULT_CANDIDATES = 1000
 
 
-def select_poses(robot, method=None, options=None, *, count: int | None = None, minimum: bool = False,
-                 candidates: int | None = None, candidates_file=None, criterion: str = "O1", seed: int = 0,
-                 fix=None, convention: str | None = None, gains: bool = False, n_random: int = RANDOM_SETS,
-                 progress=None, design: bool = True, tip: str | None = None, root: str | None = None,
-                 noise=None) -> Selection:
+def select_poses(exp, method=None, options=None, *, count: int | None = None, minimum: bool = False,
+                 criterion: str = "O1", n_random: int = RANDOM_SETS, design: bool = True, progress=None,
+                 **setup) -> Selection:
     """Choose `count` poses (default: the method's; `minimum`: the fewest that give full rank)
-    for a measurement method from candidate poses, maximising `criterion` (O1..O5).
+    among the experiment's poses, the candidates, maximising `criterion` (O1..O5).
 
-    `robot` and the experiment arguments go through `kinident.experiment`: the candidates are
-    `candidates` random valid poses (default 1,000) or the poses of `candidates_file`; `robot`
-    may also be an `Experiment` whose poses are the candidates. `noise` ("20um", or
-    "20um,0.005deg"): also predict the accuracy after calibration (design/accuracy.py) for the
-    chosen poses and for random valid poses of the same count.
+    `exp`: an `Experiment` whose poses are the candidates; or, for convenience, a robot built
+    into one with `method`, `options` and `setup` (the keywords of `kinident.experiment`), the
+    candidates then `poses` random valid poses (default DEFAULT_CANDIDATES) or those of
+    `poses_file`; a count the machine has not the memory for is refused before any is made.
+    With the experiment's `noise` stated, also the predicted accuracy after calibration
+    (design/accuracy.py) for the chosen poses and for random valid poses of the same count.
     """
     if criterion not in CRITERIA:
         raise InputError(f"unknown criterion {criterion!r}; choose from {', '.join(CRITERIA)}", "--criterion")
     if count is not None and minimum:
         raise InputError("give either a count or minimum, not both", "--min")
-    if isinstance(robot, Experiment):
-        only_experiment(method=method, options=options, candidates=candidates, candidates_file=candidates_file,
-                        fix=fix, convention=convention, gains=gains or None, seed=seed or None, tip=tip, root=root)
-        cands = robot
+    if isinstance(exp, Experiment):
+        cands = as_experiment(exp, method, options, setup)
     else:
-        base = plan(robot, method, options, fix=fix, seed=seed, convention=convention, gains=gains, tip=tip, root=root)
-        if candidates_file is None:
-            candidates = DEFAULT_CANDIDATES if candidates is None else candidates
-            if isinstance(candidates, bool) or not isinstance(candidates, (int, np.integer)) or candidates < 1:
-                raise InputError(f"must be a whole number of at least 1, got {candidates!r}", "--candidates")
-            _check_memory(base, int(candidates), "--candidates")
-            if progress:
-                progress(f"making {candidates:,} candidate poses")
-        elif candidates is not None:
-            raise InputError("give either a candidate count or a candidates file, not both", "--candidates-file")
-        cands = experiment(robot, method, options, fix=fix, poses=candidates, poses_file=candidates_file, seed=seed,
-                           convention=convention, gains=gains, tip=tip, root=root, progress=progress)
-    _check_memory(cands, cands.n_poses, str(candidates_file) if candidates_file is not None else "--candidates")
+        plan_kw, pose_kw = split_setup({**setup, "progress": progress})
+        base = plan(exp, method, options, **plan_kw)
+        if pose_kw.get("poses_file") is None:
+            n = DEFAULT_CANDIDATES if pose_kw.get("poses") is None else pose_kw["poses"]
+            if isinstance(n, (int, np.integer)) and not isinstance(n, bool):
+                if n < 1:
+                    raise InputError(f"must be a whole number of at least 1, got {n!r}", "--candidates")
+                _check_memory(base, int(n), "--candidates")
+                if progress:
+                    progress(f"making {n:,} candidate poses")
+            pose_kw["poses"] = n
+        cands = attach_poses(base, **pose_kw)
+    _check_memory(cands, cands.n_poses, setup.get("poses_file") or "--candidates")
     with single_thread_blas():
         if minimum:
             count = min_full_rank(cands, progress=progress).count
         elif count is None:
             count = cands.method.default_poses
-        sel = choose(cands, count, criterion, cands.seed, n_random, progress, design)
-        if noise is not None:
-            if progress:
-                progress("predicted accuracy")
-            sel.accuracy = predicted_accuracy(sel, noise_sizes(noise, cands.model.reach))
-    sel.source = cands.source
-    return sel
+        return choose(cands, count, criterion, cands.seed, n_random, progress, design)
 
 
 def _check_memory(exp: Experiment, n: int, where: str) -> None:
@@ -249,9 +226,7 @@ def choose(setup: Experiment, count, criterion: str = "O1", seed: int = 0, n_ran
         raise InputError(f"too few poses: {count}; the {setup.method.name} method needs at least "
                          f"{setup.method.min_poses}", "--count")
     with single_thread_blas():
-        sel = _select(setup, count, criterion, seed, n_random, progress, design)
-    sel.candidates = setup
-    return sel
+        return _select(setup, count, criterion, seed, n_random, progress, design)
 
 
 def _improve(cand: Candidates, chosen: list[int], criterion: str, full_rank: bool, progress=None,
@@ -286,22 +261,22 @@ def _best_of_starts(cand: Candidates, prefix: list[int], count: int, criterion: 
        on the search pool, then on all candidates; a kick is kept when it ends higher. Other local optima than the greedy ones are found
        this way (a plain algorithm from another start can land on one).
     """
-    found = [_improve(cand, _greedy_continue(cand, prefix, count, criterion, progress, pool=pool), criterion, True,
+    found = [_improve(cand, greedy_continue(cand, prefix, count, criterion, progress, pool=pool), criterion, True,
                       progress, pool=pool)]
     if criterion == "O1":
         if progress:
             progress("exchange from the plain start")
-        plain = steepest_fedorov(cand, _greedy_continue(cand, prefix, count, criterion, progress), progress=progress)
+        plain = steepest_fedorov(cand, greedy_continue(cand, prefix, count, criterion, progress), progress=progress)
         found.append(_improve(cand, plain, criterion, True, progress))  # a local optimum over all already
     if des is not None and cand.rn:
         if progress:
             progress("exchange from the continuous design")
         start = [int(i) for i in np.argsort(-des.weights, kind="stable")[:count]]
-        found.append(_improve(cand, start, criterion, _full_rank(cand, start), progress, pool=pool))
+        found.append(_improve(cand, start, criterion, is_full_rank(cand, start), progress, pool=pool))
     values = [_exact_value(cand, chosen, criterion) for chosen in found]
     best = 0
     for k in range(1, len(found)):  # the first of equal values: deterministic
-        if values[k] > values[best] + _tol(values[best]):
+        if values[k] > values[best] + value_tolerance(values[best]):
             best = k
     chosen, value = found[best], values[best]
     if des is not None and criterion == "O1" and cand.N > count:
@@ -319,7 +294,7 @@ def _best_of_starts(cand: Candidates, prefix: list[int], count: int, criterion: 
             trial = steepest_fedorov(cand, start, progress=progress, pool=np.union1d(pool, start))
             trial = _improve(cand, trial, criterion, True, progress, pool=pool)
             v = _exact_value(cand, trial, criterion)
-            if v > value + _tol(value):
+            if v > value + value_tolerance(value):
                 chosen, value = trial, v
     return chosen
 
@@ -356,7 +331,7 @@ def _select(setup, count, criterion, seed, n_random, progress, design) -> Select
         if progress:
             progress("continuous design")
         des = continuous_design(cand, progress=progress)
-    prefix, _ = _greedy_rank(cand, progress=progress)
+    prefix, _ = greedy_rank(cand, progress=progress)
     n_min = len(prefix)
     full = count >= n_min
     if not full:
@@ -402,9 +377,17 @@ def _select(setup, count, criterion, seed, n_random, progress, design) -> Select
         warnings.append(f"the chosen poses touch no point {', '.join(map(str, dropped))} of the {len(pts)} given: the "
                         f"optimal poses do not use {'it' if len(dropped) == 1 else 'them'}; the poses file and this summary "
                         f"leave {'it' if len(dropped) == 1 else 'them'} out (analyse them with --points '{kept}')")
-    return Selection(idx, chosen_exp, criterion, count, N, cand.base_names, sigma, r, ind, med, best,
-                     n_random, b_ld, float(np.exp(b_ld)), float(np.exp(b_ld / (2 * cand.pb))), b_gap, eff,
-                     eff_cert, n_min, lower_bound(cand), seed, warnings)
+    accuracy = None
+    if setup.noise is not None:
+        if progress:
+            progress("predicted accuracy")
+        accuracy = predicted_accuracy(chosen_exp, cand.base_names, seed, setup.noise)
+    return Selection(indices=idx, experiment=chosen_exp, criterion=criterion, count=count, n_candidates=N,
+                     base_names=cand.base_names, sigma=sigma, rank=r, indices_chosen=ind, random_median=med,
+                     random_best=best, random_sets=n_random, bound_logdet=b_ld, bound_det=float(np.exp(b_ld)),
+                     bound_O1=float(np.exp(b_ld / (2 * cand.pb))), bound_gap=b_gap, d_efficiency=eff,
+                     d_efficiency_certified=eff_cert, min_poses=n_min, min_poses_lower=lower_bound(cand), seed=seed,
+                     warnings=warnings, source=setup.source, candidates=setup, accuracy=accuracy)
 
 
 __all__ = ["CRITERIA", "DEFAULT_CANDIDATES", "DESIGN_TOL", "Candidates", "Design", "MinRank", "Selection", "choose",

@@ -1,8 +1,9 @@
-"""`kinident.calibrate`: measured data in, the calibrated robot out (the notes' identification
-step), for every measurement method.
+"""`kinident.calibrate`: measured data in, the calibrated robot out (the identification
+step of modelling, measurement, identification, correction), for every measurement method.
 
-1. The experiment at the data's poses goes through the front door (kinident.experiment), so
-   the API and `identify calibrate` accept and reject the same things.
+1. The experiment is built once (kinident.experiment, or the convenience form's robot and
+   setup); the data's poses are attached to it through the front door (data.py), so the API
+   and `identify calibrate` accept and reject the same things.
 2. The analysis at the data's own poses decides what is estimated (parameter_set.py).
 3. The fit (fit.py): closed-form starts, a solver on the scaled problem, the covariance and
    the outlier test; with `drop_outliers` the flagged poses leave and the fit is rerun
@@ -18,14 +19,13 @@ import numpy as np
 
 from ..analysis import Analysis, Status, analyze
 from ..errors import InputError
-from ..methods import Experiment, JointReadings, build_options, experiment, get_method, prepare_robot
-from ..model import Family, Parameter, Robot
-from .data import observation_from_columns, read_columns, read_measurements, with_note
+from ..io import same_file
+from ..methods import Experiment, JointReadings, plan, split_setup
+from ..model import Family, Parameter, Robot, Unit
+from .data import Measurements, measurements
 from .fit import Fit, correlations, covariance, fit, outliers, per_pose
 from .initial import start
-from .parameter_set import EstimatedSet, estimated_set
-from ..io import same_file
-from ..io.quantities import noise_sizes
+from .parameter_set import FitParameters, fit_parameters
 from .solvers import LOSSES, SOLVERS, SolveResult
 from .simulate import project
 from .summary import calibration_dict
@@ -34,7 +34,7 @@ from .validation import Structure, Validation, at_values, structure, validate
 K_SIGMA = 3.0  # outlier threshold in robust σ (per pose RMS): p ≈ 1e-5 per 3-row pose under normal noise
 
 
-@dataclass
+@dataclass(frozen=True, kw_only=True)
 class ParameterEstimate:
     parameter: Parameter
     status: Status | None  # the analysis status at the data's poses (None: a method unknown)
@@ -49,14 +49,14 @@ class ParameterEstimate:
         return self.estimate - self.nominal
 
 
-@dataclass
+@dataclass(frozen=True, kw_only=True)
 class Calibration:
     """The result of a calibration. Arrays are per pose of the fit (in data order) unless said."""
 
     robot: Robot  # the calibrated user robot (write it with kinident.io.write_robot)
     experiment: Experiment  # the fit's experiment
     analysis: Analysis  # at the fit's poses
-    estimated: EstimatedSet
+    estimated: FitParameters
     parameters: list[ParameterEstimate]  # the model's active parameters, table order
     unknowns: list[ParameterEstimate]  # the method's own unknowns
     result: SolveResult  # status, message, iterations, cost, optimality, jac (scaled)
@@ -93,36 +93,18 @@ class Calibration:
         raise KeyError(name)
 
 
-def load_data(robot, method=None, options=None, data=None, *, angles: str = "rad", fix=None,
-              convention: str | None = None, gains: bool = False, compliance: bool = False, seed: int = 0,
-              tip: str | None = None, root: str | None = None):
-    """(experiment, observation) for a data file: the columns are those of the method's model of
-    the robot, and the poses go through the front door (errors name the file's rows). `tip`,
-    `root`: the chain of a URDF robot."""
-    r = prepare_robot(robot, convention, gains, tip, root)
-    if compliance:
-        r = r.with_families(Family.COMPLIANCE)
-    m = get_method(method if method is not None else ("closed-loop" if r.closed else "pose"))
-    opts = build_options(m, options)
-    mm = m.model(r, opts)
-    Q, cols, note = read_columns(m, mm.robot, mm.settings, data, angles)
-    exp = with_note(experiment(r, m, opts, fix=fix, poses=Q, group=cols.get("group"), rod=cols.get("rod"), seed=seed,
-                               rows_of=str(data)), note)
-    return exp, observation_from_columns(exp, cols, str(data))
+def calibrate(exp, data, *, validate=None, holdout: float | None = None, solver: str = "lm",
+              loss: str = "linear", include_weak: bool = False, k_sigma: float = K_SIGMA, drop_outliers: bool = False,
+              angles: str = "rad", log=None, progress=None, method=None, options=None, **setup) -> Calibration:
+    """Calibrate the experiment's robot from measured data (see the module docstring).
 
-
-def calibrate(robot, method=None, options=None, *, data=None, observation=None, angles: str = "rad", fix=None,
-              convention: str | None = None, gains: bool = False, compliance: bool = False, solver: str = "lm",
-              loss: str = "linear", include_weak: bool = False, holdout: float | None = None, validate_data=None,
-              k_sigma: float = K_SIGMA, drop_outliers: bool = False, noise=None, seed: int = 0, log=None,
-              progress=None, tip: str | None = None, root: str | None = None) -> Calibration:
-    """Calibrate `robot` from measured data (see the module docstring).
-
-    `data` is a data file (README: Calibration), or give `robot` as an Experiment at the data's
-    poses with its `observation`. `validate_data`: a second data file (or (Experiment,
-    observation)) measured separately; `holdout`: the fraction of the data held out instead.
-    `noise`: the stated measurement noise ("20um" or "20um,0.01deg"); it weights rotation rows
-    against position rows and sets the robust losses' scale.
+    `exp`: an `Experiment` (kinident.experiment; its poses are replaced by the data's); or, for
+    convenience, a robot built into one with `method`, `options` and `setup` (the keywords of
+    `kinident.plan`). `data`: a data file (README: Calibration; joint columns in `angles`), an
+    observation at the experiment's own poses, or `Measurements`. `validate`: data measured
+    separately, the same kinds; `holdout`: the fraction of the data held out instead. The
+    experiment's `noise`, when stated, weights rotation rows against position rows and sets the
+    robust losses' scale.
     """
     if solver not in SOLVERS:
         raise InputError(f"unknown solver {solver!r}; choose from {', '.join(SOLVERS)}", "--solver")
@@ -130,61 +112,51 @@ def calibrate(robot, method=None, options=None, *, data=None, observation=None, 
         raise InputError(f"unknown loss {loss!r}; choose from {', '.join(LOSSES)}", "--loss")
     if not (isinstance(k_sigma, (int, float)) and np.isfinite(k_sigma) and k_sigma > 0):
         raise InputError(f"must be a number above 0, got {k_sigma!r}", "--k-sigma")
-    if isinstance(robot, Experiment):
-        if observation is None:
-            raise InputError("an Experiment needs its observation (the measured data)", "observation")
-        exp, obs = robot, observation
-    else:
-        if data is None:
-            raise InputError("give the measured data (a data file)", "--data")
-        exp, obs = load_data(robot, method, options, data, angles=angles, fix=fix, convention=convention,
-                             gains=gains, compliance=compliance, seed=seed, tip=tip, root=root)
-    from_file = data is not None
-    rows = np.arange(exp.n_poses) + (2 if from_file else 1)
-    sigma = noise_sizes(noise, exp.model.reach) if noise is not None else None
-    val = None
-    if holdout is not None and validate_data is not None:
+    if holdout is not None and validate is not None:
         raise InputError("give either --holdout or --validate, not both", "--holdout")
+    if not isinstance(exp, Experiment):
+        plan_kw, pose_kw = split_setup(setup)
+        if pose_kw:
+            raise InputError(f"{', '.join(sorted(pose_kw))}: the poses of a calibration are the data's", "--data")
+        exp = plan(exp, method, options, **plan_kw)
+    elif method is not None or options is not None or setup:
+        raise InputError("method, options and setup: given with an Experiment, which already holds them", "experiment")
+    meas = measurements(exp, data, angles)
+    held = None
     if holdout is not None:
-        fit_rows, held = split(exp, holdout, seed)
-        val = (exp.subset(held), obs.subset(held), f"{holdout:g} of the data, seed {seed}", rows[held])
-        exp, obs, rows = exp.subset(fit_rows), obs.subset(fit_rows), rows[fit_rows]
-    elif validate_data is not None:
-        if isinstance(validate_data, tuple):
-            ve, vo = validate_data
-            vrows = np.arange(ve.n_poses) + 1
-            vsource = "separate validation poses"
-        else:
-            if from_file and same_file(data, validate_data):
-                raise InputError(f"{validate_data} is the --data file: validation needs poses the fit has not seen "
+        fit_rows, out = split(meas.experiment, holdout, exp.seed)
+        held = replace(meas.subset(out), source=f"{holdout:g} of the data, seed {exp.seed}")
+        meas = meas.subset(fit_rows)
+    elif validate is not None:
+        if isinstance(validate, (str, bytes)) or hasattr(validate, "__fspath__"):
+            if meas.source != "arrays" and same_file(meas.source, validate):
+                raise InputError(f"{validate} is the --data file: validation needs poses the fit has not seen "
                                  "(measure others, or use --holdout)", "--validate")
-            ve, vo = read_measurements(exp, validate_data, angles)
-            vrows, vsource = np.arange(ve.n_poses) + 2, str(validate_data)
-        val = (ve, vo, vsource, vrows)
+        held = measurements(exp, validate, angles)
+        if held.source == "arrays":
+            held = replace(held, source="separate validation poses")
     if progress:
-        progress(f"analysing the {exp.n_poses} data poses")
-    analysis = analysis_at(exp, obs)
-    est = estimated_set(analysis, include_weak)
+        progress(f"analysing the {meas.n_poses} data poses")
+    analysis = analysis_at(meas.experiment, meas.observation)
+    est = fit_parameters(analysis, include_weak)
     if progress:
         progress(f"fitting {len(est.names)} parameters ({solver})")
-    f = fit(exp, obs, est.names, solver, loss, sigma, log, est=est)
+    f = fit(meas.experiment, meas.observation, est.names, solver, loss, exp.noise, log, est=est)
     flagged = outliers(f, k_sigma)
+    flagged_rows = meas.rows[flagged]
     dropped = False
     if drop_outliers and flagged.size:
-        keep = np.setdiff1d(np.arange(exp.n_poses), flagged)
+        keep = np.setdiff1d(np.arange(meas.n_poses), flagged)
         if keep.size < max(exp.method.min_poses, 1):
             raise InputError(f"dropping {flagged.size} outliers leaves too few poses", "--drop-outliers")
-        flagged_rows = rows[flagged]
-        exp, obs, rows = exp.subset(keep), obs.subset(keep), rows[keep]
-        analysis = analysis_at(exp, obs)
-        est = estimated_set(analysis, include_weak)
-        f = fit(exp, obs, est.names, solver, loss, sigma, log, est=est)
+        meas = meas.subset(keep)
+        analysis = analysis_at(meas.experiment, meas.observation)
+        est = fit_parameters(analysis, include_weak)
+        f = fit(meas.experiment, meas.observation, est.names, solver, loss, exp.noise, log, est=est)
         dropped = True
-    else:
-        flagged_rows = rows[flagged]
-    return _result(f, analysis, est, obs, rows, flagged_rows, dropped, val, sigma,
-                   dict(solver=solver, loss=loss, include_weak=include_weak, holdout=holdout, k_sigma=k_sigma,
-                        seed=seed, data=str(data) if from_file else "arrays"))
+    settings = dict(solver=solver, loss=loss, include_weak=include_weak, holdout=holdout, k_sigma=k_sigma,
+                    seed=exp.seed, data=meas.source)
+    return _result(f, analysis, est, meas, flagged_rows, dropped, held, settings)
 
 
 def analysis_at(exp, obs) -> Analysis:
@@ -217,8 +189,10 @@ def split(exp, fraction, seed: int) -> tuple[np.ndarray, np.ndarray]:
     return np.setdiff1d(np.arange(exp.n_poses), held), held
 
 
-def _result(f: Fit, analysis, est, obs, rows, flagged_rows, dropped, val, sigma, settings) -> Calibration:
+def _result(f: Fit, analysis, est, meas: Measurements, flagged_rows, dropped, held: Measurements | None,
+            settings) -> Calibration:
     exp, P, sol = f.exp, f.problem, f.solution
+    obs = meas.observation
     cov, s2 = covariance(f)
     sd = np.sqrt(np.diag(cov))
     L = exp.model.reach
@@ -231,12 +205,13 @@ def _result(f: Fit, analysis, est, obs, rows, flagged_rows, dropped, val, sigma,
         k = exp.model.index(p.name)
         on = p.name in pos
         note = relate.get(p.name, "") if on else est.held.get(p.name, "")
-        params.append(ParameterEstimate(p, est.statuses.get(p.name), float(exp.model.values[k]), float(f.values[k]),
-                                        float(sd[pos[p.name]]) if on else None, on, note))
-    unknowns = [ParameterEstimate(p, None, float(P.u0[k]), float(f.unknowns[k]),
-                                  float(sd[len(est.names) + k]), True, "method unknown")
+        params.append(ParameterEstimate(parameter=p, status=est.statuses.get(p.name), nominal=float(exp.model.values[k]),
+                                        estimate=float(f.values[k]), sigma=float(sd[pos[p.name]]) if on else None,
+                                        estimated=on, note=note))
+    unknowns = [ParameterEstimate(parameter=p, status=None, nominal=float(P.u0[k]), estimate=float(f.unknowns[k]),
+                                  sigma=float(sd[len(est.names) + k]), estimated=True, note="method unknown")
                 for k, p in enumerate(exp.unknowns)]
-    angle_rows = any(u.value == "angle" for u in exp.row_units)
+    angle_rows = Unit.ANGLE in exp.row_units
     noise = {"length": float(np.sqrt(s2) * L),
              "angle": float(np.sqrt(s2) / P.angle_ratio) if angle_rows else None}
     r0 = exp.residual(obs, P.v0, P.u0)
@@ -245,9 +220,8 @@ def _result(f: Fit, analysis, est, obs, rows, flagged_rows, dropped, val, sigma,
     symbols = {p.name: p.symbol for p in list(exp.model.parameters) + list(exp.unknowns)}
     corr = [(symbols[i], symbols[j], rho) for i, j, rho in correlations(cov, names)]
     validation = None
-    if val is not None:
-        ve, vo, source, vrows = val
-        validation = validate(ve, vo, start, f.values, f.unknowns, source, vrows)
+    if held is not None:
+        validation = validate(held.experiment, held.observation, start, f.values, f.unknowns, held.source, held.rows)
     warnings = []
     if not sol.converged:
         warnings.append(f"the {sol.solver} solver did not converge: {sol.message}")
@@ -262,13 +236,16 @@ def _result(f: Fit, analysis, est, obs, rows, flagged_rows, dropped, val, sigma,
         warnings.append("● weak parameters are estimated (--include-weak): their σ is large by nature")
     robot = exp.method.user_robot(exp, f.values)
     notes = list(f.notes) + list(exp.notes)
-    if val is not None:  # the validation file's own notes (its skipped columns)
-        notes += [n for n in val[0].notes if n not in notes]
+    if held is not None:  # the validation file's own notes (its skipped columns)
+        notes += [n for n in held.experiment.notes if n not in notes]
     if any(p.family is Family.BASE for p in est.estimated):
         notes.append("the calibrated robot's base frame is the measuring (tracker) frame's")
-    return Calibration(robot, exp, analysis, est, params, unknowns, sol, f.values, f.unknowns, cov, noise, corr,
-                       np.asarray(rows), b, a, ba, aa, np.asarray(flagged_rows, dtype=int), dropped, validation,
-                       structure(exp, obs, f.values, f.unknowns), settings, notes, warnings)
+    return Calibration(robot=robot, experiment=exp, analysis=analysis, estimated=est, parameters=params, unknowns=unknowns,
+                       result=sol, values=f.values, unknown_values=f.unknowns, covariance=cov, noise=noise,
+                       correlations=corr, rows=np.asarray(meas.rows), before=b, after=a, before_angle=ba, after_angle=aa,
+                       outliers=np.asarray(flagged_rows, dtype=int), dropped=dropped, validation=validation,
+                       structure=structure(exp, obs, f.values, f.unknowns), settings=settings, notes=notes,
+                       warnings=warnings)
 
 
-__all__ = ["Calibration", "K_SIGMA", "ParameterEstimate", "calibrate", "load_data", "split"]
+__all__ = ["Calibration", "K_SIGMA", "ParameterEstimate", "calibrate", "split"]

@@ -10,13 +10,13 @@ The plane method takes one plane: a `plane` column, if present, must hold one va
 """
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from ..errors import InputError
 from ..io import data_csv, read_data
-from ..methods import JointReadings, Points, Poses, attach_file_rows
+from ..methods import Experiment, JointReadings, Observation, Points, Poses, attach_file_rows
 from ..methods.plane import Plane
 from ..model import rotation_log
 
@@ -97,12 +97,54 @@ def read_columns(method, model, settings: dict, path, angles: str = "rad"):
     return Q, cols, note
 
 
-def read_measurements(exp_template, path, angles: str = "rad"):
-    """(the experiment at a data file's poses, observation), for a second file (--validate)
-    of an experiment already built."""
-    Q, cols, note = read_columns(exp_template.method, exp_template.model, exp_template.settings, path, angles)
-    exp = with_note(attach_file_rows(exp_template, Q, cols.get("group"), cols.get("rod"), path), note)
-    return exp, observation_from_columns(exp, cols, str(path))
+@dataclass(frozen=True, kw_only=True)
+class Measurements:
+    """Measured data: the experiment at the measured poses and what was measured there."""
+
+    experiment: Experiment
+    observation: Observation
+    rows: np.ndarray  # the data file's row of each pose (header = row 1), or pose numbers from 1
+    source: str  # the data file, or a description ("arrays")
+
+    @classmethod
+    def of(cls, exp: Experiment, observation, source: str = "arrays") -> "Measurements":
+        """What was measured at an experiment's own poses (poses numbered from 1)."""
+        if not isinstance(observation, exp.method.observes):
+            raise InputError(f"the {exp.method.name} method observes {exp.method.observes.__name__}, not "
+                             f"{type(observation).__name__}", "observation")
+        return cls(experiment=exp, observation=observation, rows=np.arange(exp.n_poses) + 1, source=source)
+
+    @property
+    def n_poses(self) -> int:
+        return self.experiment.n_poses
+
+    def subset(self, idx) -> "Measurements":
+        idx = np.asarray(idx, dtype=int)
+        return replace(self, experiment=self.experiment.subset(idx), observation=self.observation.subset(idx),
+                       rows=self.rows[idx])
+
+
+def load_data(exp: Experiment, path, angles: str = "rad") -> Measurements:
+    """The measurements of a data file for the experiment `exp` (its plan, or any experiment
+    of the same setup: the file's poses replace its own). The columns are those of the
+    method's model of the robot; the poses go through the front door (errors name the file's
+    rows); the skipped columns are named among the experiment's notes."""
+    Q, cols, note = read_columns(exp.method, exp.model, exp.settings, path, angles)
+    at = with_note(attach_file_rows(exp, Q, cols.get("group"), cols.get("rod"), path), note)
+    return Measurements(experiment=at, observation=observation_from_columns(at, cols, str(path)),
+                        rows=np.arange(at.n_poses) + 2, source=str(path))
+
+
+def measurements(exp: Experiment, data, angles: str = "rad") -> Measurements:
+    """`data` as Measurements: a data file (read for `exp`), an observation at `exp`'s own poses,
+    or Measurements already."""
+    if isinstance(data, Measurements):
+        return data
+    if isinstance(data, Observation):
+        return Measurements.of(exp, data)
+    if data is None:
+        raise InputError("give the measured data (a data file)", "--data")
+    return load_data(exp, data, angles)
 
 
 def with_note(exp, note: str | None):
@@ -130,4 +172,5 @@ def data_text(exp, obs) -> str:
 
 
 __all__ = ["QUAT", "XYZ", "data_columns", "data_text", "matrix_to_quaternion", "measured_columns",
-           "observation_from_columns", "quaternion_to_matrix", "read_columns", "read_measurements", "with_note"]
+           "Measurements", "load_data", "measurements", "observation_from_columns", "quaternion_to_matrix", "read_columns",
+           "with_note"]

@@ -73,7 +73,7 @@ def fit(exp, obs, names, solver: str = "lm", loss: str = "linear", noise=None, l
     """Fit the robot parameters `names` and the method's unknowns to `obs`. `noise` is
     (σ_length, σ_angle) when stated (it weights the angle rows and sets the robust scale).
     `at` = (model values, unknowns) starts there instead of at the closed-form starts; `est`
-    (the EstimatedSet `names` come from) puts the held parameters back (`hold`)."""
+    (the FitParameters `names` come from) puts the held parameters back (`hold`)."""
     if at is None:
         exp, v0, u0, notes = start(exp, obs)
         if est is not None:

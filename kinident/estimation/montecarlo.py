@@ -31,9 +31,11 @@ from ..analysis import analyze
 from ..design.accuracy import predict_accuracy, validation_poses
 from ..kinematics import tool_pose
 from ..methods import JointReadings
+from ..model import Unit
+from ..model.parameters import unit_scales
 from .fit import fit
 from .initial import kabsch
-from .parameter_set import estimated_set
+from .parameter_set import fit_parameters
 from .simulate import perturb, simulate
 from .summary import monte_carlo_dict
 
@@ -42,7 +44,7 @@ POOL = 5  # the random poses of a trial are N of POOL·N valid poses, made once
 CONVERGED_COST = 1e-6  # relative excess over the reference fit's cost that still counts as the same minimum
 
 
-@dataclass
+@dataclass(frozen=True, kw_only=True)
 class SolverTrials:
     solver: str
     converged: np.ndarray  # (K,) bool
@@ -52,7 +54,7 @@ class SolverTrials:
     seconds: np.ndarray  # (K,)
 
 
-@dataclass
+@dataclass(frozen=True, kw_only=True)
 class PoseSetTrials:
     name: str  # "random" or "chosen"
     poses: int
@@ -60,10 +62,10 @@ class PoseSetTrials:
     predicted_rms: np.ndarray  # (K,) m, design/accuracy.py at the trial's poses
     predicted_p95: np.ndarray
     solvers: list[SolverTrials]
-    floor_rms: np.ndarray = None  # (K,) m, the error of the true robot with its held parameters nominal
+    floor_rms: np.ndarray  # (K,) m, the error of the true robot with its held parameters nominal
 
 
-@dataclass
+@dataclass(frozen=True, kw_only=True)
 class MonteCarlo:
     robot: str
     method: str
@@ -129,9 +131,8 @@ def _rms(x):
 def _full_rank(exp, obs, names) -> bool:
     MJ = exp.jacobian(exp.simulate(), None, None, names)
     L = exp.model.reach
-    col = np.array([L if exp.model.parameter(n).is_length else 1.0 for n in names]
-                   + [L if p.is_length else 1.0 for p in exp.unknowns])
-    A = np.hstack([MJ.robot, MJ.unknowns]) * np.where(MJ.row_is_length, 1.0 / L, 1.0)[:, None] * col
+    col = unit_scales([exp.model.parameter(n) for n in names] + list(exp.unknowns), L)
+    A = np.hstack([MJ.robot, MJ.unknowns]) * MJ.row_scale(L)[:, None] * col
     s = np.linalg.svd(A, compute_uv=False)
     return bool(s.size == 0 or s[-1] > 1e-8 * s[0]) and A.shape[0] >= A.shape[1]
 
@@ -144,12 +145,11 @@ def run(exp, trials: int, errors, noise, solvers, chosen=None, seed: int = 0, pr
     N = exp.n_poses
     QV = validation_poses(exp.model, validation_count, seed)
     rigid = exp.method.observes is JointReadings
-    est = estimated_set(analyze(exp))
+    est = fit_parameters(analyze(exp))
     names = est.names
     pool = exp.make_poses(POOL * N, np.random.default_rng(np.random.SeedSequence([seed, 8])))
     sets = [("random", None, list(solvers))] + ([("chosen", chosen, [solvers[0]])] if chosen is not None else [])
-    store = {name: {"before": [], "pred": [], "p95": [], "floor": [], "solvers": {s: [] for s in sv}}
-             for name, _, sv in sets}
+    records = {name: [] for name, _, _ in sets}  # pose set -> one _SetTrial per trial
     warnings = []
     for t in range(trials):
         if progress:
@@ -161,47 +161,73 @@ def run(exp, trials: int, errors, noise, solvers, chosen=None, seed: int = 0, pr
             data_exp, obs = simulate(base, truth, noise, rng, fixed_poses=fixed is not None)
             use, uset = names, est
             if not _full_rank(data_exp, obs, use):
-                uset = estimated_set(analyze(base))
+                uset = fit_parameters(analyze(base))
                 use = uset.names
                 warnings.append(f"trial {t + 1} ({name} poses): the estimated set lost rank and was reanalysed")
             pa = predict_accuracy(base, use, noise, QV, seed, samples=100)  # the p95 of each trial: ±2%
-            rec = store[name]
-            rec["pred"].append(pa.rms)
-            rec["p95"].append(pa.p95)
             idx = [data_exp.model.index(n) for n in use]
             near = data_exp.model.values  # the held parameters where every fit holds them, the others true
             near[idx] = truth[idx]
             ref = fit(data_exp, obs, use, "lm", "linear", noise, at=(near, data_exp.unknown_values)).solution.cost
             clean_exp, clean = simulate(data_exp, truth, (0.0, 0.0), rng, fixed_poses=True)
             fc = fit(clean_exp, clean, use, "lm", "linear", noise, at=(near, data_exp.unknown_values))
-            rec["floor"].append(_rms(tool_error(fc.exp, QV, fc.values, truth, rigid)))
-            before = None
+            runs, before = {}, None
             for solver in sv:
                 s0 = time.perf_counter()
                 f = fit(data_exp, obs, use, solver, "linear", noise, est=uset)
                 sec = time.perf_counter() - s0
                 if before is None:
                     before = _rms(tool_error(f.exp, QV, f.problem.v0, truth, rigid))
-                lr = np.array([u.value == "length" for u in f.exp.row_units] * f.exp.n_poses)
-                fit_rms = _rms(f.solution.fun[lr]) * f.exp.model.reach
+                lr = np.array([u is Unit.LENGTH for u in f.exp.row_units] * f.exp.n_poses)
                 ok = f.solution.converged and f.solution.cost <= ref * (1.0 + CONVERGED_COST) + 1e-300
-                val = _rms(tool_error(f.exp, QV, f.values, truth, rigid))
-                rec["solvers"][solver].append((ok, f.solution.iterations, fit_rms, val, sec))
-            rec["before"].append(before)
+                runs[solver] = _SolverRun(converged=ok, iterations=f.solution.iterations,
+                                          fit_rms=_rms(f.solution.fun[lr]) * f.exp.model.reach,
+                                          validation_rms=_rms(tool_error(f.exp, QV, f.values, truth, rigid)),
+                                          seconds=sec)
+            records[name].append(_SetTrial(before=before, predicted=pa.rms, predicted_p95=pa.p95,
+                                           floor=_rms(tool_error(fc.exp, QV, fc.values, truth, rigid)), runs=runs))
     out_sets = []
     for name, fixed, sv in sets:
-        rec = store[name]
-        st = []
-        for solver in sv:
-            a = rec["solvers"][solver]
-            st.append(SolverTrials(solver, np.array([x[0] for x in a]), np.array([x[1] for x in a]),
-                                   np.array([x[2] for x in a]), np.array([x[3] for x in a]),
-                                   np.array([x[4] for x in a])))
-        out_sets.append(PoseSetTrials(name, N if fixed is None else fixed.n_poses, np.array(rec["before"]),
-                                      np.array(rec["pred"]), np.array(rec["p95"]), st, np.array(rec["floor"])))
-    return MonteCarlo(exp.model.name, exp.method.name, trials, N, errors, tuple(noise), seed, validation_count,
-                      rigid, names, tuple(g.text for g in est.regroupings), out_sets, time.perf_counter() - t0,
-                      warnings, any(u.value == "angle" for u in exp.row_units))
+        rec = records[name]
+        st = [SolverTrials(solver=s, converged=_col(rec, s, "converged", bool), iterations=_col(rec, s, "iterations", int),
+                           fit_rms=_col(rec, s, "fit_rms"), validation_rms=_col(rec, s, "validation_rms"),
+                           seconds=_col(rec, s, "seconds")) for s in sv]
+        out_sets.append(PoseSetTrials(name=name, poses=N if fixed is None else fixed.n_poses,
+                                      before_rms=np.array([r.before for r in rec]),
+                                      predicted_rms=np.array([r.predicted for r in rec]),
+                                      predicted_p95=np.array([r.predicted_p95 for r in rec]), solvers=st,
+                                      floor_rms=np.array([r.floor for r in rec])))
+    return MonteCarlo(robot=exp.model.name, method=exp.method.name, trials=trials, poses=N, errors=errors,
+                      noise=tuple(noise), seed=seed, validation_poses=validation_count, rigid=rigid, estimated=names,
+                      regroupings=tuple(g.text for g in est.regroupings), sets=out_sets,
+                      seconds=time.perf_counter() - t0, warnings=warnings, angle_rows=Unit.ANGLE in exp.row_units)
+
+
+@dataclass(frozen=True, kw_only=True)
+class _SolverRun:
+    """One solver's fit in one trial."""
+
+    converged: bool
+    iterations: int
+    fit_rms: float  # m
+    validation_rms: float  # m, against the truth
+    seconds: float
+
+
+@dataclass(frozen=True, kw_only=True)
+class _SetTrial:
+    """One trial on one pose set: what every solver shares, and each solver's run."""
+
+    before: float  # m, the starting model's validation error
+    predicted: float
+    predicted_p95: float
+    floor: float
+    runs: dict  # solver -> _SolverRun
+
+
+def _col(records: list, solver: str, field_name: str, dtype=float) -> np.ndarray:
+    """One field of one solver's runs over the trials, as an array."""
+    return np.array([getattr(r.runs[solver], field_name) for r in records], dtype=dtype)
 
 
 __all__ = ["CONVERGED_COST", "MonteCarlo", "POOL", "PoseSetTrials", "SolverTrials", "VALIDATION_POSES", "run", "tool_error"]

@@ -1,4 +1,4 @@
-"""What a calibration estimates: ONE function, `estimated_set`, turns an analysis at the data's
+"""What a calibration estimates: ONE function, `fit_parameters`, turns an analysis at the data's
 own poses into the parameters to estimate and the regroupings, so that the rule lives in one place.
 
 From the analysis' two questions (docs/analysis.md):
@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..analysis import Status
+from ..analysis import FiniteMoves, RelationKind, Status
 from ..analysis.relations import coefficient
 from ..model import Parameter
 
@@ -45,7 +45,7 @@ def _term(b: float, symbol: str) -> str:
 
 
 @dataclass(frozen=True)
-class EstimatedSet:
+class FitParameters:
     estimated: tuple[Parameter, ...]  # robot parameters to estimate, table order
     regroupings: tuple[Regrouping, ...]
     held: dict  # name -> why it stays at its nominal or known value
@@ -56,7 +56,7 @@ class EstimatedSet:
         return tuple(p.name for p in self.estimated)
 
 
-def estimated_set(analysis, include_weak: bool = False) -> EstimatedSet:
+def fit_parameters(analysis, include_weak: bool = False) -> FitParameters:
     """The parameters to estimate and the regroupings, from `analysis` (kinident.analyze at
     the data's poses). This is the one place that decides; see the module docstring."""
     estimated, held, statuses = [], {}, {}
@@ -83,7 +83,7 @@ def estimated_set(analysis, include_weak: bool = False) -> EstimatedSet:
             held[p.name] = "computed by the method"
         elif st is Status.UNIDENTIFIABLE:
             held[p.name] = "× unidentifiable: stays nominal"
-        elif row.relation is not None and row.relation.kind == "scale":
+        elif row.relation is not None and row.relation.kind is RelationKind.SCALE:
             held[p.name] = "◎ sets the scale of all lengths: stays nominal"
         else:
             mark = "◎" if st is Status.COMBINATION else "● weak (estimated with --include-weak)"
@@ -94,13 +94,13 @@ def estimated_set(analysis, include_weak: bool = False) -> EstimatedSet:
                 carried.setdefault(nm, []).append((p, float(b)))
     est_names = {p.name for p in estimated}
     regroup = tuple(Regrouping(records[nm], tuple(items)) for nm, items in carried.items() if nm in est_names)
-    return EstimatedSet(tuple(estimated), regroup, held, statuses)
+    return FitParameters(tuple(estimated), regroup, held, statuses)
 
 
 def _why_not_weak(q2, name: str, added: set[str], records: dict) -> str:
     symbol = lambda nm: records[nm].symbol if nm in records else nm  # noqa: E731
     v = q2.weak_alone.get(name)
-    if v is None or v.verdict != "identified":
+    if v is None or v.verdict is not FiniteMoves.IDENTIFIED:
         by = ", ".join(symbol(m) for m in v.absorbed_by) if v is not None else ""
         return "● absorbed for finite moves even alone" + (f" (by {by})" if by else "") + ": stays nominal"
     partners = sorted({m for g in q2.weak_groups if name in g for m in g if m != name and m in added})
@@ -117,4 +117,4 @@ def _weak_to_add(q2) -> set[str]:
     return set(out)
 
 
-__all__ = ["EstimatedSet", "Regrouping", "estimated_set"]
+__all__ = ["FitParameters", "Regrouping", "fit_parameters"]

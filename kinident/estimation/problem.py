@@ -1,11 +1,10 @@
 """The calibration as a scaled least-squares problem r(x) (solvers.py minimises it).
 
 Scaling (stated once, used by every solver and by the covariance):
-- columns: x holds corrections in scaled units, SI = start + x·col, with col = L (the robot's
-  reach, `Robot.reach`) for lengths, 1 for angles and gains, 1/L for compliances (rad/m). Every
-  column of the Jacobian is then an arc or a displacement at the scale of the arm, as in the
-  analysis (kinident/analysis/rank.py), so the same step tolerances mean the same thing on a
-  SCARA and on a crane;
+- columns: x holds corrections in scaled units, SI = start + x·col, col by the one rule of the
+  analysis and the design, `Unit.scale` (L, the robot's reach, for lengths; 1 for angles and
+  gains; 1/L for compliances). Every column of the Jacobian is then an arc or a displacement at
+  the scale of the arm, so the same step tolerances mean the same thing on a SCARA and on a crane;
 - rows: residuals are divided by their noise: length rows by σ_length, angle rows by σ_angle.
   Without a stated noise, σ_angle = σ_length / L (the analysis's own weighting). Only the ratio
   matters to the estimate; the rows are further multiplied by σ_length / L, so that a residual
@@ -20,14 +19,15 @@ from functools import cached_property
 
 import numpy as np
 
-from ..design.accuracy import unit_scale
+from ..methods import Experiment, Observation
 from ..model import Unit
+from ..model.parameters import unit_scales
 
 
 @dataclass(eq=False)
 class Problem:
-    exp: object  # the Experiment at the fit poses
-    obs: object  # its observation
+    exp: Experiment  # the experiment at the fit poses
+    obs: Observation  # its observation
     names: tuple  # robot parameters estimated (model names)
     v0: np.ndarray  # start values of every model parameter (SI, all_parameter_names order)
     u0: np.ndarray  # start values of the method's unknowns (SI)
@@ -43,8 +43,7 @@ class Problem:
 
     @cached_property
     def col(self) -> np.ndarray:
-        units = [self.exp.model.parameter(nm).unit for nm in self.names] + [p.unit for p in self.exp.unknowns]
-        return np.array([unit_scale(u, self.L) for u in units])
+        return unit_scales([self.exp.model.parameter(nm) for nm in self.names] + list(self.exp.unknowns), self.L)
 
     @cached_property
     def row(self) -> np.ndarray:
@@ -81,4 +80,4 @@ class Problem:
         return np.ones(self.exp.n_poses * self.exp.rows_per_pose), cols
 
 
-__all__ = ["Problem", "unit_scale"]
+__all__ = ["Problem"]

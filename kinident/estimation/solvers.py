@@ -3,7 +3,7 @@ corrections (problem.py states the scaling: lengths in units of the reach L, row
 the noise). Four solvers, one result type, one iteration log.
 
 - `gn`: iterative least squares, Δx = −(CᵀC)⁻¹Cᵀr (solved as lstsq(C, −r)), x ← x + Δx, with no
-  step control, exactly the notes' algorithm.
+  step control, the textbook iteration (Hollerbach & Wampler 1996).
 - `lm`: Levenberg–Marquardt: scipy.optimize.least_squares, MINPACK's `lm` for the plain loss
   and `trf` (which takes robust losses) for huber / soft_l1.
 - `sr-nakamura`: the singularity-robust inverse Δx = −(CᵀC + λI)⁻¹Cᵀr with
@@ -43,7 +43,7 @@ LOSSES = ("linear", "huber", "soft_l1")
 FTOL = 1e-10
 XTOL = 1e-8
 GTOL = 1e-10
-MAX_ITER = 200  # the SR rules converge linearly while damped: slow at the end, as the notes say
+MAX_ITER = 200  # the SR rules converge linearly while damped: slow at the end (Nakamura & Hanafusa 1986)
 DIVERGED = 1e8  # cost growth that counts as divergence
 SR_LAMBDA0 = 0.1  # × the smallest eigenvalue of CᵀC/M at the start
 NAKAMURA_OMEGA0 = 0.1  # ω0 = this × ω at the start: the singular region is 10× less information

@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass
+from typing import NamedTuple
 
 from ..errors import InputError
 from ..model import Unit
@@ -78,13 +79,25 @@ def sizes(text, where: str, need_length: bool = False) -> Sizes:
     return Sizes(got.get(Unit.LENGTH), got.get(Unit.ANGLE), got.get(Unit.GAIN), got.get(Unit.COMPLIANCE))
 
 
-def noise_sizes(text, reach: float, where: str = "--noise") -> tuple[float, float]:
-    """(σ_length m, σ_angle rad) of the measurement noise. Without an angle, the rotation rows
-    (pose, general loop) get σ_length / L, L the robot's reach: the analysis's own scaling."""
+DEFAULT_PRIOR = "1mm,0.1deg"  # how far a real robot may be from nominal, unless said (--errors)
+
+
+class Noise(NamedTuple):
+    """The measurement noise per coordinate: σ of a length row (m) and of an angle row (rad)."""
+
+    length: float
+    angle: float
+
+
+def noise_sizes(text, reach: float, where: str = "--noise") -> Noise:
+    """The measurement noise. Without an angle, the rotation rows (pose, general loop) get
+    σ_length / L, L the robot's reach: the analysis's own scaling (`Unit.scale`)."""
+    if isinstance(text, Noise):
+        return text
     s = sizes(text, where, need_length=True)
     if s.length <= 0:
         raise InputError(f"the noise must be larger than 0, got {text!r}", where)
-    return s.length, s.angle if s.angle else s.length / reach
+    return Noise(s.length, s.angle if s.angle else s.length / reach)
 
 
 def format_length(x: float) -> str:
@@ -99,4 +112,4 @@ def format_length(x: float) -> str:
     return f"{x:.4g} m"
 
 
-__all__ = ["ANGLES", "COMPLIANCES", "LENGTHS", "Sizes", "format_length", "noise_sizes", "quantity", "sizes"]
+__all__ = ["ANGLES", "COMPLIANCES", "DEFAULT_PRIOR", "LENGTHS", "Noise", "Sizes", "format_length", "noise_sizes", "quantity", "sizes"]

@@ -10,6 +10,9 @@ from __future__ import annotations
 import codecs
 import json
 import re
+from enum import Enum
+
+import numpy as np
 
 MARKS = "○●◎×"
 ASCII = {
@@ -63,6 +66,22 @@ def to_ascii(text: str, keep: str | None = None) -> str:
     return "\n".join(out)
 
 
+def plain(x):
+    """Settings, options and defaults as plain JSON values: tuples and arrays as lists, numpy
+    numbers as Python numbers, mappings with text keys."""
+    if isinstance(x, dict):
+        return {str(k): plain(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [plain(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return plain(x.tolist())
+    if isinstance(x, np.generic):
+        return x.item()
+    if isinstance(x, Enum):
+        return x.value
+    return x
+
+
 def _realign(rows: list[str]) -> list[str]:
     cells = [[c.strip() for c in _CELL_SPLIT.split(r.strip())[1:-1]] for r in rows]
     width = max(len(r) for r in cells)
@@ -85,4 +104,4 @@ def ascii_json(text: str) -> str:
     return json.dumps(json.loads(text), indent=2, ensure_ascii=True) + "\n"
 
 
-__all__ = ["ASCII", "MARKS", "ascii_json", "encodable", "to_ascii"]
+__all__ = ["ASCII", "MARKS", "ascii_json", "encodable", "plain", "to_ascii"]

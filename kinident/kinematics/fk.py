@@ -5,7 +5,7 @@ while no joint variable has been met, which keeps the base part free). A rotatio
 axis mixes two columns; a translation adds a multiple of one column to the origin. There is no
 Python loop over poses: the loop is over the ~30 steps, each a handful of vector operations.
 
-Joint compliance under gravity (Family.COMPLIANCE, the notes' level 3). A revolute joint i
+Joint compliance under gravity (Family.COMPLIANCE, level 3 of Mooring, Roth & Driels' calibration levels). A revolute joint i
 deflects by Δθ_i = c_i·τ_i, where τ_i = ĝ·(z_i × (p − o_i)) is the moment, about the joint
 axis, of a unit force along gravity applied at the tool point p (metres: the lever), evaluated on
 the undeflected chain; ĝ is −z of the robot's base frame (the frame after the base transform),

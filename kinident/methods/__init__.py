@@ -3,12 +3,14 @@
 door that builds an `Experiment` (`experiment.py`). A new method goes in its own module and
 into `registry.METHODS`."""
 from .base import Method, MethodJacobian, MethodModel
-from .experiment import (MAX_POSES, Experiment, attach_file_rows, attach_poses_file, check_seed, experiment,
-                         only_experiment, parse_fix, plan, prepare_robot)
+from .attach import MAX_POSES, attach_file_rows, attach_poses, attach_poses_file
+from .experiment import (PLAN_KEYS, POSE_KEYS, Experiment, as_experiment, check_seed, default_method, experiment,
+                         parse_fix, plan, prepare_robot, split_setup)
 from .observations import JointReadings, Observation, Points, Poses
 from .options import Options, cli_name
 from .registry import METHODS, build_options, get_method, methods_using
 
-__all__ = ["MAX_POSES", "METHODS", "Experiment", "JointReadings", "Method", "MethodJacobian", "MethodModel", "Observation",
-           "Options", "Points", "Poses", "attach_file_rows", "attach_poses_file", "build_options", "cli_name", "experiment",
-           "check_seed", "get_method", "methods_using", "only_experiment", "parse_fix", "plan", "prepare_robot"]
+__all__ = ["MAX_POSES", "METHODS", "PLAN_KEYS", "POSE_KEYS", "Experiment", "JointReadings", "Method", "MethodJacobian",
+           "MethodModel", "Observation", "Options", "Points", "Poses", "as_experiment", "attach_file_rows", "attach_poses",
+           "attach_poses_file", "build_options", "check_seed", "cli_name", "default_method", "experiment", "get_method",
+           "methods_using", "parse_fix", "plan", "prepare_robot", "split_setup"]

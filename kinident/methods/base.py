@@ -11,13 +11,18 @@ these; none of them has method-specific code.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..kinematics import tool_points
 from ..model import Parameter, Robot, Unit
-from .observations import JointReadings
+from ..model.parameters import unit_scales
+from .observations import JointReadings, Observation
 from .options import Options
+
+if TYPE_CHECKING:  # the experiment holds its method; a method's functions take the experiment
+    from .experiment import Experiment
 
 
 @dataclass(frozen=True, eq=False)
@@ -45,6 +50,12 @@ class MethodJacobian:
     def rows(self) -> int:
         return self.robot.shape[0]
 
+    def row_scale(self, L: float) -> np.ndarray:
+        """(M,) the factor each row is multiplied by in scaled units: 1 / `Unit.scale` (length
+        rows divided by the reach L, angle rows as they are)."""
+        per_pose = 1.0 / unit_scales(self.row_units, L)
+        return np.tile(per_pose, self.rows // max(len(per_pose), 1))
+
     @property
     def row_is_length(self) -> np.ndarray:
         """(M,) True for rows in metres (the others are angles)."""
@@ -60,41 +71,42 @@ class Method:
     observes: type = JointReadings  # the observation type its residual takes
     Options: type[Options] = Options
     min_poses: int = 1  # below this the equations cannot even be formed meaningfully
-    default_poses: int = 32  # the notes' 32 angle sets
+    default_poses: int = 32  # the reference tables' 32 angle sets (docs/reference-tables.md)
     pose_columns: tuple[str, ...] = ()  # extra poses-file columns ("group", "rod")
 
     def model(self, robot: Robot, options: Options) -> MethodModel:
         """The method's model of the robot, its unknowns, known and computed parameters."""
         raise NotImplementedError
 
-    def row_units(self, exp) -> tuple[Unit, ...]:
+    def row_units(self, exp: Experiment) -> tuple[Unit, ...]:
         """The units of the rows one pose gives (their number is the rows per pose)."""
         raise NotImplementedError
 
-    def make_poses(self, exp, count: int, rng: np.random.Generator):
+    def make_poses(self, exp: Experiment, count: int, rng: np.random.Generator):
         """`count` valid random poses on the nominal model: (Q, group, rod)."""
         raise NotImplementedError
 
-    def check_poses(self, exp, source: str, strict: bool = True) -> list[str]:
+    def check_poses(self, exp: Experiment, source: str, strict: bool = True) -> list[str]:
         """Given poses (a file or an array, named by `source`) against the method's constraint
         on the nominal model: warnings for a small mismatch, an InputError for a gross one when
         `strict` (`checks.py` has the thresholds). Free-space methods have nothing to check."""
         return []
 
-    def simulate(self, exp, values: np.ndarray, unknowns: np.ndarray):
+    def simulate(self, exp: Experiment, values: np.ndarray, unknowns: np.ndarray):
         """The data a robot with these parameter values would give at the experiment's poses."""
         return JointReadings()
 
-    def residual(self, exp, obs, values: np.ndarray, unknowns: np.ndarray) -> np.ndarray:
+    def residual(self, exp: Experiment, obs: Observation, values: np.ndarray, unknowns: np.ndarray) -> np.ndarray:
         """(M,) model minus data, pose-major, at the model parameter values `values`
         (`exp.model.all_parameter_names` order) and the method unknowns `unknowns`."""
         raise NotImplementedError
 
-    def readings(self, exp) -> np.ndarray:
+    def readings(self, exp: Experiment) -> np.ndarray:
         """The joint values the model is evaluated at (the closed loop zeroes its hinge)."""
         return exp.Q
 
-    def tool_rows(self, exp, obs, values, unknowns, Jp: np.ndarray, Jr: np.ndarray, walk) -> np.ndarray:
+    def tool_rows(self, exp: Experiment, obs: Observation, values, unknowns, Jp: np.ndarray, Jr: np.ndarray,
+                  walk) -> np.ndarray:
         """The residual rows (M, q) of any q columns given as derivatives of the measured
         point, Jp (N, 3, q), and of the tool frame's rotation (world angular velocity),
         Jr (N, 3, q), at `values`; `walk` is the kinematic walk at those values. This is how
@@ -102,18 +114,19 @@ class Method:
         the method's equations."""
         raise NotImplementedError
 
-    def unknown_columns(self, exp, obs, values, unknowns, point: np.ndarray) -> np.ndarray:
+    def unknown_columns(self, exp: Experiment, obs: Observation, values, unknowns, point: np.ndarray) -> np.ndarray:
         """The residual's derivative (M, m) with respect to the method's own unknowns."""
         return np.zeros((exp.Q.shape[0] * len(self.row_units(exp)), 0))
 
-    def jacobian(self, exp, obs, values: np.ndarray, unknowns: np.ndarray, names) -> MethodJacobian:
+    def jacobian(self, exp: Experiment, obs: Observation, values: np.ndarray, unknowns: np.ndarray,
+                 names) -> MethodJacobian:
         """The exact derivative of `residual` with respect to the robot parameters `names`
         and to the method's unknowns."""
         p, Jp, Jr, w = tool_points(exp.model, self.readings(exp), values, exp.rod, rotation=True, names=names)
         rows = self.tool_rows(exp, obs, values, unknowns, Jp, Jr, w)
         return MethodJacobian(rows, self.unknown_columns(exp, obs, values, unknowns, p), self.row_units(exp))
 
-    def user_robot(self, exp, values: np.ndarray) -> Robot:
+    def user_robot(self, exp: Experiment, values: np.ndarray) -> Robot:
         """The user's robot (`exp.robot`) carrying the model parameter values `values`
         (`exp.model.all_parameter_names` order): what the method added to the robot is taken
         off again (a rod on d_n), what it switched on (a free base or tool) is kept."""
@@ -124,14 +137,14 @@ class Method:
         return exp.robot.with_values(out)
 
     # -- poses-file labels: the group/rod columns as the file holds them ------------------
-    def labels(self, exp, group, rod, at=lambda k: f"row {k + 1}") -> tuple[np.ndarray, np.ndarray]:
+    def labels(self, exp: Experiment, group, rod, at=lambda k: f"row {k + 1}") -> tuple[np.ndarray, np.ndarray]:
         """Internal (group, rod) arrays from the file's or caller's columns (None: absent);
         `at(k)` names pose k in error messages."""
         N = exp.Q.shape[0]
         return (np.zeros(N, dtype=int) if group is None else np.asarray(group, dtype=int),
                 np.zeros(N) if rod is None else np.asarray(rod, dtype=float))
 
-    def file_labels(self, exp) -> dict[str, np.ndarray]:
+    def file_labels(self, exp: Experiment) -> dict[str, np.ndarray]:
         """The group/rod columns a poses file holds for the experiment's poses."""
         return {c: getattr(exp, c) for c in self.pose_columns}
 

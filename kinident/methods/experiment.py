@@ -1,6 +1,9 @@
 """The front door: one call builds and validates an experiment — a robot, a measurement method
-with its options, the known parameters and the poses — for the analysis, the pose selection
-and the calibration alike. The CLI calls it too, so both accept and reject the same things.
+with its options, the known parameters, the measurement's noise and the prior on the robot's
+errors, and the poses — and every algorithm takes it (`analyze(exp)`, `select_poses(exp)`,
+`calibrate(exp, data)`), as pinocchio's algorithms take one model. Every option that changes
+the model (convention, gains, compliance, fix, the method's rod) is applied here and only here,
+so the analysis, the pose selection and the calibration cannot disagree on the model.
 """
 from __future__ import annotations
 
@@ -11,25 +14,30 @@ from functools import cached_property
 import numpy as np
 
 from ..errors import InputError
-from ..io import load_robot, read_poses
+from ..io import load_robot
+from ..io.quantities import DEFAULT_PRIOR, Noise, Sizes, noise_sizes, sizes
 from ..model import Family, Parameter, Robot, Unit, convert, lookup
 from ..model.robot import CONVENTIONS
+from .attach import MAX_POSES, attach_poses, check_count, validated
 from .base import Method, MethodJacobian
 from .options import MAX_LENGTH, Options
 from .registry import build_options, get_method
 
-MAX_POSES = 10_000_000  # beyond this a count is a typo; the analysis streams, but the poses are held
-LIMIT_SLACK = 1e-9  # rad or m: readings this far outside a limit are rounding, not a mistake
 POSE_CHUNK = 8192  # poses made per IK batch: bounds its memory (~30 MB) and lets Ctrl-C and progress in
 
+# The keyword arguments of `experiment` that say how the model is built (`plan`) and which
+# attach its poses (`attach_poses`): the convenience forms of the algorithms split on them.
+PLAN_KEYS = ("fix", "seed", "convention", "gains", "compliance", "tip", "root", "noise", "prior")
+POSE_KEYS = ("poses", "poses_file", "group", "rod", "rows_of", "progress")
 
-@dataclass(frozen=True, eq=False)
+
+@dataclass(frozen=True, eq=False, kw_only=True)
 class Experiment:
     """A method applied to a robot at a set of poses: what every later step works on."""
 
     method: Method
     options: Options
-    robot: Robot  # the user's robot (after --convention and --gains)
+    robot: Robot  # the user's robot (after --convention, --gains and --compliance)
     model: Robot  # the method's model, with the known values applied
     unknowns: tuple[Parameter, ...]  # the method's own unknowns (points, plane)
     unknown_values: np.ndarray
@@ -41,6 +49,8 @@ class Experiment:
     group: np.ndarray  # (N,) which point / plane each pose belongs to
     rod: np.ndarray  # (N,) rod extension beyond the model's d_n, per pose
     seed: int = 0
+    noise: Noise | None = None  # the stated measurement noise (None: estimated from the residual)
+    prior: Sizes = field(default_factory=lambda: sizes(DEFAULT_PRIOR, "--errors"))  # the robot's errors
     source: str = ""  # where the poses came from
     notes: tuple[str, ...] = ()
     warnings: tuple[str, ...] = field(default=())
@@ -95,7 +105,7 @@ class Experiment:
     def with_poses(self, Q, group=None, rod=None, source: str = "poses") -> "Experiment":
         """The same experiment at other poses (validated as the front door validates them; a
         mismatch with the method's constraint is a warning, see `checks.py`)."""
-        return _attach(self, Q, group, rod, source, lambda k: f"{source}[{k}]", strict=False)
+        return validated(self, Q, group, rod, source, lambda k: f"{source}[{k}]", strict=False)
 
     def make_poses(self, count: int, rng: np.random.Generator, progress=None) -> "Experiment":
         """The experiment at `count` valid random poses, made by the method in batches of
@@ -111,6 +121,18 @@ class Experiment:
         Q, g, r = (np.concatenate([p[i] for p in parts]) for i in range(3))
         return replace(self, Q=Q, group=g, rod=r)
 
+    def with_random_poses(self, count: int, progress=None, seed: int | None = None) -> "Experiment":
+        """The experiment at `count` valid random poses drawn from `seed` (default its own)."""
+        seed = self.seed if seed is None else check_seed(seed)
+        rng = np.random.default_rng(seed)
+        return replace(self.make_poses(count, rng, progress), source=f"{count} random valid poses (seed {seed})")
+
+    @property
+    def setup(self) -> dict:
+        """The `plan` arguments that rebuild this experiment's model on `self.robot` (whose
+        convention, gains and compliance are already applied)."""
+        return dict(fix=self.fixed or None, seed=self.seed, noise=self.noise, prior=self.prior)
+
     def without_untouched_points(self) -> tuple["Experiment", list[int]]:
         """The experiment without the unknown points that no pose touches (their unknowns leave
         with them; groups renumbered), and the numbers (1-based) of the points dropped. A chosen
@@ -123,7 +145,7 @@ class Experiment:
         if len(used) == len(pts):
             return self, []
         options = replace(self.options, points=tuple(tuple(pts[g]) for g in used))
-        new = plan(self.robot, self.method, options, fix=self.fixed or None, seed=self.seed)
+        new = plan(self.robot, self.method, options, **self.setup)
         remap = np.full(len(pts), -1)
         remap[used] = np.arange(len(used))
         return (replace(new, Q=self.Q, group=remap[self.group], rod=self.rod, source=self.source,
@@ -137,13 +159,12 @@ class Experiment:
 
 
 def plan(robot, method=None, options=None, *, fix=None, seed: int = 0, convention: str | None = None,
-         gains: bool = False, tip: str | None = None, root: str | None = None) -> Experiment:
+         gains: bool = False, compliance: bool = False, tip: str | None = None, root: str | None = None,
+         noise=None, prior=None) -> Experiment:
     """The experiment before its poses (N = 0): robot, method, options, known parameters, the
     model, the unknowns and the settings, all validated. `experiment` adds the poses."""
-    robot = prepare_robot(robot, convention, gains, tip, root)
-    if method is None:
-        method = "closed-loop" if robot.closed else "pose"
-    m = get_method(method)
+    robot = prepare_robot(robot, convention, gains, compliance, tip, root)
+    m = get_method(default_method(robot) if method is None else method)
     if robot.closed and m.name != "closed-loop":
         raise InputError(f"{robot.name} is a closed loop (loop: closed): only --method closed-loop applies to it",
                          "--method")
@@ -157,50 +178,74 @@ def plan(robot, method=None, options=None, *, fix=None, seed: int = 0, conventio
         if value != old:
             notes.append(f"--fix changes the nominal {p.symbol} from {_si(old, p)} to {_si(value, p)}.")
     model = mm.robot.with_values(fixed) if fixed else mm.robot
-    known = {**mm.known, **fixed}
-    return Experiment(m, opts, robot, model, mm.unknowns, np.asarray(mm.unknown_values, dtype=float), known, fixed,
-                      tuple(mm.computed), dict(mm.settings), np.zeros((0, model.n)), np.zeros(0, dtype=int),
-                      np.zeros(0), seed, notes=tuple(notes))
+    return Experiment(method=m, options=opts, robot=robot, model=model, unknowns=mm.unknowns,
+                      unknown_values=np.asarray(mm.unknown_values, dtype=float), known={**mm.known, **fixed},
+                      fixed=fixed, computed=tuple(mm.computed), settings=dict(mm.settings),
+                      Q=np.zeros((0, model.n)), group=np.zeros(0, dtype=int), rod=np.zeros(0), seed=seed,
+                      noise=None if noise is None else noise_sizes(noise, model.reach),
+                      prior=sizes(DEFAULT_PRIOR if prior is None else prior, "--errors"), notes=tuple(notes))
 
 
 def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=None, rod=None,
                poses_file=None, seed: int = 0, convention: str | None = None, gains: bool = False,
-               tip: str | None = None, root: str | None = None, rows_of: str | None = None,
-               progress=None) -> Experiment:
+               compliance: bool = False, tip: str | None = None, root: str | None = None, noise=None,
+               prior=None, rows_of: str | None = None, progress=None) -> Experiment:
     """Build and validate an experiment.
 
     `robot`: a `Robot`, a built-in name, a YAML path, or a URDF path with the chain from `root` to
-    `tip` (see `kinident.io.load_urdf`). `method`: a method name (default
-    "pose", or "closed-loop" for a `loop: closed` robot). `options`: the method's options, a
-    mapping (text or numbers) or its Options instance. `fix`: known parameters, a mapping
-    {name or symbol: SI value} or "NAME=VALUE" strings. `poses`: a count of random valid poses
-    (default: the method's) or an (N, n) array with optional `group`/`rod`; or `poses_file`.
-    Poses given are checked against the method (`Method.check_poses`): a gross mismatch in a
-    poses file is an error naming the file; anything less, or in an array, a warning. `progress`: a callable taking a short
-    message, called while the poses are made or read. `rows_of`: the file an array of poses was
-    read from, so that errors name its rows.
+    `tip` (see `kinident.io.load_urdf`). `method`: a method name (default "pose", or
+    "closed-loop" for a `loop: closed` robot). `options`: the method's options, a mapping (text
+    or numbers) or its Options instance. `fix`: known parameters, a mapping {name or symbol: SI
+    value} or "NAME=VALUE" strings. `convention`: convert the robot first; `gains`, `compliance`:
+    switch on the joint gains and the joint compliance under gravity. `noise`: the measurement
+    noise ("20um" or "20um,0.01deg"; None: estimated from the residual where needed). `prior`:
+    how far the real robot may be from nominal ("1mm,0.1deg", the default). `poses`: a count of
+    random valid poses (default: the method's) or an (N, n) array with optional `group`/`rod`;
+    or `poses_file`. Poses given are checked against the method (`Method.check_poses`): a gross
+    mismatch in a poses file is an error naming the file; anything less, or in an array, a
+    warning. `progress`: a callable taking a short message, called while the poses are made or
+    read. `rows_of`: the file an array of poses was read from, so that errors name its rows.
     """
-    exp = plan(robot, method, options, fix=fix, seed=seed, convention=convention, gains=gains, tip=tip, root=root)
-    if poses_file is not None:
-        if poses is not None:
-            raise InputError("give either a pose count/array or a poses file, not both", "--poses-file")
-        return attach_poses_file(exp, poses_file, progress)
-    if poses is None or isinstance(poses, (int, np.integer)) and not isinstance(poses, bool):
-        count = exp.method.default_poses if poses is None else int(poses)
-        _check_count(exp.method, count, "--poses")
-        rng = np.random.default_rng(exp.seed)
-        return replace(exp.make_poses(count, rng, progress), source=f"{count} random valid poses (seed {exp.seed})")
-    if isinstance(poses, (bool, float, str)):
-        raise InputError(f"expected a pose count or an (N, {exp.model.n}) array, got {poses!r}", "--poses")
-    if rows_of is not None:
-        return attach_file_rows(exp, poses, group, rod, rows_of)
-    return exp.with_poses(poses, group, rod, source="poses")
+    exp = plan(robot, method, options, fix=fix, seed=seed, convention=convention, gains=gains,
+               compliance=compliance, tip=tip, root=root, noise=noise, prior=prior)
+    return attach_poses(exp, poses, poses_file=poses_file, group=group, rod=rod, rows_of=rows_of, progress=progress)
 
 
-def prepare_robot(robot, convention: str | None = None, gains: bool = False, tip: str | None = None,
-                  root: str | None = None) -> Robot:
+def split_setup(setup: dict) -> tuple[dict, dict]:
+    """(plan keywords, pose keywords) of the `experiment` keywords a convenience form was given;
+    anything else is an error naming it (a typo must not be dropped)."""
+    unknown = sorted(set(setup) - set(PLAN_KEYS) - set(POSE_KEYS))
+    if unknown:
+        raise TypeError(f"unexpected keyword argument(s): {', '.join(unknown)}")
+    return ({k: v for k, v in setup.items() if k in PLAN_KEYS}, {k: v for k, v in setup.items() if k in POSE_KEYS})
+
+
+def as_experiment(exp, method, options, setup: dict, **pose_defaults) -> Experiment:
+    """The convenience forms' front door: `exp` itself when it is an Experiment (then nothing
+    else may be given: it already holds the robot, method, options, poses and known values),
+    else `experiment(exp, method, options, **setup)` with `pose_defaults` for the poses."""
+    if isinstance(exp, Experiment):
+        given = sorted(k for k, v in {"method": method, "options": options, **setup}.items()
+                       if v is not None and k != "progress")
+        if given:
+            raise InputError(f"{', '.join(given)}: given with an Experiment, which already holds them", "experiment")
+        return exp
+    plan_kw, pose_kw = split_setup(setup)
+    for k, v in pose_defaults.items():
+        if pose_kw.get(k) is None and pose_kw.get("poses_file") is None:
+            pose_kw[k] = v
+    return attach_poses(plan(exp, method, options, **plan_kw), **pose_kw)
+
+
+def default_method(robot: Robot) -> str:
+    """The method when none is given: the closed loop for a `loop: closed` robot, else pose."""
+    return "closed-loop" if robot.closed else "pose"
+
+
+def prepare_robot(robot, convention: str | None = None, gains: bool = False, compliance: bool = False,
+                  tip: str | None = None, root: str | None = None) -> Robot:
     """A robot by name, path (YAML, or URDF from `root` to `tip`) or `Robot`, converted to
-    `convention`, with gains switched on."""
+    `convention`, with gains and compliance switched on."""
     if isinstance(robot, Robot) and (tip is not None or root is not None):
         raise InputError("--tip and --root choose the chain of a URDF file, not of a Robot", "--tip")
     robot = robot if isinstance(robot, Robot) else load_robot(robot, tip, root)
@@ -210,55 +255,9 @@ def prepare_robot(robot, convention: str | None = None, gains: bool = False, tip
         robot = convert(robot, convention)
     if gains:
         robot = robot.with_families(Family.GAIN)
+    if compliance:
+        robot = robot.with_families(Family.COMPLIANCE)
     return robot
-
-
-def attach_poses_file(exp: Experiment, path, progress=None) -> Experiment:
-    """The experiment at the poses of a poses file (q1..qn, plus the method's group/rod)."""
-    path = str(path)
-    optional = tuple(i for i, j in enumerate(exp.model.joints) if j.passive)
-    Q, cols = read_poses(path, exp.model.n, exp.method.pose_columns, optional, max_rows=MAX_POSES, progress=progress)
-    return attach_file_rows(exp, Q, cols.get("group"), cols.get("rod"), path)
-
-
-def attach_file_rows(exp: Experiment, Q, group, rod, path) -> Experiment:
-    """The experiment at poses read from the file `path` (pose k is its row k + 2): validated as
-    the front door validates poses, errors naming the row, and poses that grossly miss the
-    method's constraint refused (a file's poses are what a user measured: checks.py)."""
-    path = str(path)
-    return _attach(exp, Q, group, rod, path, lambda k: f"{path}: row {k + 2}", strict=True)
-
-
-def _attach(exp: Experiment, Q, group, rod, source: str, at, strict: bool) -> Experiment:
-    try:
-        Q = np.array(Q, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError("joint values must be numbers", source) from None
-    if Q.ndim == 1 and Q.size == exp.model.n:
-        Q = Q[None, :]
-    if Q.ndim != 2 or Q.shape[1] != exp.model.n:
-        raise InputError(f"expected joint values of shape (N, {exp.model.n}), got {Q.shape}", source)
-    bad = np.argwhere(~np.isfinite(Q))
-    if bad.size:
-        raise InputError(f"q{bad[0][1] + 1} is not finite", at(int(bad[0][0])))
-    _check_count(exp.method, Q.shape[0], source)
-    lim = exp.model.limits
-    sensed = np.array([not j.passive for j in exp.model.joints])
-    out = ((Q < lim[:, 0] - LIMIT_SLACK) | (Q > lim[:, 1] + LIMIT_SLACK)) & sensed
-    if out.any():
-        r, c = (int(v) for v in np.argwhere(out)[0])
-        raise InputError(f"q{c + 1} = {Q[r, c]:g} is outside the joint limits [{lim[c, 0]:g}, {lim[c, 1]:g}] "
-                         "(radians or metres)", at(r))
-    for name, col in (("group", group), ("rod", rod)):
-        if col is not None and np.shape(col) != (Q.shape[0],):
-            raise InputError(f"expected {Q.shape[0]} values, one per pose", f"{source}: {name}")
-    staged = replace(exp, Q=Q, group=np.zeros(Q.shape[0], dtype=int), rod=np.zeros(Q.shape[0]))
-    g, r = exp.method.labels(staged, group, rod, at)
-    attached = replace(staged, group=g, rod=r, source=source)
-    found = exp.method.check_poses(attached, source, strict)
-    if found:
-        attached = replace(attached, warnings=(*attached.warnings, *found))
-    return attached
 
 
 def parse_fix(fix, robot: Robot, computed=()) -> dict[str, float]:
@@ -300,14 +299,6 @@ def _si(value: float, p: Parameter) -> str:
     return f"{value:g} {p.unit.si}".rstrip()
 
 
-def only_experiment(**given) -> None:
-    """An Experiment already fixes the robot, method, options, poses and known parameters:
-    the same arguments given beside one are an error, not silently dropped."""
-    extra = sorted(k for k, v in given.items() if v is not None)
-    if extra:
-        raise InputError(f"{', '.join(extra)}: given with an Experiment, which already holds them", "experiment")
-
-
 def check_seed(seed) -> int:
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
         raise InputError(f"must be a whole number, got {seed!r}", "--seed")
@@ -316,12 +307,5 @@ def check_seed(seed) -> int:
     return int(seed)
 
 
-def _check_count(method: Method, count: int, where: str) -> None:
-    if count < method.min_poses:
-        raise InputError(f"too few poses: {count}; the {method.name} method needs at least {method.min_poses}", where)
-    if count > MAX_POSES:
-        raise InputError(f"{count} poses is more than the {MAX_POSES:,} this tool takes", where)
-
-
-__all__ = ["Experiment", "MAX_POSES", "attach_file_rows", "attach_poses_file", "check_seed", "experiment", "only_experiment", "parse_fix",
-           "plan", "prepare_robot"]
+__all__ = ["Experiment", "MAX_POSES", "PLAN_KEYS", "POSE_KEYS", "as_experiment", "check_count", "check_seed",
+           "default_method", "experiment", "parse_fix", "plan", "prepare_robot", "split_setup"]

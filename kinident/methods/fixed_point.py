@@ -1,7 +1,7 @@
-"""`fixed-point`: the tool tip is taught to one unknown point m times (the notes' method).
+"""`fixed-point`: the tool tip is taught to one unknown point m times (docs/reference-tables.md).
 
 Only joint readings are used. The unknown point is a method unknown; eliminating it by least
-squares is the same as the notes' differences r_1 − r_i = (J_1 − J_i)·Δφ (it projects the rows
+squares is the same as the differences r_1 − r_i = (J_1 − J_i)·Δφ (it projects the rows
 onto the complement of a common translation), but it does not single out pose 1.
 `multi-point` and `multi-rod` are the same equations with more points or several rods
 (`contact.py` holds what the three share).

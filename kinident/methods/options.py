@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, fields
+from enum import Enum
 from typing import Any, Callable
 
 from ..errors import InputError
@@ -132,11 +133,26 @@ def choice(*choices: str) -> Callable[[Any, str], str]:
     return parse
 
 
+class Frame(Enum):
+    """A measurement frame (the tracker's base frame, the marker on the flange): known, or free
+    (its parameters join the unknowns)."""
+
+    KNOWN = "known"
+    FREE = "free"
+
+
+def frame(value: Any, where: str) -> Frame:
+    """'known' or 'free' (or a Frame)."""
+    if isinstance(value, Frame):
+        return value
+    return Frame(choice(*(f.value for f in Frame))(value, where))
+
+
 def flag(value: Any, where: str) -> bool:
     if isinstance(value, bool):
         return value
     raise InputError(f"expected true or false, got {_short(value)}", where)
 
 
-__all__ = ["MAX_LENGTH", "Options", "choice", "cli_name", "flag", "length", "lengths", "option",
+__all__ = ["Frame", "MAX_LENGTH", "Options", "choice", "cli_name", "flag", "frame", "length", "lengths", "option",
            "points", "vector"]

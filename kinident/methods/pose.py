@@ -11,14 +11,12 @@ from ..model import Family, Unit
 from ..model.rotations import left_jacobian_inverse, rotation_log
 from .base import Method, MethodModel
 from .observations import Poses
-from .options import Options, choice, option
-
-FRAME = choice("known", "free")
+from .options import Frame, Options, frame, option
 
 
 @dataclass(frozen=True)
 class PoseOptions(Options):
-    base: str | None = option(help="base (measuring) frame known (default) or free: 6 unknowns", parse=FRAME,
+    base: Frame | None = option(help="base (measuring) frame known (default) or free: 6 unknowns", parse=frame,
                               metavar="known|free")
 
 
@@ -39,10 +37,10 @@ class Pose(Method):
         if robot.tool_rpy is None:  # a pose needs a tool frame, not just a point
             robot = replace(robot, tool_rpy=(0.0, 0.0, 0.0))
         notes = ()
-        if options.base == "free":
+        if options.base is Frame.FREE:
             robot = robot.with_families(Family.BASE)
             notes = ("The base frame is free: 6 base parameters join the unknowns.",)
-        return MethodModel(robot, settings={"base": options.base or "known"}, notes=notes)
+        return MethodModel(robot, settings={"base": (options.base or Frame.KNOWN).value}, notes=notes)
 
     def row_units(self, exp):
         return (Unit.LENGTH,) * 3 + (Unit.ANGLE,) * 3

@@ -15,8 +15,8 @@ from ..model import Family, Unit
 from .base import Method, MethodModel
 from .contact import with_rod
 from .observations import Points
-from .options import Options, length, option
-from .pose import FRAME, free_poses
+from .options import Frame, Options, frame, length, option
+from .pose import free_poses
 
 AXES = "xyz"
 
@@ -33,10 +33,10 @@ def _axes(value, where: str) -> tuple[str, ...]:
 class PositionOptions(Options):
     measure: tuple | None = option(help="measured coordinates, a subset of x,y,z (default x,y,z)", parse=_axes,
                                    metavar="x,y,z")
-    base: str | None = option(help="base (tracker) frame known (default) or free: 6 unknowns", parse=FRAME,
+    base: Frame | None = option(help="base (tracker) frame known (default) or free: 6 unknowns", parse=frame,
                               metavar="known|free")
-    tool: str | None = option(help="tool point known (default) or free: 3 unknowns, the target on the flange",
-                              parse=FRAME, metavar="known|free")
+    tool: Frame | None = option(help="tool point known (default) or free: 3 unknowns, the target on the flange",
+                              parse=frame, metavar="known|free")
     rod: float | None = option(help="target offset along the last z axis, m (added to d_n, which stays free)",
                                parse=length, metavar="M")
 
@@ -51,15 +51,15 @@ class Position(Method):
 
     def model(self, robot, options) -> MethodModel:
         notes = []
-        if options.base == "free":
+        if options.base is Frame.FREE:
             robot = robot.with_families(Family.BASE)
             notes.append("The base frame is free: 6 base parameters join the unknowns.")
         if options.rod:
             robot = with_rod(robot, options.rod)
-        if options.tool == "free":
+        if options.tool is Frame.FREE:
             robot = robot.with_families(Family.TOOL)
-        settings = {"measure": list(options.measure or AXES), "base": options.base or "known",
-                    "tool": options.tool or "known", "rod": options.rod or 0.0}
+        settings = {"measure": list(options.measure or AXES), "base": (options.base or Frame.KNOWN).value,
+                    "tool": (options.tool or Frame.KNOWN).value, "rod": options.rod or 0.0}
         return MethodModel(robot, settings=settings, notes=tuple(notes))
 
     def _rows(self, exp) -> list[int]:

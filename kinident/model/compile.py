@@ -3,7 +3,7 @@
 Each step is a rotation ('R') or translation ('P') along one local axis whose amount is one
 parameter's value, plus gain·q for the step that carries a joint variable; a constant step
 (param -1) has a fixed amount and no parameter (it turns a URDF joint's axis onto a local
-axis and back). The order of the parameters is the notes' table order: all a, all d, all
+axis and back). The order of the parameters is the reference tables' order (docs/reference-tables.md): all a, all d, all
 alpha, all theta, then beta, gains, base and tool; a "urdf" robot has x, y, z, roll, pitch,
 yaw, d (prismatic offsets), theta (revolute offsets), then gains, base and tool. The joint
 compliances (the non-geometric family) come last: their step is the joint's own rotation,

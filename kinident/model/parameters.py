@@ -1,13 +1,15 @@
 """Parameters as records: every parameter the model compiles knows its family, its joint, its
 unit kind and its display forms, so that no other code has to read meaning out of a name.
 
-Names follow the notes: `a0`, `d1`, `alpha0`, `theta1` in code and JSON; `A0`, `D1`, `α0`, `θ1`
+Names follow the reference tables (docs/reference-tables.md): `a0`, `d1`, `alpha0`, `theta1` in code and JSON; `A0`, `D1`, `α0`, `θ1`
 in tables; ``a_{0}``, ``\\alpha_{0}`` in LaTeX.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 from enum import Enum
+
+import numpy as np
 
 
 class Family(Enum):
@@ -42,6 +44,23 @@ class Unit(Enum):
     @property
     def si(self) -> str:
         return {"length": "m", "angle": "rad", "gain": "", "compliance": "rad/m"}[self.value]
+
+    def scale(self, L: float) -> float:
+        """SI value per scaled unit: THE column-scaling rule of the analysis, the pose selection,
+        the fit and the predicted accuracy (Kelmar & Khosla's normalisation by a characteristic
+        length L, the robot's reach). A length is measured in units of L and an angle as an arc
+        of radius L (1 rad); gains are dimensionless (1). A compliance c (rad per metre of
+        gravity lever) enters as θ = c·τ with τ ~ L, so c·L is the angle it causes: its unit is
+        1/L. Residual rows are divided by the same factor (length rows by L), which makes every
+        entry of a scaled Jacobian dimensionless: a file in mm and one in m give the same matrix.
+        """
+        return {Unit.LENGTH: L, Unit.ANGLE: 1.0, Unit.GAIN: 1.0, Unit.COMPLIANCE: 1.0 / L}[self]
+
+
+def unit_scales(items, L: float) -> np.ndarray:
+    """(k,) SI value per scaled unit (`Unit.scale`) of parameters, or of units (residual rows
+    are divided by these)."""
+    return np.array([(u if isinstance(u, Unit) else u.unit).scale(L) for u in items], dtype=float)
 
 
 # Families switched on beyond the four link families (and beta) of every robot.
@@ -114,4 +133,4 @@ def lookup(parameters, key: str) -> Parameter | None:
 
 
 __all__ = ["FRAME_AXES", "Family", "OPTIONAL_FAMILIES", "PLACEMENT_FAMILIES", "Parameter", "Unit", "frame_parameter",
-           "link_parameter", "lookup", "method_parameter"]
+           "link_parameter", "lookup", "method_parameter", "unit_scales"]

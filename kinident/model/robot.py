@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 from functools import cached_property
+from typing import Literal, get_args
 
 import numpy as np
 
@@ -18,6 +19,8 @@ from .compile import Layout, Step, compile_robot
 from .parameters import OPTIONAL_FAMILIES, PLACEMENT_FAMILIES, Family, Parameter
 
 CONVENTIONS = ("dh", "mdh", "hayati", "urdf")
+JointType = Literal["R", "P"]  # revolute, prismatic
+JOINT_TYPES = get_args(JointType)
 
 
 @dataclass(frozen=True)
@@ -36,7 +39,7 @@ class Joint:
     `alpha` stay 0. `name` is the joint's name in its source (the URDF joint), if any.
     """
 
-    type: str = "R"
+    type: JointType = "R"
     a: float = 0.0
     d: float = 0.0
     alpha: float = 0.0
@@ -55,6 +58,10 @@ class Joint:
     frame_rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)
     axis: tuple[float, float, float] = (0.0, 0.0, 1.0)
     name: str = ""
+
+    def __post_init__(self) -> None:
+        if self.type not in JOINT_TYPES:
+            raise ValueError(f"joint type must be one of {', '.join(JOINT_TYPES)}, got {self.type!r}")
 
     @property
     def placement(self) -> tuple[float, ...]:
@@ -130,8 +137,8 @@ class Robot:
 
     @cached_property
     def active_parameters(self) -> tuple[Parameter, ...]:
-        """The parameters of the link families plus the switched-on families, in the notes'
-        table order: a, d, alpha, theta, beta (or a "urdf" robot's placements and offsets),
+        """The parameters of the link families plus the switched-on families, in the reference tables'
+        order (docs/reference-tables.md): a, d, alpha, theta, beta (or a "urdf" robot's placements and offsets),
         gains, base, tool."""
         on = {Family.A, Family.D, Family.ALPHA, Family.THETA, Family.BETA, *PLACEMENT_FAMILIES} | set(self.families)
         return tuple(p for p in self.parameters if p.family in on)
@@ -206,4 +213,4 @@ class Robot:
                        tool_xyz=tuple(t[:3]), tool_rpy=None if self.tool_rpy is None else tuple(t[3:]))
 
 
-__all__ = ["CONVENTIONS", "Joint", "Robot", "Step"]
+__all__ = ["CONVENTIONS", "JOINT_TYPES", "Joint", "JointType", "Robot", "Step"]

@@ -29,10 +29,10 @@ def to_json(a: Analysis) -> str:
 
 def to_csv(a: Analysis) -> str:
     rows = [[p.name, p.symbol, p.status.value, p.mark, p.rank, p.relation.text if p.relation else "",
-             p.cause.value if p.cause else "", str(bool(p.profile_flat)).lower(), note_text(p),
-             str(bool(p.estimated)).lower(), p.finite_moves or "", " ".join(p.absorbed_by),
+             p.cause.value if p.cause else "", note_text(p), str(bool(p.estimated)).lower(),
+             p.finite_moves.value if p.finite_moves else "", " ".join(p.absorbed_by),
              "" if p.group is None else p.group] for p in a.parameters]
-    return csv_text(["name", "symbol", "status", "mark", "rank", "relation", "cause", "profile_flat", "note",
+    return csv_text(["name", "symbol", "status", "mark", "rank", "relation", "cause", "note",
                      "estimated", "finite_moves", "absorbed_by", "group"], rows)
 
 

@@ -166,7 +166,7 @@ def _causes(a: Analysis) -> list[str]:
 def selection_html(sel: Selection) -> str:
     d = sel.to_dict()
     title = f"Poses for {d['model']}, method {d['method']}"
-    symbols = {p.name: p.symbol for p in sel.setup.model.parameters}
+    symbols = {p.name: p.symbol for p in sel.experiment.model.parameters}
     base = ", ".join(symbols.get(n, n) for n in d["base_parameters"])
     body = [f"<h1>{_e(title)}</h1>", "<ul>",
             f"<li>candidates: {_e(d['candidates'])}</li>",

@@ -198,7 +198,7 @@ def analysis_figures(a, sweep=None) -> dict:
 
 def selection_figures(sel, curve=None) -> dict:
     """{file stem: Figure} for a `Selection` (and its `CriterionCurve`, if any)."""
-    chosen, cands = sel.setup, sel.candidates
+    chosen, cands = sel.experiment, sel.candidates
     joints = chosen.model.joints
     sensed = [i for i, j in enumerate(joints) if not j.passive]
     names = [joints[i].name or f"q{i + 1}" for i in sensed]

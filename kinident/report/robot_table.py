@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ..io.text import plain
 from ..model import Robot
 from ..model.placements import placement_matrix
 from ..model.rotations import rpy_from_rotation
@@ -137,14 +138,10 @@ def robot_dict(robot: Robot) -> dict:
         "base": {"xyz": list(robot.base_xyz), "rpy": list(robot.base_rpy)},
         "tool": {"xyz": list(robot.tool_xyz), "rpy": None if robot.tool_rpy is None else list(robot.tool_rpy)},
         "configurations": {k: list(v) for k, v in robot.configurations.items()},
-        "defaults": {k: _plain(v) for k, v in robot.defaults.items()},
+        "defaults": plain(robot.defaults),
         "parameters": [{"name": p.name, "symbol": p.symbol, "family": p.family.value, "unit": p.unit.value,
                         "joint": p.joint, "value": nominal[p.name]} for p in robot.active_parameters],
     }
-
-
-def _plain(value):
-    return [_plain(v) for v in value] if isinstance(value, (list, tuple)) else value
 
 
 def to_json(robot: Robot) -> str:

@@ -54,7 +54,7 @@ def _cell(v) -> str:
 
 def poses_table(sel: Selection) -> str:
     """The chosen joint values: degrees for revolute joints, metres for prismatic ones."""
-    e = sel.setup
+    e = sel.experiment
     joints = [(i, j) for i, j in enumerate(e.model.joints) if not j.passive]
     head = ["#", "candidate"] + [f"q{i + 1} ({'°' if j.type == 'R' else 'm'})" for i, j in joints]
     poses = sel.poses()
@@ -70,7 +70,7 @@ def poses_table(sel: Selection) -> str:
 
 def to_markdown(sel: Selection) -> str:
     d = sel.to_dict()
-    symbols = {p.name: p.symbol for p in sel.setup.model.parameters}
+    symbols = {p.name: p.symbol for p in sel.experiment.model.parameters}
     out = [f"# Poses for {d['model']}, method {d['method']}", ""]
     out.append(f"- candidates: {d['candidates']}")
     if d["settings"]:

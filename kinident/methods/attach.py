@@ -1,0 +1,98 @@
+"""Poses attached to an experiment: validated once, here, whoever gives them (an array, a poses
+file, a data file's rows), so that the API and the CLI accept and reject the same poses."""
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..errors import InputError
+from ..io import read_poses
+
+if TYPE_CHECKING:
+    from .base import Method
+    from .experiment import Experiment
+
+MAX_POSES = 10_000_000  # beyond this a count is a typo; the analysis streams, but the poses are held
+LIMIT_SLACK = 1e-9  # rad or m: readings this far outside a limit are rounding, not a mistake
+
+
+def attach_poses(exp: "Experiment", poses=None, *, poses_file=None, group=None, rod=None, rows_of: str | None = None,
+                 progress=None) -> "Experiment":
+    """The experiment at `poses`: a count of random valid poses (None: the method's default),
+    an (N, n) array with optional `group`/`rod` (`rows_of`: the file it was read from, so that
+    errors name its rows), or the poses of `poses_file`."""
+    if poses_file is not None:
+        if poses is not None:
+            raise InputError("give either a pose count/array or a poses file, not both", "--poses-file")
+        return attach_poses_file(exp, poses_file, progress)
+    if poses is None or isinstance(poses, (int, np.integer)) and not isinstance(poses, bool):
+        count = exp.method.default_poses if poses is None else int(poses)
+        check_count(exp.method, count, "--poses")
+        return exp.with_random_poses(count, progress)
+    if isinstance(poses, (bool, float, str)):
+        raise InputError(f"expected a pose count or an (N, {exp.model.n}) array, got {poses!r}", "--poses")
+    if rows_of is not None:
+        return attach_file_rows(exp, poses, group, rod, rows_of)
+    return exp.with_poses(poses, group, rod, source="poses")
+
+
+def attach_poses_file(exp: "Experiment", path, progress=None) -> "Experiment":
+    """The experiment at the poses of a poses file (q1..qn, plus the method's group/rod)."""
+    path = str(path)
+    optional = tuple(i for i, j in enumerate(exp.model.joints) if j.passive)
+    Q, cols = read_poses(path, exp.model.n, exp.method.pose_columns, optional, max_rows=MAX_POSES, progress=progress)
+    return attach_file_rows(exp, Q, cols.get("group"), cols.get("rod"), path)
+
+
+def attach_file_rows(exp: "Experiment", Q, group, rod, path) -> "Experiment":
+    """The experiment at poses read from the file `path` (pose k is its row k + 2): validated as
+    the front door validates poses, errors naming the row, and poses that grossly miss the
+    method's constraint refused (a file's poses are what a user measured: checks.py)."""
+    path = str(path)
+    return validated(exp, Q, group, rod, path, lambda k: f"{path}: row {k + 2}", strict=True)
+
+
+def validated(exp: "Experiment", Q, group, rod, source: str, at, strict: bool) -> "Experiment":
+    """`exp` at the joint values Q (and the method's labels), checked: shape, finite values,
+    joint limits, labels, the method's constraint (a warning, or an error when `strict`)."""
+    try:
+        Q = np.array(Q, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError("joint values must be numbers", source) from None
+    if Q.ndim == 1 and Q.size == exp.model.n:
+        Q = Q[None, :]
+    if Q.ndim != 2 or Q.shape[1] != exp.model.n:
+        raise InputError(f"expected joint values of shape (N, {exp.model.n}), got {Q.shape}", source)
+    bad = np.argwhere(~np.isfinite(Q))
+    if bad.size:
+        raise InputError(f"q{bad[0][1] + 1} is not finite", at(int(bad[0][0])))
+    check_count(exp.method, Q.shape[0], source)
+    lim = exp.model.limits
+    sensed = np.array([not j.passive for j in exp.model.joints])
+    out = ((Q < lim[:, 0] - LIMIT_SLACK) | (Q > lim[:, 1] + LIMIT_SLACK)) & sensed
+    if out.any():
+        r, c = (int(v) for v in np.argwhere(out)[0])
+        raise InputError(f"q{c + 1} = {Q[r, c]:g} is outside the joint limits [{lim[c, 0]:g}, {lim[c, 1]:g}] "
+                         "(radians or metres)", at(r))
+    for name, col in (("group", group), ("rod", rod)):
+        if col is not None and np.shape(col) != (Q.shape[0],):
+            raise InputError(f"expected {Q.shape[0]} values, one per pose", f"{source}: {name}")
+    staged = replace(exp, Q=Q, group=np.zeros(Q.shape[0], dtype=int), rod=np.zeros(Q.shape[0]))
+    g, r = exp.method.labels(staged, group, rod, at)
+    attached = replace(staged, group=g, rod=r, source=source)
+    found = exp.method.check_poses(attached, source, strict)
+    if found:
+        attached = replace(attached, warnings=(*attached.warnings, *found))
+    return attached
+
+
+def check_count(method: "Method", count: int, where: str) -> None:
+    if count < method.min_poses:
+        raise InputError(f"too few poses: {count}; the {method.name} method needs at least {method.min_poses}", where)
+    if count > MAX_POSES:
+        raise InputError(f"{count} poses is more than the {MAX_POSES:,} this tool takes", where)
+
+
+__all__ = ["MAX_POSES", "attach_file_rows", "attach_poses", "attach_poses_file", "check_count", "validated"]
