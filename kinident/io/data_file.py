@@ -4,16 +4,13 @@ that joint angles may be in degrees (`angles="deg"`: real logs use degrees). A c
 here is skipped, and its name returned for the report to state: real logs carry timestamps and
 the like, and a misspelt required column is still reported missing. Every problem is an
 InputError naming the file and the row (header = row 1), before anything is computed or
-written.
+written. A file with other column names or units is read through a DataSpec (data_map.py).
 """
 from __future__ import annotations
 
-import math
-
 from ..errors import InputError
+from .data_map import ANGLE_UNITS, DataSpec, read_mapped
 from .poses_file import poses_csv, read_poses
-
-ANGLE_UNITS = {"rad": 1.0, "deg": math.pi / 180.0}
 
 
 def read_data(path, n: int, labels: tuple[str, ...] = (), measured: tuple[str, ...] = (),
@@ -23,7 +20,10 @@ def read_data(path, n: int, labels: tuple[str, ...] = (), measured: tuple[str, .
     `labels` and `measured` are the columns the method needs; `optional` joint indices (a
     passive hinge) may be absent;
     `revolute` lists the joint indices that `angles="deg"` converts; `allowed` columns are read
-    when present."""
+    when present. `path` may be a DataSpec: a file with its own column names and units
+    (data_map.py), read into the same result."""
+    if isinstance(path, DataSpec):
+        return read_mapped(path, n, labels, measured, optional, revolute, angles, allowed)
     if angles not in ANGLE_UNITS:
         raise InputError(f"expected rad or deg, got {angles!r}", "--angles")
     skipped: list[str] = []

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import csv
 import math
+from contextlib import contextmanager
 
 import numpy as np
 
@@ -22,17 +23,33 @@ _CHUNK = 65_536  # rows per block of the growing arrays
 
 
 def read_poses(path: str, n: int, extra: tuple[str, ...] = (), optional: tuple[int, ...] = (),
-               allowed: tuple[str, ...] = (), max_rows: int | None = None, progress=None, ignored: list | None = None):
+               allowed: tuple[str, ...] = (), max_rows: int | None = None, progress=None, ignored: list | None = None,
+               joints: tuple[str, ...] | None = None):
     """Read a poses file. Returns (Q (N, n), {column: values}) for the columns in `extra`
     (required) and `allowed` (read when present). `optional` lists joint indices (0-based)
     that may be absent, e.g. a passive hinge, and then read as 0. `max_rows`: more poses are
     an error (checked while reading, before the memory is spent). Any other named column is
     refused, unless `ignored` is a list: then such columns are skipped (not parsed) and their
-    names appended to it (measured-data logs carry timestamps and the like).
+    names appended to it (measured-data logs carry timestamps and the like). `joints`: the
+    names of the n joint columns when they are not q1..qn (a data file mapped by name).
 
     Every problem is an InputError naming the file and the row.
     """
     path = str(path)
+    with _rows(path) as reader:
+        return _read(reader, path, n, extra, optional, allowed, max_rows, progress, ignored, joints)
+
+
+def read_header(path) -> list[str]:
+    """The column names of a CSV file (stripped), checked as `read_poses` checks them."""
+    path = str(path)
+    with _rows(path) as reader:
+        return _header(reader, path)
+
+
+@contextmanager
+def _rows(path: str):
+    """A csv.reader over the file, its problems turned into InputErrors naming the file and row."""
     try:
         fh = open(path, newline="", encoding="utf-8-sig")
     except OSError as exc:
@@ -40,7 +57,7 @@ def read_poses(path: str, n: int, extra: tuple[str, ...] = (), optional: tuple[i
     with fh:
         reader = csv.reader(fh)
         try:
-            return _read(reader, path, n, extra, optional, allowed, max_rows, progress, ignored)
+            yield reader
         except UnicodeDecodeError:
             line, byte = _bad_utf8(path)
             raise InputError(f"not UTF-8 text (byte {byte:#04x}); save the file as UTF-8 CSV",
@@ -51,24 +68,31 @@ def read_poses(path: str, n: int, extra: tuple[str, ...] = (), optional: tuple[i
             raise InputError(f"cannot read ({exc.strerror or exc})", path) from None
 
 
-def _read(reader, path, n, extra, optional, allowed, max_rows, progress, ignored):
+def _header(reader, path: str) -> list[str]:
     header = next(reader, None)
     if header is None or not any(c.strip() for c in header):
         raise InputError("empty file (expected a header q1..qn)", path)
     header = [h.strip() for h in header]
     at1 = f"{path}: row {reader.line_num}"
-    want = [f"q{i + 1}" for i in range(n)]
     if len(header) == 1 and ";" in header[0]:
         raise InputError("semicolon-separated; export the file as comma-separated with a decimal point", at1)
     dup = sorted({h for h in header if h and header.count(h) > 1})
     if dup:
         raise InputError(f"column {dup[0]!r} is given twice", at1)
-    qcols = [c for c in header if c[:1] == "q" and c[1:].isdigit()]
+    return header
+
+
+def _read(reader, path, n, extra, optional, allowed, max_rows, progress, ignored, joints):
+    header = _header(reader, path)
+    at1 = f"{path}: row {reader.line_num}"
+    want = [f"q{i + 1}" for i in range(n)] if joints is None else list(joints)
+    qcols = [c for c in header if c[:1] == "q" and c[1:].isdigit()] if joints is None else []
     if len(qcols) > n or any(not 1 <= int(c[1:]) <= n for c in qcols):
         raise InputError(f"wrong joint columns: {', '.join(qcols)} for a {n}-joint model (expected q1..q{n})", at1)
+    expected = f"q1..q{n}" if joints is None else ", ".join(want)
     missing = [c for k, c in enumerate(want) if c not in header and k not in optional]
     if missing:
-        raise InputError(f"missing column(s) {', '.join(missing)}; expected q1..q{n}"
+        raise InputError(f"missing column(s) {', '.join(missing)}; expected {expected}"
                          + (f" and {', '.join(extra)}" if extra else ""), at1)
     for c in extra:
         if c not in header:
@@ -79,7 +103,7 @@ def _read(reader, path, n, extra, optional, allowed, max_rows, progress, ignored
     if unknown and ignored is not None:
         ignored.extend(unknown)
     elif unknown:
-        cols = f"q1..q{n}" + "".join(f", {c}" for c in (*extra, *allowed))
+        cols = expected + "".join(f", {c}" for c in (*extra, *allowed))
         raise InputError(f"column {unknown[0]!r} is not used here (the columns are {cols})", at1)
     pos = {c: header.index(c) for c in header if c}
     qpos = [(k, pos[c]) for k, c in enumerate(want) if c in pos]

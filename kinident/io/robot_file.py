@@ -49,13 +49,21 @@ def builtin_names() -> list[str]:
     return sorted(p.stem for p in MODELS_DIR.glob("*.yaml"))
 
 
+def _builtin(key: str) -> Path | None:
+    """The built-in model file of a robot name, in any case (UR10, Puma560); None if none."""
+    if "/" in key or "\\" in key or not key.strip() or key.startswith("."):
+        return None
+    path = MODELS_DIR / f"{key.lower()}.yaml"
+    return path if path.is_file() else None
+
+
 def robot_path(name_or_path) -> Path | None:
     """The file `load_robot` reads for this name or path (None for a `Robot` or nothing found)."""
     if not isinstance(name_or_path, (str, Path)):
         return None
     key = str(name_or_path)
-    builtin = MODELS_DIR / f"{key}.yaml"
-    if "/" not in key and builtin.is_file():
+    builtin = _builtin(key)
+    if builtin is not None:
         return builtin
     path = Path(key)
     return path if path.exists() else None
@@ -72,8 +80,8 @@ def load_robot(name_or_path, tip: str | None = None, root: str | None = None) ->
     for option, value in (("--tip", tip), ("--root", root)):
         if value is not None:
             raise InputError(f"{option} applies to URDF robots (a .urdf file) only", option)
-    builtin = MODELS_DIR / f"{key}.yaml"
-    if "/" not in key and builtin.is_file():
+    builtin = _builtin(key)
+    if builtin is not None:
         return _load_file(builtin, label=key)
     path = Path(key)
     if path.is_file():
@@ -85,12 +93,15 @@ def load_robot(name_or_path, tip: str | None = None, root: str | None = None) ->
     raise InputError(f"unknown robot; built-in robots are {', '.join(builtin_names())}, or give a YAML file", key)
 
 
-def _load_file(path: Path, label: str) -> Robot:
+def load_yaml(path, label: str | None = None, what: str = "robot file"):
+    """A YAML document read safely: at most MAX_ROBOT_FILE_BYTES, SafeLoader, a key given twice
+    refused; every problem an InputError naming `label` (default the path) and the line."""
+    path, label = Path(path), str(path) if label is None else label
     try:
         if path.stat().st_size > MAX_ROBOT_FILE_BYTES:
-            raise InputError(f"{path.stat().st_size:,} bytes is no robot file (at most {MAX_ROBOT_FILE_BYTES:,})", label)
+            raise InputError(f"{path.stat().st_size:,} bytes is no {what} (at most {MAX_ROBOT_FILE_BYTES:,})", label)
         text = path.read_bytes().decode("utf-8-sig")
-        doc = yaml.load(text, Loader=_Loader)  # noqa: S506 (a SafeLoader)
+        return yaml.load(text, Loader=_Loader)  # noqa: S506 (a SafeLoader)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"{label}: line {mark.line + 1}" if mark is not None else label
@@ -102,7 +113,10 @@ def _load_file(path: Path, label: str) -> Robot:
         raise InputError(f"cannot read ({exc.strerror or exc})", label) from None
     except RecursionError:
         raise InputError("invalid YAML (nested too deeply)", label) from None
-    return robot_from_dict(doc, label)
+
+
+def _load_file(path: Path, label: str) -> Robot:
+    return robot_from_dict(load_yaml(path, label), label)
 
 
 def _number(value, where: str) -> float:
@@ -314,4 +328,4 @@ def _defaults(raw, u: _Units, at) -> dict:
     return out
 
 
-__all__ = ["builtin_names", "load_robot", "robot_from_dict", "robot_path"]
+__all__ = ["builtin_names", "load_robot", "load_yaml", "robot_from_dict", "robot_path"]

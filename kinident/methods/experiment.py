@@ -248,7 +248,7 @@ def _attach(exp: Experiment, Q, group, rod, source: str, at, strict: bool) -> Ex
     if out.any():
         r, c = (int(v) for v in np.argwhere(out)[0])
         raise InputError(f"q{c + 1} = {Q[r, c]:g} is outside the joint limits [{lim[c, 0]:g}, {lim[c, 1]:g}] "
-                         "(radians or metres)", at(r))
+                         f"(radians or metres){_degrees_hint(exp.model, Q, c)}", at(r))
     for name, col in (("group", group), ("rod", rod)):
         if col is not None and np.shape(col) != (Q.shape[0],):
             raise InputError(f"expected {Q.shape[0]} values, one per pose", f"{source}: {name}")
@@ -259,6 +259,19 @@ def _attach(exp: Experiment, Q, group, rod, source: str, at, strict: bool) -> Ex
     if found:
         attached = replace(attached, warnings=(*attached.warnings, *found))
     return attached
+
+
+def _degrees_hint(model: Robot, Q: np.ndarray, c: int) -> str:
+    """When every revolute reading fits its limits once read as degrees (and joint c is
+    revolute), the file is most likely in degrees: say so and name the unit option."""
+    rev = [k for k, j in enumerate(model.joints) if j.type == "R" and not j.passive]
+    if c not in rev:
+        return ""
+    lim, q = model.limits[rev], np.radians(Q[:, rev])
+    if not ((q >= lim[:, 0] - LIMIT_SLACK) & (q <= lim[:, 1] + LIMIT_SLACK)).all():
+        return ""
+    return (f"; the values look like degrees (|q| up to {np.abs(Q[:, rev]).max():.4g}, every one within the limits "
+            "as degrees): give --angles deg, or units: {joints: deg} under data: in an experiment file")
 
 
 def parse_fix(fix, robot: Robot, computed=()) -> dict[str, float]:
