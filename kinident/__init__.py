@@ -11,12 +11,24 @@ from .analysis import Analysis, analyze
 from .design import Selection, select_poses
 from .errors import InputError
 from .estimation import Calibration, calibrate
-from .io import builtin_names, load_robot
+from .io import DataSpec, builtin_names, load_robot
 from .kinematics import fk, jacobian, numeric_jacobian
 from .methods import METHODS, Experiment, JointReadings, Points, Poses, experiment
 from .model import Family, Joint, Parameter, Robot, Unit, convert
 from .version import __version__
 
-__all__ = ["Analysis", "Calibration", "Experiment", "Family", "InputError", "JointReadings", "Joint", "METHODS", "Parameter",
+
+def load_config(path, command: str | None = None):
+    """An experiment file (`identify ... --config`) as the CLI reads it: an ExperimentFile with
+    `.setup` (the front door's arguments; `.setup.experiment()` builds it), `.data` and
+    `.validate` (DataSpecs for `calibrate(data=..., validate_data=...)`) and `.settings` (the
+    other options, by name). See docs/experiment-file.md. Imported lazily: it reads the
+    commands' own options."""
+    from .cli.config import load_config as load
+
+    return load(path, command)
+
+
+__all__ = ["Analysis", "Calibration", "DataSpec", "Experiment", "Family", "InputError", "JointReadings", "Joint", "METHODS", "Parameter",
            "Points", "Poses", "Robot", "Selection", "Unit", "__version__", "analyze", "builtin_names", "calibrate", "convert",
-           "experiment", "fk", "jacobian", "load_robot", "numeric_jacobian", "select_poses"]
+           "experiment", "fk", "jacobian", "load_config", "load_robot", "numeric_jacobian", "select_poses"]

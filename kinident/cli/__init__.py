@@ -17,6 +17,7 @@ from ..errors import InputError
 from ..io import stdout_text
 from ..version import __version__
 from .commands import REGISTRY
+from .config import apply_config, relabel
 from .progress import say
 
 # argparse takes "-0.6,0.4,0.3" for an option name; any token that starts like a negative
@@ -68,12 +69,13 @@ def main(argv: list[str] | None = None) -> int:
         print("identify: interrupted; nothing written", file=sys.stderr)
         return 130
     try:
+        args = apply_config(parser, args, argv)  # the experiment file (--config) under the command line
         code = int(args.run(args) or 0)
         if sys.stdout is not None:
             sys.stdout.flush()
         return code
     except InputError as exc:
-        say(args.command, "error", str(exc))
+        say(args.command, "error", relabel(exc, getattr(args, "config_keys", {})))
         return 2
     except KeyboardInterrupt:
         say(args.command, "interrupted", "nothing written")

@@ -28,16 +28,35 @@ def _option_fields() -> dict:
 OPTION_FIELDS = _option_fields()
 
 
-def add_robot_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("robot", metavar="ROBOT", help="a built-in robot name, a robot YAML file or a URDF file")
+# The files a run reads besides the robot (no output may name one of them); in an experiment
+# file their paths are relative to the file's folder.
+INPUT_FILES = ("poses_file", "candidates_file", "data", "validate")
+
+
+def add_robot_arguments(p: argparse.ArgumentParser, config: bool = False) -> None:
+    """ROBOT, --tip, --root, --convention; with `config`, ROBOT may come from --config instead."""
+    robot_help = "a built-in robot name (any case), a robot YAML file or a URDF file"
+    if config:
+        p.add_argument("robot", metavar="ROBOT", nargs="?", help=f"{robot_help}; or robot: in --config")
+        required(p, "robot")
+    else:
+        p.add_argument("robot", metavar="ROBOT", help=robot_help)
     p.add_argument("--tip", metavar="LINK", help="URDF: the link at the end of the chain (default: the only leaf)")
     p.add_argument("--root", metavar="LINK", help="URDF: the link at the start of the chain (default: the root)")
     p.add_argument("--convention", choices=CONVENTIONS, help="convert the robot first "
                    "(hayati replaces d by a rotation beta about y at parallel axes; urdf: joint placements)")
 
 
+def required(p: argparse.ArgumentParser, dest: str) -> None:
+    """`dest` is required, from the command line or the experiment file (checked after both)."""
+    p.set_defaults(required_options=(*(p.get_default("required_options") or ()), dest))
+
+
 def add_experiment_arguments(p: argparse.ArgumentParser, poses: bool = True) -> None:
-    add_robot_arguments(p)
+    p.add_argument("--config", metavar="YAML", help="an experiment file: the robot, method, options, known parameters, "
+                   "noise, data... as keys named after these options (docs/experiment-file.md); the command line "
+                   "overrides it")
+    add_robot_arguments(p, config=True)
     p.add_argument("--method", choices=list(METHODS), help="measurement method (default pose; closed-loop for a "
                    "robot file with loop: closed)")
     p.add_argument("--seed", type=int, default=0, help="random seed for poses (default 0)")
@@ -114,7 +133,7 @@ def inputs(args) -> list[tuple[str, str]]:
         path = robot_path(robot)
         if path is not None:
             out.append(("ROBOT", str(path)))
-    for name in ("poses_file", "candidates_file", "data", "validate"):
+    for name in ("config", *INPUT_FILES):
         value = getattr(args, name, None)
         if value is not None:
             out.append(("--" + name.replace("_", "-"), value))
@@ -139,6 +158,6 @@ def experiment_kwargs(args) -> dict:
                 convention=args.convention, gains=args.gains, tip=args.tip, root=args.root)
 
 
-__all__ = ["OPTION_FIELDS", "add_experiment_arguments", "add_output_arguments", "add_plots_argument",
+__all__ = ["INPUT_FILES", "OPTION_FIELDS", "add_experiment_arguments", "add_output_arguments", "add_plots_argument",
            "add_robot_arguments", "checked_output", "experiment_kwargs", "inputs", "method_options", "plot_outputs",
-           "plots_folder"]
+           "plots_folder", "required"]

@@ -10,7 +10,7 @@ from ..io import calibrated_urdf, check_robot_output, emit, is_urdf, robot_urdf,
 from ..report import formats, render
 from ..report.plots import calibration_figures
 from .arguments import (add_experiment_arguments, add_output_arguments, add_plots_argument, checked_output,
-                        experiment_kwargs, plot_outputs, plots_folder)
+                        experiment_kwargs, plot_outputs, plots_folder, required)
 from .progress import Progress, warn_unless_shown
 
 
@@ -23,7 +23,9 @@ def add_calibrate(sub) -> None:
     add_experiment_arguments(p, poses=False)
     p.add_argument("--compliance", action="store_true",
                    help="add joint compliance under gravity c_i (rad per metre of gravity lever; docs/calibration.md)")
-    p.add_argument("--data", required=True, metavar="CSV", help="the measured data")
+    p.add_argument("--data", metavar="CSV", help="the measured data (required; with --config it keeps the file's "
+                   "column mapping)")
+    required(p, "data")
     p.add_argument("--angles", choices=("rad", "deg"), default="rad", help="unit of the revolute joint columns")
     p.add_argument("--solver", choices=SOLVERS, default="lm", help="lm (default), gn, sr-nakamura, sr-kelmar")
     p.add_argument("--loss", choices=LOSSES, default="linear", help="robust loss (default linear)")

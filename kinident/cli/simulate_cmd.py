@@ -74,8 +74,9 @@ def run_simulate(args) -> int:
         return _monte_carlo(args, exp, errors, noise, kw, target, folder)
     if folder is not None:
         raise InputError("only with --monte-carlo", "--plots")
+    shared = getattr(args, "config_keys", {})  # an experiment file's solver or candidates serve its other commands
     for flag, name in ((args.solver, "--solver"), (args.chosen, "--chosen"), (args.candidates, "--candidates")):
-        if flag:
+        if flag and name not in shared:
             raise InputError("only with --monte-carlo", name)
     rng = np.random.default_rng(np.random.SeedSequence([exp.seed, 6]))
     truth = perturb(exp, errors, rng)
