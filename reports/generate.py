@@ -38,6 +38,10 @@ REPORTS = {
     "ur5-hayati-position-27.md": [str(FIXTURES / "ur5-marker-hayati.yaml"), *UR5_27],
 }
 
+# The worked examples (docs/examples/*.md): `identify analyze --config` of each experiment file.
+EXAMPLES = HERE.parent / "docs" / "examples"
+REPORTS.update({f"example-{p.stem}.md": ["--config", str(p)] for p in sorted(EXAMPLES.glob("*.yaml"))})
+
 # Samples of the plots and of the HTML page (written by `python reports/generate.py`, not
 # compared by the test: PNG bytes depend on the matplotlib and FreeType builds).
 SAMPLES = {
