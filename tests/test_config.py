@@ -210,6 +210,10 @@ BAD_CONFIGS = [  # (case, file text, needles of the one stderr line)
     ("a missing poses file", BASE + "poses_file: none.csv\n", ["exp.yaml: poses_file", "none.csv", "cannot read"]),
     ("no robot anywhere", "method: pose\n", ["ROBOT", "required"]),
     ("not UTF-8", b"robot: puma560\nmethod: pose # \xe9\n", ["exp.yaml", "not UTF-8"]),
+    ("aliases nested to blow up", BASE + "options: {points: [&c [&b [&a [1, 1, 1], *a, *a, *a], *b, *b], *c, *c]}\n",
+     ["exp.yaml: options.points", "list of such lists"]),
+    ("lists nested too deep", BASE + "options: {points: [[[0.6, -0.4, 0.3]]]}\n", ["exp.yaml: options.points",
+                                                                                 "list of such lists"]),
 ]
 
 

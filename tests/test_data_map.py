@@ -230,3 +230,16 @@ def test_degrees_read_as_radians_are_named_and_the_option_suggested(tmp_path, ca
     (tmp_path / "wild.csv").write_text(kinident.io.data_csv(cols))
     code, _, err = run(["calibrate", "ur5", "--method", "position", "--data", str(tmp_path / "wild.csv")], capsys)
     assert code == 2 and "joint limits" in err and "look like degrees" not in err
+
+
+def test_validate_inherits_the_data_mapping_and_replaces_what_it_names(position_data, tmp_path, capsys):
+    folder, _ = position_data
+    text = (folder / "tracker.csv").read_text()
+    head, rest = text.split("\n", 1)
+    (tmp_path / "other.csv").write_text(head.replace("Joint ", "J") + "\n" + rest)  # its own joint names
+    extra = "validate:\n  file: other.csv\n  joints: [J1, J2, J3, J4, J5, J6]\n"
+    exp = _config(tmp_path, data=str(folder / "tracker.csv"), extra=extra)
+    code, out, err = run(["calibrate", "--config", exp, "--format", "json"], capsys)
+    assert code == 0, err
+    held = json.loads(out)["validation"]
+    assert held["poses"] == 40 and held["rms_after"] < 1e-4  # the position and the units (mm, deg) inherited

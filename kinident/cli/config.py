@@ -256,11 +256,11 @@ def _text(value, where: str) -> str:
     if isinstance(value, float):
         return repr(value)
     if isinstance(value, list) and value:
-        if all(isinstance(v, list) for v in value):
+        if all(isinstance(v, list) and v and not any(isinstance(x, (list, Mapping)) for x in v) for v in value):
             return ";".join(",".join(_text(x, where) for x in v) for v in value)
         if not any(isinstance(v, (list, Mapping)) for v in value):
             return ",".join(_text(v, where) for v in value)
-    raise InputError(f"expected a value or a list of values, got {_short(value)}", where)
+    raise InputError(f"expected a value, a list of values or a list of such lists, got {_short(value)}", where)
 
 
 def _method_option(name: str, value, where: str) -> None:

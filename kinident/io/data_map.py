@@ -234,13 +234,13 @@ def _joint_names(spec: DataSpec, n: int, optional, header: list[str], path: str)
 def _names(value, where: str) -> tuple[str, ...]:
     if isinstance(value, str) or not isinstance(value, (list, tuple)) or not value:
         raise InputError(f"expected a list of column names, got {_short(value)}", where)
-    out = []
+    out: dict[str, None] = {}
     for v in value:
         if not isinstance(v, str) or not v.strip():
             raise InputError(f"expected a column name, got {_short(v)}", where)
         if v.strip() in out:
             raise InputError(f"column {v.strip()!r} is given twice", where)
-        out.append(v.strip())
+        out[v.strip()] = None
     return tuple(out)
 
 
