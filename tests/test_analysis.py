@@ -322,6 +322,13 @@ def unit_files(tmp_path_factory):
     for j in mm_doc["joints"]:
         j["a"] *= 1000
         j["d"] *= 1000
+    dm = mm_doc["defaults"]  # the robot's own settings are lengths in the file's units too
+    dm["rod"] *= 1000
+    dm["rods"] = [v * 1000 for v in dm["rods"]]
+    dm["point"] = [v * 1000 for v in dm["point"]]
+    dm["points"] = [[v * 1000 for v in p] for p in dm["points"]]
+    dm["plane"] = [*dm["plane"][:3], dm["plane"][3] * 1000]
+    dm["placement"] = [dm["placement"][0], dm["placement"][1] * 1000, dm["placement"][2], dm["placement"][3] * 1000]
     (folder / "puma_m.yaml").write_text(yaml.safe_dump(m_doc))
     (folder / "puma_mm.yaml").write_text(yaml.safe_dump(mm_doc))
     return str(folder / "puma_m.yaml"), str(folder / "puma_mm.yaml")

@@ -208,7 +208,8 @@ def test_scara_multi_rod_partial_scale_of_three_lengths():
 
     robot = load_robot("scara").with_values({"a3": 0.02})
     p = fk(with_rod(robot, 0.1), np.array([[0.3, 0.8, 0.1, 0.4]]))[0, :3, 3]
-    a = analyze(robot, "multi-rod", {"point": ",".join(repr(float(v)) for v in p)}, profiles=False)
+    a = analyze(robot, "multi-rod", {"point": ",".join(repr(float(v)) for v in p), "rods": "0.1,0.07"},
+                profiles=False)
     rel = a.parameter("a3").relation
     assert rel.kind is RelationKind.PARTIAL_SCALE and set(rel.scaled) == {"a1", "a2", "a3"}
     # Kept partner a1 carries a2 (col_a2 = β·col_a1 on these two-configuration poses), so the scale

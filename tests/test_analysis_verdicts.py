@@ -68,7 +68,7 @@ CASES = [("prismatic", "position"), ("prismatic", "fixed-point"), ("generic", "p
 @pytest.mark.parametrize("name,method", CASES)
 def test_verdicts_stable_over_seeds_and_pose_counts(name, method, tmp_path):
     robot = _robot(name, tmp_path)
-    opts = {"point": reachable_point(robot)} if method == "fixed-point" else {}
+    opts = {"point": reachable_point(robot), "rod": 0.1} if method == "fixed-point" else {}
     if method == "plane":  # a horizontal plane through a reachable tip
         opts = {"plane": f"0,0,1,{float(reachable_point(robot).split(',')[2])!r}"}
     # one row per plane contact: 0.5× of the default 32 would be fewer rows than unknowns, which is

@@ -67,7 +67,9 @@ def test_noise_free_data_give_a_robot_that_fits_exactly(case):
     assert np.max(cal.before) > 1e-4  # the nominal robot was really off
     # The result object carries what scipy's OptimizeResult carries.
     r = cal.result
-    assert r.jac.shape == (data_exp.n_poses * data_exp.rows_per_pose, len(cal.estimated.names) + len(cal.unknowns))
+    q = len(cal.estimated.names) + len(cal.unknowns)
+    rows = data_exp.n_poses * data_exp.rows_per_pose  # the data rows, then one prior row per parameter with a prior
+    assert r.jac.shape[1] == q and rows < r.jac.shape[0] <= rows + len(cal.estimated.names)
     assert r.iterations >= 1 and r.cost >= 0 and np.isfinite(r.optimality) and r.message
 
 

@@ -21,13 +21,17 @@ CONSTRAINED = ["fixed-point", "multi-point", "multi-rod", "plane", "closed-loop"
 @pytest.mark.parametrize("robot", ["scara", "planar3r"])
 @pytest.mark.parametrize("method", CONSTRAINED)
 def test_every_constrained_method_runs_with_the_defaults(robot, method):
+    options = {"rods": "0.1,0.07"} if method == "multi-rod" else {}  # rods are never assumed
+    if method == "multi-rod":
+        with pytest.raises(InputError, match="multi-rod needs the known lengths of its rods"):
+            experiment(robot, method)
     if (robot, method) == ("planar3r", "multi-rod"):
         # rods along the last joint axis stand out of a planar arm's plane: no point is touched by
         # both, and the error says so instead of proposing an impossible point
         with pytest.raises(InputError, match="each of the rods"):
-            experiment(robot, method)
+            experiment(robot, method, options)
         return
-    exp = experiment(robot, method, poses=16)
+    exp = experiment(robot, method, options, poses=16)
     assert exp.n_poses == 16
     assert any("derived from" in n for n in exp.notes)
     r = exp.residual(exp.simulate())

@@ -117,10 +117,12 @@ def test_poses_reports_the_predicted_accuracy(capsys):
 
 def test_what_the_plane_cannot_see_is_the_floor_of_the_monte_carlo():
     # A horizontal plane cannot see horizontal offsets (A1, D2, D3 are ×): their true errors stay
-    # in the tool position. The noise prediction misses them; the floor (a noise-free calibration
-    # on the same poses) measures them, and observed² ≈ predicted² + floor².
+    # in the tool position. The prediction's noise part misses them, its floor (the held
+    # parameters under the prior, design/accuracy.py) predicts them, and a noise-free calibration
+    # on the same poses measures them: the floor dominates, and the whole prediction holds.
     exp = kinident.experiment("puma560", "plane", poses=60, seed=1)
     mc = montecarlo.run(exp, 12, ERR, (2e-5, 2e-5), ["lm"], seed=0)
     r = mc.summary()[0]
-    assert r["floor_rms"] > 10 * r["predicted_rms"]
-    assert 0.8 < r["expected_over_observed"] < 1.25
+    assert r["floor_rms"] > 10 * r["predicted_noise_rms"]
+    assert 0.7 < r["predicted_floor_rms"] / r["floor_rms"] < 1.4  # 12 trials: the RMS over trials is good to ~±20%
+    assert 0.7 < r["predicted_over_observed"] < 1.4

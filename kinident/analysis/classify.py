@@ -123,16 +123,14 @@ def kept_relation(R: np.ndarray, k: int, kept: list[int], colnorm: float) -> tup
     least-squares combination of all kept columns with the rounding-level partners dropped."""
     twin = duplicate_of(R, k, kept)
     partners = [twin] if twin is not None else list(kept)
-    for _ in range(2):  # drop negligible partners, then refit on the rest
+    while True:  # drop negligible partners and refit on the rest, until none is negligible
         b, *_ = np.linalg.lstsq(R[:, partners], R[:, k], rcond=None)
-        contrib = np.abs(b) * np.linalg.norm(R[:, partners], axis=0)
-        keep = contrib > DROP * colnorm
+        keep = np.abs(b) * np.linalg.norm(R[:, partners], axis=0) > DROP * colnorm
         if keep.all():
-            break
+            return partners, b
         partners = [j for j, kk in zip(partners, keep) if kk]
         if not partners:
             return [], np.zeros(0)
-    return partners, b
 
 
 def duplicate_of(R: np.ndarray, k: int, kept: list[int]) -> int | None:

@@ -13,7 +13,9 @@ of the set free? And which ● parameters could be added to it, alone or togethe
    a common scale of the lengths, because the rod pins the scale at first order only).
    Testing w itself is enough: an exact dependency of the enlarged set that moves w is seen by
    fixing w, and one that does not move w was already one of the estimated set.
-3. Groups: every pair of ● parameters that can be added alone is tested together (each fixed in
+3. First-order ties (ties.py): a ◎ parameter whose tie to a kept partner holds to first order
+   only is kept instead of that partner, when the partner is then absorbed exactly.
+4. Groups: every pair of ● parameters that can be added alone is tested together (each fixed in
    turn, the other free); a pair with an absorbed member cannot be added together. If no pair
    conflicts, all of them are tested together.
 """
@@ -24,6 +26,7 @@ from itertools import combinations
 
 from .finite import Test, Verdict, run
 from .status import FiniteMoves, Status
+from .ties import first_order_ties
 
 
 @dataclass
@@ -35,6 +38,7 @@ class EstimatedSet:
     weak_alone: dict[str, Verdict] = field(default_factory=dict)  # each ●, added alone
     weak_groups: list[tuple[str, ...]] = field(default_factory=list)  # ● that cannot be added together
     weak_together: tuple[str, ...] = ()  # ● that can all be added together (when no group conflicts)
+    swaps: list = field(default_factory=list)  # ties.Swap: ◎ parameters kept instead of a partner
 
     def can_add_alone(self) -> list[str]:
         return [w for w, v in self.weak_alone.items() if v.verdict is FiniteMoves.IDENTIFIED]
@@ -64,7 +68,18 @@ def estimated_set(exp, result, progress=None) -> EstimatedSet:
         tests = [Test(nm, tuple(x for x in E if x != nm)) for nm in again] + [Test(w, tuple(E)) for w in W]
         for t, v in zip(tests, run(exp, tests, progress)):
             (verdicts if t.name not in W else weak)[t.name] = v
-    est = EstimatedSet(E, U, verdicts, left, weak)
+    swaps = first_order_ties(exp, result, E, weak, progress)  # ties.py: ◎ ties that hold to first order only
+    if swaps:
+        order = {nm: k for k, nm in enumerate(exp.names)}
+        E.sort(key=order.__getitem__)
+        for s in swaps:
+            left.append(s.dropped)
+            verdicts[s.dropped], verdicts[s.kept] = s.dropped_verdict, s.kept_verdict
+            weak.pop(s.kept, None)
+        W = [w for w in W if w in weak]
+        for t, v in zip([Test(w, tuple(E)) for w in W], run(exp, [Test(w, tuple(E)) for w in W], progress)):
+            weak[t.name] = v
+    est = EstimatedSet(E, U, verdicts, left, weak, swaps=swaps)
     alone = est.can_add_alone()
     pairs = list(combinations(alone, 2))
     if pairs:

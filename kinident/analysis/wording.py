@@ -39,6 +39,8 @@ def estimated_text(exp, p) -> str:
         if p.finite_moves is FiniteMoves.UNDECIDED:
             return f"yes, undecided for finite moves ({v.message})"
         return "yes"
+    if p.status in (Status.COMBINATION, Status.WEAK) and p.estimated:
+        return "yes: kept instead of its partner (the tie holds to first order only)"
     if p.status is Status.WEAK and v is not None:
         if p.finite_moves is FiniteMoves.IDENTIFIED:
             return "can be added alone (--include-weak)"
@@ -74,6 +76,10 @@ def estimated_notes(exp, result, est) -> list[str]:
         v = est.verdicts[nm]
         out.append(f"{_sym(exp, [nm])[0]} left the estimated set: a finite move of it is absorbed exactly by "
                    f"{absorbers(exp, v)}.")
+    for s in est.swaps:
+        k, j = _sym(exp, [s.kept, s.dropped])
+        out.append(f"{k} is kept instead of {j}: a finite move of {k} is not absorbed by {j} (their tie holds to first "
+                   f"order only), while {j} is absorbed exactly by {absorbers(exp, s.dropped_verdict)}.")
     bad_u = [u for u in est.unknowns if est.verdicts[u].verdict is FiniteMoves.ABSORBED]
     if bad_u:
         out.append(f"The method's unknowns {', '.join(bad_u)} are not identifiable for finite moves.")

@@ -77,6 +77,9 @@ def add_experiment_arguments(p: argparse.ArgumentParser, poses: bool = True, noi
         p.add_argument("--errors", default=None, metavar="SIZES",
                        help=f"the prior: how far the real robot may be from nominal, per unit kind, e.g. "
                        f"1mm,0.1deg[,1e-4][,1urad/m] (default {DEFAULT_PRIOR})")
+        p.add_argument("--repeatability", default=None, metavar="SIZE",
+                       help="the robot's repeatability (RMS of its return error, e.g. 0.1mm): a floor of the predicted "
+                       "accuracy (default: the robot file's defaults: repeatability, else 0)")
     if poses:
         g = p.add_mutually_exclusive_group()
         g.add_argument("--poses", type=int, help="number of random valid poses (default: the method's)")
@@ -171,7 +174,7 @@ def experiment_kwargs(args) -> dict:
     out = dict(method=args.method, options=method_options(args), fix=args.fix, seed=args.seed,
                convention=args.convention, gains=args.gains, compliance=args.compliance, tip=args.tip, root=args.root)
     if hasattr(args, "errors"):
-        out.update(noise=args.noise, prior=args.errors)
+        out.update(noise=args.noise, prior=args.errors, repeatability=args.repeatability)
     return out
 
 

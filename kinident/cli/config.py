@@ -60,6 +60,7 @@ class ExperimentSetup:
     root: str | None = None
     noise: str | None = None
     prior: str | None = None  # the file's `errors:`
+    repeatability: str | None = None
     poses: int | None = None
     poses_file: str | None = None
 

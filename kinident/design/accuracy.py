@@ -1,20 +1,26 @@
-"""Predicted accuracy before the experiment: from the covariance of the estimated parameters at
-the chosen poses and a stated noise, the tool-position error over the workspace after calibration.
+"""Predicted accuracy: the tool-position error over the workspace after calibrating a set of
+parameters at some poses, in three parts that add in quadrature.
 
-Covariance. The rows are weighted by their noise (σ_length for length rows, σ_angle for angle
-rows); with A the weighted Jacobian of the estimated robot parameters and the method's unknowns
-at the nominal robot, cov = (AᵀA)⁻¹ (first order: the estimate's error is the noise propagated
-through the linearised fit). Columns are scaled as the fit scales them (lengths by the reach L,
-compliances by 1/L: `Unit.scale`) before the inversion, for conditioning only.
+1. Noise. Rows weighted by their noise (σ_length for length rows, σ_angle for angle rows); with
+   A the weighted Jacobian of the estimated robot parameters and the method's unknowns at the
+   nominal robot and Π the tolerance prior's precision on the estimated parameters (none where
+   flat), the estimate's covariance is (AᵀA + Π)⁻¹: the maximum a posteriori fit the calibration
+   runs (estimation/prior.py), to first order. Columns are scaled by `Unit.scale` before the
+   inversion, for conditioning only.
+2. The floor. The parameters the calibration holds at nominal (× ◎ ● and those absorbed for
+   finite moves) are off by their prior δ_h ~ N(0, e²) in the real robot, and the fit answers
+   with K·δ_h, K = (AᵀA + Π)⁻¹AᵀA_h: the estimated parameters take up what they can of the held
+   ones' effect on the measurements. At a validation configuration the error left is
+   (J_h − J_e·K)·δ_h. Known parameters (--fix, a rod) are taken as exact.
+3. The robot's repeatability (`--repeatability`, or the robot file's `defaults: repeatability`):
+   the RMS of its return error, which no model removes.
 
-Error over the workspace. At V random validation configurations within the joint limits
-(uniform, the tool point of the method's model), the error is e = J_v·δφ with δφ ~ N(0, cov),
-so E‖e‖² = tr(J_v cov J_vᵀ) per pose: the RMS over poses is exact at first order; the 95th
-percentile of ‖e‖ over poses and noise comes from SAMPLES draws of δφ. Methods that observe
-joint readings only cannot see where the arm stands as a whole (the base placement is ×): their
-error is measured up to a rigid motion, i.e. with the 6 rigid-motion directions of the
-validation points projected out (a rigid registration), and the Monte Carlo check measures it
-the same way.
+Over the workspace: V random configurations within the joint limits (uniform, the tool point of
+the method's model), or given task poses; E‖e‖² per pose is exact at first order for parts 1 and
+2, and the 95th percentile of ‖e‖ over poses comes from SAMPLES draws of all three. Methods that
+observe joint readings only cannot see where the arm stands as a whole: their error is measured
+up to a rigid motion, the 6 rigid-motion directions of the validation points projected out (a
+rigid registration), as the Monte Carlo trials measure it.
 """
 from __future__ import annotations
 
@@ -26,25 +32,29 @@ from ..kinematics import random_configurations, tool_points
 from ..methods import JointReadings
 from ..model.parameters import unit_scales
 
-SAMPLES = 400  # draws of δφ for the 95th percentile (±1% on its value for V = 1000 poses)
+SAMPLES = 400  # draws for the 95th percentile (±1% on its value for V = 1000 poses)
 VALIDATION_POSES = 1000
 COV_RTOL = 1e-10  # singular values below this (relative) count as not estimable: σ = ∞
 
 
-@dataclass
+@dataclass(frozen=True, kw_only=True)
 class PredictedAccuracy:
-    rms: float  # m, RMS tool-position error after calibration over the validation poses
+    rms: float  # m, RMS tool-position error after calibration over the validation poses: all parts
     p95: float  # m, 95th percentile of the per-pose error
-    per_pose: np.ndarray  # (V,) m, RMS error per validation pose (over the noise)
+    per_pose: np.ndarray  # (V,) m, RMS error per validation pose (over noise, prior and repeatability)
+    noise_rms: float  # m, the part of the measurement noise
+    floor_rms: float  # m, the part of the parameters held at nominal, under the prior
+    repeatability: float  # m, the robot's own
     noise: tuple  # (σ_length m, σ_angle rad)
     poses: int  # experiment poses
     validation_poses: int
     rigid: bool  # measured up to a rigid motion (joint-readings-only methods)
+    held: tuple[str, ...] = ()  # the parameters of the floor
 
     def to_dict(self) -> dict:
-        return {"rms": self.rms, "p95": self.p95, "noise_length": self.noise[0], "noise_angle": self.noise[1],
-                "poses": self.poses, "validation_poses": self.validation_poses,
-                "up_to_rigid_motion": self.rigid}
+        return {"rms": self.rms, "p95": self.p95, "noise_rms": self.noise_rms, "floor_rms": self.floor_rms,
+                "repeatability": self.repeatability, "noise_length": self.noise[0], "noise_angle": self.noise[1],
+                "poses": self.poses, "validation_poses": self.validation_poses, "up_to_rigid_motion": self.rigid}
 
 
 def validation_poses(model, count: int, seed: int) -> np.ndarray:
@@ -52,22 +62,42 @@ def validation_poses(model, count: int, seed: int) -> np.ndarray:
     return random_configurations(model, count, np.random.default_rng(np.random.SeedSequence([seed, 4])))
 
 
-def parameter_covariance(exp, names, noise, values=None, unknowns=None, obs=None) -> np.ndarray:
-    """cov (SI) of [robot parameters `names`, method unknowns] for noise (σ_length, σ_angle)."""
-    obs = exp.simulate(values, unknowns) if obs is None else obs
+def _weighted(exp, names, noise, values=None, unknowns=None):
+    """(A, column scales): the noise-weighted, column-scaled Jacobian of [names, unknowns]."""
+    obs = exp.simulate(values, unknowns)
     MJ = exp.jacobian(obs, values, unknowns, names)
     w = np.where(MJ.row_is_length, 1.0 / noise[0], 1.0 / noise[1])
-    L = exp.model.reach
-    col = unit_scales([exp.model.parameter(nm) for nm in names] + list(exp.unknowns), L)
-    A = np.hstack([MJ.robot, MJ.unknowns]) * w[:, None] * col[None, :]
-    _, s, Vt = np.linalg.svd(A, full_matrices=False)
+    col = unit_scales([exp.model.parameter(nm) for nm in names] + list(exp.unknowns), exp.model.reach)
+    return np.hstack([MJ.robot, MJ.unknowns]) * w[:, None] * col[None, :], col, MJ, w
+
+
+def _posterior(A: np.ndarray, precision: np.ndarray) -> np.ndarray:
+    """(AᵀA + diag(precision))⁻¹, with the directions neither sees set to ∞ (scaled units)."""
+    H = np.vstack([A, np.diag(np.sqrt(precision))]) if np.any(precision > 0) else A
+    _, s, Vt = np.linalg.svd(H, full_matrices=False)
     keep = s > COV_RTOL * (s[0] if s.size else 0.0)
     cov = (Vt[keep].T / s[keep] ** 2) @ Vt[keep]
     if not keep.all():
         touched = np.abs(Vt[~keep]).max(axis=0) > 1e-6
         cov[touched, :] = np.inf
         cov[:, touched] = np.inf
-    return cov * np.outer(col, col)
+    return cov
+
+
+def parameter_covariance(exp, names, noise, values=None, unknowns=None, prior=None) -> np.ndarray:
+    """cov (SI) of [robot parameters `names`, method unknowns] for noise (σ_length, σ_angle),
+    with the prior sd of `names` (SI, inf where flat; None: no prior)."""
+    A, col, _, _ = _weighted(exp, names, noise, values, unknowns)
+    return _posterior(A, _precision(prior, col, len(names))) * np.outer(col, col)
+
+
+def _precision(prior, col, p: int) -> np.ndarray:
+    out = np.zeros(len(col))
+    if prior is not None:
+        e = np.asarray(prior, dtype=float)
+        finite = np.isfinite(e) & (e > 0)
+        out[:p][finite] = (col[:p][finite] / e[finite]) ** 2
+    return out
 
 
 def rigid_basis(points: np.ndarray) -> np.ndarray:
@@ -88,50 +118,88 @@ def validation_jacobian(exp, names, QV, values=None) -> tuple[np.ndarray, np.nda
     return p, Jp.reshape(-1, len(names))
 
 
+def held_parameters(exp, names) -> tuple[str, ...]:
+    """The robot parameters a calibration of `names` holds at nominal that the prior gives a
+    size: the experiment's free parameters less `names` and the measurement setup's."""
+    env = exp.method.environment(exp)
+    out = [p.name for p in exp.free if p.name not in names and p.name not in env]
+    return tuple(nm for nm, e in zip(out, exp.prior_sd(out)) if np.isfinite(e))
+
+
 def predict_accuracy(exp, names, noise, QV=None, seed: int = 0, count: int = VALIDATION_POSES,
-                     samples: int = SAMPLES) -> PredictedAccuracy:
+                     samples: int = SAMPLES, prior=None, held=None, repeatability: float = 0.0) -> PredictedAccuracy:
     """The tool-position error over the workspace after calibrating `names` on `exp`'s poses
-    with measurement noise (σ_length, σ_angle) (module docstring)."""
+    with measurement noise (σ_length, σ_angle) (module docstring). `prior`: the sd (SI) of
+    `names` (inf where flat); `held`: the parameters of the floor (default `held_parameters`),
+    each with the experiment's prior."""
     names = tuple(names)
+    held = held_parameters(exp, names) if held is None else tuple(held)
     QV = validation_poses(exp.model, count, seed) if QV is None else QV
-    cov = parameter_covariance(exp, names, noise)[: len(names), : len(names)]
+    V, p = len(QV), len(names)
+    A, col, MJ, w = _weighted(exp, names + held, noise)
+    k = len(names)
+    m = len(exp.unknowns)
+    cols_e = np.r_[np.arange(k), len(names + held) + np.arange(m)]
+    Ae, Ah = A[:, cols_e], A[:, k:k + len(held)]
+    cov = _posterior(Ae, _precision(prior, col[cols_e], k))
     rigid = exp.method.observes is JointReadings
-    pts, Jv = validation_jacobian(exp, names, QV)
+    pts, Jv = validation_jacobian(exp, names + held, QV)
+    Jv = Jv * col[None, : k + len(held)]  # scaled columns, as cov and Ah
     if rigid:
         G = rigid_basis(pts)
         Jv = Jv - G @ (G.T @ Jv)
-    V = len(QV)
-    if not np.all(np.isfinite(cov)):
+    noise_t = (float(noise[0]), float(noise[1]))
+    if not np.all(np.isfinite(cov[:k, :k])):
         inf = np.full(V, np.inf)
-        return PredictedAccuracy(np.inf, np.inf, inf, tuple(noise), exp.n_poses, V, rigid)
-    msq = np.sum((Jv @ cov) * Jv, axis=1).reshape(V, 3).sum(axis=1)
-    evals, evecs = np.linalg.eigh(cov)
+        return PredictedAccuracy(rms=np.inf, p95=np.inf, per_pose=inf, noise_rms=np.inf, floor_rms=np.inf,
+                                 repeatability=repeatability, noise=noise_t, poses=exp.n_poses, validation_poses=V,
+                                 rigid=rigid, held=held)
+    Je, Jh = Jv[:, :k], Jv[:, k:]
+    C = cov[:k, :k]
+    msq_noise = np.sum((Je @ C) * Je, axis=1).reshape(V, 3).sum(axis=1)
+    sd_h = np.asarray(exp.prior_sd(held), dtype=float) / col[k:k + len(held)] if held else np.zeros(0)
+    Mv = Jh - Je @ (cov[:k] @ (Ae.T @ Ah))  # the held parameters' effect left after the fit's answer
+    Mh = Mv * sd_h[None, :]
+    msq_floor = np.sum(Mh ** 2, axis=1).reshape(V, 3).sum(axis=1)
+    rep2 = repeatability ** 2
+    per = np.sqrt(msq_noise + msq_floor + rep2)
+    rng = np.random.default_rng(np.random.SeedSequence([seed, 5]))
+    evals, evecs = np.linalg.eigh(C)
     F = evecs * np.sqrt(np.clip(evals, 0.0, None))
-    z = np.random.default_rng(np.random.SeedSequence([seed, 5])).standard_normal((len(names), samples))
-    E = (Jv @ (F @ z)).reshape(V, 3, samples)
+    E = (Je @ (F @ rng.standard_normal((k, samples)))).reshape(V, 3, samples)
+    if held:
+        E = E + (Mh @ rng.standard_normal((len(held), samples))).reshape(V, 3, samples)
+    if repeatability:
+        E = E + rng.standard_normal((V, 3, samples)) * (repeatability / np.sqrt(3.0))
     norms = np.linalg.norm(E, axis=1)
-    return PredictedAccuracy(float(np.sqrt(msq.mean())), float(np.percentile(norms, 95)), np.sqrt(msq),
-                             tuple(noise), exp.n_poses, V, rigid)
+    return PredictedAccuracy(rms=float(np.sqrt(np.mean(per ** 2))), p95=float(np.percentile(norms, 95)), per_pose=per,
+                             noise_rms=float(np.sqrt(msq_noise.mean())), floor_rms=float(np.sqrt(msq_floor.mean())),
+                             repeatability=float(repeatability), noise=noise_t, poses=exp.n_poses,
+                             validation_poses=V, rigid=rigid, held=held)
 
 
 RANDOM_ACCURACY_SETS = 10  # random pose sets whose median predicted accuracy `identify poses` compares
 
 
 def predicted_accuracy(exp, names, seed: int, noise) -> dict:
-    """For chosen poses (`exp`): the predicted accuracy of calibrating `names` there and the
-    median over RANDOM_ACCURACY_SETS random valid pose sets of the same count
-    (SeedSequence([seed, 7])); flat, for the summary."""
+    """For chosen poses (`exp`): the predicted accuracy of calibrating `names` there (with the
+    experiment's prior and repeatability) and the median over RANDOM_ACCURACY_SETS random valid
+    pose sets of the same count (SeedSequence([seed, 7])); flat, for the summary. The total is
+    `chosen_rms`, its parts beside it."""
     names = tuple(names)
     QV = validation_poses(exp.model, VALIDATION_POSES, seed)
-    chosen = predict_accuracy(exp, names, noise, QV, seed)
+    kw = dict(prior=exp.prior_sd(names), repeatability=exp.repeatability)
+    chosen = predict_accuracy(exp, names, noise, QV, seed, **kw)
     rng = np.random.default_rng(np.random.SeedSequence([seed, 7]))
-    rand = [predict_accuracy(exp.make_poses(exp.n_poses, rng), names, noise, QV, seed)
+    rand = [predict_accuracy(exp.make_poses(exp.n_poses, rng), names, noise, QV, seed, **kw)
             for _ in range(RANDOM_ACCURACY_SETS)]
     return {"noise_length": noise[0], "noise_angle": noise[1], "validation_poses": len(QV),
             "up_to_rigid_motion": chosen.rigid, "chosen_rms": chosen.rms, "chosen_p95": chosen.p95,
+            "chosen_noise_rms": chosen.noise_rms, "chosen_floor_rms": chosen.floor_rms,
+            "repeatability": chosen.repeatability, "held": list(chosen.held),
             "random_sets": RANDOM_ACCURACY_SETS, "random_rms": float(np.median([r.rms for r in rand])),
             "random_p95": float(np.median([r.p95 for r in rand]))}
 
 
-__all__ = ["PredictedAccuracy", "RANDOM_ACCURACY_SETS", "predicted_accuracy", "parameter_covariance", "predict_accuracy", "rigid_basis",
-           "validation_jacobian", "validation_poses"]
+__all__ = ["PredictedAccuracy", "RANDOM_ACCURACY_SETS", "held_parameters", "parameter_covariance", "predict_accuracy",
+           "predicted_accuracy", "rigid_basis", "validation_jacobian", "validation_poses"]

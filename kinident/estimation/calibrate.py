@@ -17,19 +17,22 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ..analysis import Analysis, Status, analyze
+from ..analysis import Analysis, Status
 from ..errors import InputError
 from ..io import same_file
 from ..methods import Experiment, JointReadings, plan, split_setup
 from ..model import Family, Parameter, Robot, Unit
+from ..design.accuracy import PredictedAccuracy, predict_accuracy
+from ..io.quantities import Noise
+from .checks import calibrated_analysis, goodness, held_out_check, prior_check, scale_check, score_tests
 from .data import Measurements, measurements
-from .fit import Fit, correlations, covariance, fit, outliers, per_pose
-from .initial import start
-from .parameter_set import FitParameters, fit_parameters
+from .fit import Fit, correlations, covariance, outliers, per_pose
+from .parameter_set import FitParameters
+from .prior import carrier_sizes
+from .procedure import Decision, decide, fit_estimated
 from .solvers import LOSSES, SOLVERS, SolveResult
-from .simulate import project
 from .summary import calibration_dict
-from .validation import Structure, Validation, at_values, structure, validate
+from .validation import Structure, Validation, structure, validate
 
 K_SIGMA = 3.0  # outlier threshold in robust σ (per pose RMS): p ≈ 1e-5 per 3-row pose under normal noise
 
@@ -74,6 +77,7 @@ class Calibration:
     dropped: bool = False
     validation: Validation | None = None
     structure: list[Structure] = field(default_factory=list)
+    predicted: PredictedAccuracy | None = None  # at the data's poses: noise, floor, repeatability
     settings: dict = field(default_factory=dict)
     notes: list = field(default_factory=list)
     warnings: list = field(default_factory=list)
@@ -137,11 +141,10 @@ def calibrate(exp, data, *, validate=None, holdout: float | None = None, solver:
             held = replace(held, source="separate validation poses")
     if progress:
         progress(f"analysing the {meas.n_poses} data poses")
-    analysis = analysis_at(meas.experiment, meas.observation)
-    est = fit_parameters(analysis, include_weak)
+    decision = decide(meas.experiment, meas.observation, include_weak)
     if progress:
-        progress(f"fitting {len(est.names)} parameters ({solver})")
-    f = fit(meas.experiment, meas.observation, est.names, solver, loss, exp.noise, log, est=est)
+        progress(f"fitting {len(decision.parameters.names)} parameters ({solver})")
+    f, fit_notes = fit_estimated(meas.experiment, meas.observation, decision, solver, loss, log)
     flagged = outliers(f, k_sigma)
     flagged_rows = meas.rows[flagged]
     dropped = False
@@ -150,30 +153,12 @@ def calibrate(exp, data, *, validate=None, holdout: float | None = None, solver:
         if keep.size < max(exp.method.min_poses, 1):
             raise InputError(f"dropping {flagged.size} outliers leaves too few poses", "--drop-outliers")
         meas = meas.subset(keep)
-        analysis = analysis_at(meas.experiment, meas.observation)
-        est = fit_parameters(analysis, include_weak)
-        f = fit(meas.experiment, meas.observation, est.names, solver, loss, exp.noise, log, est=est)
+        decision = decide(meas.experiment, meas.observation, include_weak)
+        f, fit_notes = fit_estimated(meas.experiment, meas.observation, decision, solver, loss, log)
         dropped = True
     settings = dict(solver=solver, loss=loss, include_weak=include_weak, holdout=holdout, k_sigma=k_sigma,
                     seed=exp.seed, data=meas.source)
-    return _result(f, analysis, est, meas, flagged_rows, dropped, held, settings)
-
-
-def analysis_at(exp, obs) -> Analysis:
-    """The analysis at the data's own poses. The analysis judges the nominal robot on data it
-    would give itself (zero residual), which for external measurements is `exp.simulate()` at
-    the data's poses. Joint readings are the data themselves and do not close the nominal
-    constraint (by the very errors calibrated), and away from zero residual exact dependencies
-    (the scale of a loop) look identifiable: so the readings are first carried onto the nominal
-    constraint (simulate.project, a move of the size of the errors), with the unknowns at their
-    closed-form starts."""
-    if obs.__class__ is not JointReadings:
-        return analyze(exp)
-    e, v0, u0, _ = start(exp, obs)
-    e = at_values(replace(e, unknown_values=u0), v0)
-    Q, ok = project(e, e.model.values, u0, np.zeros(e.n_poses * e.rows_per_pose))
-    e = replace(e, Q=Q).subset(np.flatnonzero(ok)) if ok.sum() >= max(e.method.min_poses, 1) else e
-    return analyze(e)
+    return _result(f, decision, [*decision.notes, *fit_notes], meas, flagged_rows, dropped, held, settings)
 
 
 def split(exp, fraction, seed: int) -> tuple[np.ndarray, np.ndarray]:
@@ -189,9 +174,9 @@ def split(exp, fraction, seed: int) -> tuple[np.ndarray, np.ndarray]:
     return np.setdiff1d(np.arange(exp.n_poses), held), held
 
 
-def _result(f: Fit, analysis, est, meas: Measurements, flagged_rows, dropped, held: Measurements | None,
+def _result(f: Fit, decision: Decision, fit_notes, meas: Measurements, flagged_rows, dropped, held: Measurements | None,
             settings) -> Calibration:
-    exp, P, sol = f.exp, f.problem, f.solution
+    exp, P, sol, est = f.exp, f.problem, f.solution, decision.parameters
     obs = meas.observation
     cov, s2 = covariance(f)
     sd = np.sqrt(np.diag(cov))
@@ -199,7 +184,6 @@ def _result(f: Fit, analysis, est, meas: Measurements, flagged_rows, dropped, he
     names = list(est.names) + [p.name for p in exp.unknowns]
     pos = {nm: k for k, nm in enumerate(names)}
     relate = {g.carrier.name: g.text for g in est.regroupings}
-    start = P.v0
     params = []
     for p in exp.model.active_parameters:
         k = exp.model.index(p.name)
@@ -214,14 +198,19 @@ def _result(f: Fit, analysis, est, meas: Measurements, flagged_rows, dropped, he
     angle_rows = Unit.ANGLE in exp.row_units
     noise = {"length": float(np.sqrt(s2) * L),
              "angle": float(np.sqrt(s2) / P.angle_ratio) if angle_rows else None}
-    r0 = exp.residual(obs, P.v0, P.u0)
-    b, ba = per_pose(exp, r0)
+    b, ba = per_pose(exp, exp.residual(obs, P.v0, P.u0))
     a, aa = per_pose(exp, exp.residual(obs, f.values, f.unknowns))
     symbols = {p.name: p.symbol for p in list(exp.model.parameters) + list(exp.unknowns)}
     corr = [(symbols[i], symbols[j], rho) for i, j, rho in correlations(cov, names)]
     validation = None
     if held is not None:
-        validation = validate(held.experiment, held.observation, start, f.values, f.unknowns, held.source, held.rows)
+        validation = validate(held.experiment, held.observation, P.v0, f.values, f.unknowns, held.source, held.rows)
+    stated = exp.noise
+    sigma = stated if stated is not None else Noise(noise["length"], noise["angle"] or noise["length"] / L)
+    predicted = predict_accuracy(decision.analysis.experiment, est.names, sigma, seed=exp.seed,
+                                 prior=carrier_sizes(exp, est), repeatability=exp.repeatability)
+    lengths = np.array([u is Unit.LENGTH for u in exp.row_units])
+    length_rms = float(np.sqrt(np.mean(np.square(f.residual.reshape(exp.n_poses, -1)[:, lengths])))) * L
     warnings = []
     if not sol.converged:
         warnings.append(f"the {sol.solver} solver did not converge: {sol.message}")
@@ -229,23 +218,32 @@ def _result(f: Fit, analysis, est, meas: Measurements, flagged_rows, dropped, he
         warnings.append(f"{len(flagged_rows)} outlier pose(s) above {settings['k_sigma']:g}σ (rows "
                         f"{', '.join(str(int(r)) for r in flagged_rows[:12])}{'…' if len(flagged_rows) > 12 else ''}); "
                         "--drop-outliers removes them and refits")
-    if len(sol.fun) <= P.size:
-        warnings.append(f"{len(sol.fun)} residual rows for {P.size} unknowns: the fit is exact, so the noise, the σ "
+    if P.M <= P.size:
+        warnings.append(f"{P.M} residual rows for {P.size} unknowns: the fit is exact, so the noise, the σ "
                         "and the outliers cannot be estimated from the residual; measure more poses")
-    if any(p.estimated and p.status is Status.WEAK for p in params):
+    if settings["include_weak"] and any(p.estimated and p.status is Status.WEAK for p in params):
         warnings.append("● weak parameters are estimated (--include-weak): their σ is large by nature")
+    statuses = {p.name: p.status for p in decision.analysis.parameters}
+    warnings += goodness(f, length_rms) + score_tests(f, est, statuses) + scale_check(exp, f.values)
+    warnings += prior_check(exp, est, f)
+    re_notes, re_warnings = calibrated_analysis(exp, obs, f.values, f.unknowns, decision)
+    warnings += re_warnings + held_out_check(validation if exp.method.observes is not JointReadings else None,
+                                             predicted, sigma.length)
     robot = exp.method.user_robot(exp, f.values)
-    notes = list(f.notes) + list(exp.notes)
+    notes = [f"Tip: {exp.tip}."] + list(f.notes) + list(exp.notes) + list(fit_notes) + re_notes
+    if stated is None:
+        notes.append(f"no --noise stated: the prior was weighed against the noise the data show "
+                     f"({f.sigma_length * 1e6:.3g} µm)" if f.sigma_length else "no --noise stated")
     if held is not None:  # the validation file's own notes (its skipped columns)
         notes += [n for n in held.experiment.notes if n not in notes]
     if any(p.family is Family.BASE for p in est.estimated):
         notes.append("the calibrated robot's base frame is the measuring (tracker) frame's")
-    return Calibration(robot=robot, experiment=exp, analysis=analysis, estimated=est, parameters=params, unknowns=unknowns,
-                       result=sol, values=f.values, unknown_values=f.unknowns, covariance=cov, noise=noise,
-                       correlations=corr, rows=np.asarray(meas.rows), before=b, after=a, before_angle=ba, after_angle=aa,
-                       outliers=np.asarray(flagged_rows, dtype=int), dropped=dropped, validation=validation,
-                       structure=structure(exp, obs, f.values, f.unknowns), settings=settings, notes=notes,
-                       warnings=warnings)
+    return Calibration(robot=robot, experiment=exp, analysis=decision.analysis, estimated=est, parameters=params,
+                       unknowns=unknowns, result=sol, values=f.values, unknown_values=f.unknowns, covariance=cov,
+                       noise=noise, correlations=corr, rows=np.asarray(meas.rows), before=b, after=a, before_angle=ba,
+                       after_angle=aa, outliers=np.asarray(flagged_rows, dtype=int), dropped=dropped,
+                       validation=validation, structure=structure(exp, obs, f.values, f.unknowns), predicted=predicted,
+                       settings=settings, notes=notes, warnings=warnings)
 
 
 __all__ = ["Calibration", "K_SIGMA", "ParameterEstimate", "calibrate", "split"]

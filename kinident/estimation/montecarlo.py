@@ -1,6 +1,8 @@
 """Monte Carlo trials of simulate → calibrate: what accuracy a method, a pose count and a noise
-level buy, which solvers converge, whether the predicted accuracy holds, and what chosen poses
-buy over random ones.
+level buy, how often a calibration is not worse than the robot it started from, which solvers
+converge, whether the predicted accuracy holds, and what chosen poses buy over random ones.
+Every trial runs the calibration's own two steps (procedure.py): what the trials score is what
+`identify calibrate` does.
 
 Each trial t draws, from np.random.SeedSequence([seed, 3, t]), a true robot (simulate.perturb),
 random valid poses — N drawn from a pool of POOL·N valid poses made once, since making valid poses
@@ -17,25 +19,30 @@ every fit holds them) — the minimum the data define. This asks whether the
 solver found that minimum from the nominal start, whatever the model's adequacy (a ● parameter
 left out leaves a systematic residual that no solver should be blamed for).
 
-The estimated set comes from one analysis (at the first trial's nominal poses); each trial checks
-that the set still has full rank at its own poses and reanalyses when it does not.
+Not worse: the trial's accuracy after calibration is at most its accuracy before (the starting
+model: nominal, with the closed-form frames) — what a user cares about, beside the solver's status.
+
+The estimated set is decided once (procedure.decide, at the nominal poses); each trial checks that
+the set still has full rank at its own poses (the scale setter aside: the prior decides it) and
+decides again when it does not.
 """
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ..analysis import analyze
 from ..design.accuracy import predict_accuracy, validation_poses
+from ..io.quantities import Noise
 from ..kinematics import tool_pose
 from ..methods import JointReadings
 from ..model import Unit
 from ..model.parameters import unit_scales
 from .fit import fit
 from .initial import kabsch
-from .parameter_set import fit_parameters
+from .prior import carrier_sizes
+from .procedure import decide, fit_estimated, scale_setter
 from .simulate import perturb, simulate
 from .summary import monte_carlo_dict
 
@@ -59,10 +66,12 @@ class PoseSetTrials:
     name: str  # "random" or "chosen"
     poses: int
     before_rms: np.ndarray  # (K,) m, the starting model's validation error
-    predicted_rms: np.ndarray  # (K,) m, design/accuracy.py at the trial's poses
+    predicted_rms: np.ndarray  # (K,) m, design/accuracy.py at the trial's poses: all its parts
     predicted_p95: np.ndarray
+    predicted_noise: np.ndarray  # (K,) m, the noise part of it
+    predicted_floor: np.ndarray  # (K,) m, the part of the held parameters under the prior
     solvers: list[SolverTrials]
-    floor_rms: np.ndarray  # (K,) m, the error of the true robot with its held parameters nominal
+    floor_rms: np.ndarray  # (K,) m, measured: a calibration on the same poses without noise
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -92,22 +101,21 @@ class MonteCarlo:
         rows = []
         for s in self.sets:
             for st in s.solvers:
-                v = st.validation_rms[st.converged]
+                v = st.validation_rms
                 obs_rms = float(np.sqrt(np.mean(v ** 2))) if v.size else float("nan")
                 pred = float(np.sqrt(np.mean(s.predicted_rms ** 2)))
-                floor = float(np.sqrt(np.mean(s.floor_rms ** 2)))
-                both = float(np.hypot(pred, floor))
                 rows.append({
                     "poses": s.name, "count": s.poses, "solver": st.solver, "trials": int(len(st.converged)),
-                    "converged": float(np.mean(st.converged)),
+                    "not_worse": float(np.mean(v <= s.before_rms)), "converged": float(np.mean(st.converged)),
                     "before_median": float(np.median(s.before_rms)),
                     "before_p95": float(np.percentile(s.before_rms, 95)),
                     "after_median": float(np.median(v)) if v.size else float("nan"),
                     "after_p95": float(np.percentile(v, 95)) if v.size else float("nan"),
                     "after_rms": obs_rms, "predicted_rms": pred,
+                    "predicted_noise_rms": float(np.sqrt(np.mean(s.predicted_noise ** 2))),
+                    "predicted_floor_rms": float(np.sqrt(np.mean(s.predicted_floor ** 2))),
                     "predicted_over_observed": pred / obs_rms if obs_rms > 0 else float("nan"),
-                    "floor_rms": floor, "expected_rms": both,
-                    "expected_over_observed": both / obs_rms if obs_rms > 0 else float("nan"),
+                    "floor_rms": float(np.sqrt(np.mean(s.floor_rms ** 2))),
                     "iterations_median": float(np.median(st.iterations)),
                     "seconds_median": float(np.median(st.seconds))})
         return rows
@@ -142,11 +150,12 @@ def run(exp, trials: int, errors, noise, solvers, chosen=None, seed: int = 0, pr
     """K trials on `exp`'s method and pose count (module docstring). `chosen`: an Experiment at
     chosen poses (same method) measured on the same true robots, fitted with the first solver."""
     t0 = time.perf_counter()
+    exp = replace(exp, noise=Noise(*noise))  # the trials' noise, stated: every fit weighs with it
+    chosen = None if chosen is None else replace(chosen, noise=exp.noise)
     N = exp.n_poses
     QV = validation_poses(exp.model, validation_count, seed)
     rigid = exp.method.observes is JointReadings
-    est = fit_parameters(analyze(exp))
-    names = est.names
+    first = decide(exp, exp.simulate())
     pool = exp.make_poses(POOL * N, np.random.default_rng(np.random.SeedSequence([seed, 8])))
     sets = [("random", None, list(solvers))] + ([("chosen", chosen, [solvers[0]])] if chosen is not None else [])
     records = {name: [] for name, _, _ in sets}  # pose set -> one _SetTrial per trial
@@ -159,32 +168,37 @@ def run(exp, trials: int, errors, noise, solvers, chosen=None, seed: int = 0, pr
         for name, fixed, sv in sets:
             base = pool.subset(np.sort(rng.choice(POOL * N, N, replace=False))) if fixed is None else fixed
             data_exp, obs = simulate(base, truth, noise, rng, fixed_poses=fixed is not None)
-            use, uset = names, est
-            if not _full_rank(data_exp, obs, use):
-                uset = fit_parameters(analyze(base))
-                use = uset.names
-                warnings.append(f"trial {t + 1} ({name} poses): the estimated set lost rank and was reanalysed")
-            pa = predict_accuracy(base, use, noise, QV, seed, samples=100)  # the p95 of each trial: ±2%
-            idx = [data_exp.model.index(n) for n in use]
+            decision = first
+            setter = scale_setter(decision.analysis)
+            if not _full_rank(data_exp, obs, [n for n in decision.parameters.names if n != setter]):
+                decision = decide(base, base.simulate())
+                warnings.append(f"trial {t + 1} ({name} poses): the estimated set lost rank and was decided again")
+            est = decision.parameters
+            prior = carrier_sizes(base, est)
+            pa = predict_accuracy(base, est.names, noise, QV, seed, samples=100, prior=prior,
+                                  repeatability=base.repeatability)  # the p95 of each trial: ±2%
+            idx = [data_exp.model.index(n) for n in est.names]
             near = data_exp.model.values  # the held parameters where every fit holds them, the others true
             near[idx] = truth[idx]
-            ref = fit(data_exp, obs, use, "lm", "linear", noise, at=(near, data_exp.unknown_values)).solution.cost
+            ref = fit(data_exp, obs, est.names, "lm", "linear", noise, at=(near, data_exp.unknown_values),
+                      prior=prior).solution.cost
             clean_exp, clean = simulate(data_exp, truth, (0.0, 0.0), rng, fixed_poses=True)
-            fc = fit(clean_exp, clean, use, "lm", "linear", noise, at=(near, data_exp.unknown_values))
+            fc = fit(clean_exp, clean, est.names, "lm", "linear", noise, at=(near, data_exp.unknown_values), prior=prior)
             runs, before = {}, None
             for solver in sv:
                 s0 = time.perf_counter()
-                f = fit(data_exp, obs, use, solver, "linear", noise, est=uset)
+                f, _ = fit_estimated(data_exp, obs, decision, solver)
                 sec = time.perf_counter() - s0
                 if before is None:
                     before = _rms(tool_error(f.exp, QV, f.problem.v0, truth, rigid))
                 lr = np.array([u is Unit.LENGTH for u in f.exp.row_units] * f.exp.n_poses)
                 ok = f.solution.converged and f.solution.cost <= ref * (1.0 + CONVERGED_COST) + 1e-300
                 runs[solver] = _SolverRun(converged=ok, iterations=f.solution.iterations,
-                                          fit_rms=_rms(f.solution.fun[lr]) * f.exp.model.reach,
+                                          fit_rms=_rms(f.residual[lr]) * f.exp.model.reach,
                                           validation_rms=_rms(tool_error(f.exp, QV, f.values, truth, rigid)),
                                           seconds=sec)
             records[name].append(_SetTrial(before=before, predicted=pa.rms, predicted_p95=pa.p95,
+                                           predicted_noise=pa.noise_rms, predicted_floor=pa.floor_rms,
                                            floor=_rms(tool_error(fc.exp, QV, fc.values, truth, rigid)), runs=runs))
     out_sets = []
     for name, fixed, sv in sets:
@@ -192,14 +206,17 @@ def run(exp, trials: int, errors, noise, solvers, chosen=None, seed: int = 0, pr
         st = [SolverTrials(solver=s, converged=_col(rec, s, "converged", bool), iterations=_col(rec, s, "iterations", int),
                            fit_rms=_col(rec, s, "fit_rms"), validation_rms=_col(rec, s, "validation_rms"),
                            seconds=_col(rec, s, "seconds")) for s in sv]
+        field_of = lambda f: np.array([getattr(r, f) for r in rec])  # noqa: E731
         out_sets.append(PoseSetTrials(name=name, poses=N if fixed is None else fixed.n_poses,
-                                      before_rms=np.array([r.before for r in rec]),
-                                      predicted_rms=np.array([r.predicted for r in rec]),
-                                      predicted_p95=np.array([r.predicted_p95 for r in rec]), solvers=st,
-                                      floor_rms=np.array([r.floor for r in rec])))
+                                      before_rms=field_of("before"), predicted_rms=field_of("predicted"),
+                                      predicted_p95=field_of("predicted_p95"),
+                                      predicted_noise=field_of("predicted_noise"),
+                                      predicted_floor=field_of("predicted_floor"), solvers=st,
+                                      floor_rms=field_of("floor")))
+    est = first.parameters
     return MonteCarlo(robot=exp.model.name, method=exp.method.name, trials=trials, poses=N, errors=errors,
-                      noise=tuple(noise), seed=seed, validation_poses=validation_count, rigid=rigid, estimated=names,
-                      regroupings=tuple(g.text for g in est.regroupings), sets=out_sets,
+                      noise=tuple(noise), seed=seed, validation_poses=validation_count, rigid=rigid,
+                      estimated=est.names, regroupings=tuple(g.text for g in est.regroupings), sets=out_sets,
                       seconds=time.perf_counter() - t0, warnings=warnings, angle_rows=Unit.ANGLE in exp.row_units)
 
 
@@ -221,6 +238,8 @@ class _SetTrial:
     before: float  # m, the starting model's validation error
     predicted: float
     predicted_p95: float
+    predicted_noise: float
+    predicted_floor: float
     floor: float
     runs: dict  # solver -> _SolverRun
 

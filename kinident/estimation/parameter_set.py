@@ -68,7 +68,9 @@ def fit_parameters(analysis, include_weak: bool = False) -> FitParameters:
     for row in analysis.parameters:
         p, st = row.parameter, row.status
         statuses[p.name] = st
-        if st is Status.IDENTIFIABLE and p.name in left:
+        if st in (Status.COMBINATION, Status.WEAK) and q2 is not None and p.name in q2.names:  # kept instead of a partner (ties.py)
+            estimated.append(p)
+        elif st is Status.IDENTIFIABLE and p.name in left:
             movers = ", ".join(records[m].symbol if m in records else m
                                for m in q2.verdicts[p.name].absorbed_by) if p.name in q2.verdicts else ""
             held[p.name] = "○ but absorbed for finite moves" + (f" by {movers}" if movers else "") + ": stays nominal"

@@ -21,7 +21,7 @@ LENGTH_UNITS = {"m": 1.0, "mm": 1e-3}
 ANGLE_UNITS = {"deg": math.pi / 180.0, "rad": 1.0}
 TOP_KEYS = {"name", "convention", "units", "joints", "base", "tool", "source", "configurations", "loop", "defaults"}
 JOINT_KEYS = {"type", "alpha", "a", "theta", "d", "beta", "limits", "passive", "gain", "compliance"}
-DEFAULT_KEYS = {"point", "points", "plane", "rod", "rods", "placement", "handle"}
+DEFAULT_KEYS = {"point", "points", "plane", "rod", "rods", "placement", "handle", "repeatability"}
 
 
 class _Loader(yaml.SafeLoader):
@@ -306,7 +306,7 @@ def _defaults(raw, u: _Units, at) -> dict:
         if not any(normal):
             raise InputError("the normal must not be zero", at(f"{w}.plane"))
         out["plane"] = (*normal, u.length(h, at(f"{w}.plane[3]")))
-    for key in ("rod", "handle"):
+    for key in ("rod", "handle", "repeatability"):
         if key in raw:
             v = u.length(raw[key], at(f"{w}.{key}"))
             if v < 0:

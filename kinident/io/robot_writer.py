@@ -103,7 +103,29 @@ def robot_yaml(robot: Robot, comment: str = "", tidy: bool = False) -> str:
         for name, q in robot.configurations.items():
             vals = [v / (A if j.type == "R" else L) for v, j in zip(q, robot.joints)]
             out.append(f"  {_fmt(str(name))}: {_fmt(vals, digits)}")
+    if robot.defaults:  # the method settings the file declares (the rod, the point...), back in file units
+        out.append("defaults:")
+        for key, value in _defaults_in_units(robot.defaults, L, A).items():
+            out.append(f"  {key}: {_fmt(value, digits)}")
     return "\n".join(out) + "\n"
+
+
+def _defaults_in_units(defaults: dict, L: float, A: float) -> dict:
+    """`defaults:` (SI) in the file's units: lengths / L; the placement's two angles / A."""
+    out = {}
+    for key, value in defaults.items():
+        if key == "placement":
+            a0, l0, t1, d1 = value
+            out[key] = [a0 / A, l0 / L, t1 / A, d1 / L]
+        elif key == "plane":
+            out[key] = [*value[:3], value[3] / L]
+        elif key == "points":
+            out[key] = [[v / L for v in p] for p in value]
+        elif isinstance(value, (list, tuple)):
+            out[key] = [v / L for v in value]
+        else:
+            out[key] = value / L
+    return out
 
 
 WRITERS = {".yaml": robot_yaml, ".yml": robot_yaml}

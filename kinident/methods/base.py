@@ -126,6 +126,22 @@ class Method:
         rows = self.tool_rows(exp, obs, values, unknowns, Jp, Jr, w)
         return MethodJacobian(rows, self.unknown_columns(exp, obs, values, unknowns, p), self.row_units(exp))
 
+    def tip(self, exp: Experiment) -> str:
+        """Where the measured point (or the contact tip) is, in one line: reports state it first."""
+        if exp.settings.get("tip"):
+            return exp.settings["tip"]
+        m = exp.model
+        xyz = ", ".join(f"{v:g}" for v in m.tool_xyz)
+        if m.tool_rpy is None:
+            return f"the tool point ({xyz}) m in the last frame" if any(m.tool_xyz) else "the last frame's origin"
+        rpy = ", ".join(f"{np.degrees(v):g}" for v in m.tool_rpy)
+        return f"the tool frame at ({xyz}) m, rpy ({rpy})° in the last frame"
+
+    def environment(self, exp: Experiment) -> set[str]:
+        """The model parameters that describe the measurement setup, not the robot (a tracker
+        frame, a marker, a door's hinge): a calibration puts no tolerance prior on them."""
+        return set()
+
     def user_robot(self, exp: Experiment, values: np.ndarray) -> Robot:
         """The user's robot (`exp.robot`) carrying the model parameter values `values`
         (`exp.model.all_parameter_names` order): what the method added to the robot is taken

@@ -26,7 +26,7 @@ from ..model import Family, Joint, Unit, convert
 from ..model.rotations import left_jacobian_inverse, rotation_log
 from .base import Method, MethodModel
 from .checks import mismatch
-from .contact import NOTES_ROD, last_d, with_rod
+from .contact import last_d, rod_of, tip_text, with_rod
 from .defaults import ATTEMPTS, DERIVE_SEED, LOOSE_RATE, SAMPLES, derived_note
 from .options import Options, length, option, vector
 
@@ -41,8 +41,8 @@ class ClosedLoopOptions(Options):
                                      metavar="A0,a0,T1,d1")
     handle: float | None = option(help=f"handle offset a_n from the hinge axis, m (default {HANDLE})",
                                   parse=length, metavar="M")
-    rod: float | None = option(help=f"rod along the last arm z axis, m (default {NOTES_ROD}); known (a known "
-                               "length can fix the scale)", parse=length, metavar="M")
+    rod: float | None = option(help="rod along the last arm z axis, m (default: the robot file's `defaults: rod`, "
+                               "else none); known (a known length can fix the scale)", parse=length, metavar="M")
 
 
 def _hinge_target(rng):
@@ -56,20 +56,23 @@ def _hinge_target(rng):
     return target
 
 
-def hinge_model(arm, placement, handle: float, name: str):
+def hinge_model(arm, placement, handle: float, name: str, link=(0.0, 0.0)):
     """The loop's model: the arm (with its rod) placed by row 1 = `placement` (α0, a0, θ1, d1;
-    SI) relative to the hinge frame, and a passive row n+1 for the handle."""
+    SI) relative to the hinge frame, and a passive row n+1 for the handle. `link` = (a, α): the
+    arm's own last link beyond its last joint frame (a DH arm's a_n, α_n), which the handle row
+    carries (α_n = α, a_n = a + handle), so that it stays a parameter of the loop."""
     a0, l0, t1, d1 = placement
     first = replace(arm.joints[0], alpha=a0, a=l0, theta=t1, d=d1)
-    hinge = Joint("R", a=handle, d=0.0, alpha=0.0, theta=0.0, limits=(-np.pi, np.pi), passive=True)
+    hinge = Joint("R", a=handle + link[0], d=0.0, alpha=link[1], theta=0.0, limits=(-np.pi, np.pi), passive=True)
     return replace(arm, name=name, joints=(first, *arm.joints[1:], hinge), tool_xyz=(0.0, 0.0, 0.0), tool_rpy=None)
 
 
-def hinge_placement(arm, handle: float, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def hinge_placement(arm, handle: float, Q: np.ndarray, link=(0.0, 0.0)) -> tuple[np.ndarray, np.ndarray]:
     """Row-1 placements (K, 4) that put the hinge axis on the handle's axis at configurations
     Q (K, n) of the arm (q1 = 0), and how far (K,) the loop then is from closing there.
 
-    In frame 1 the handle frame H is F(q2..qn)·Tx(handle); its z axis is the hinge axis. The
+    In frame 1 the handle frame H is F(q2..qn)·Rx(α)·Tx(a + handle) (`link` = (a, α), see
+    hinge_model); its z axis is the hinge axis. The
     MDH row 1 Rx(α0)·Tx(a0)·Rz(θ1)·Tz(d1) runs from the hinge (world) frame along the common
     normal of the hinge axis and axis 1, so the world origin is the foot of that normal on the
     hinge axis; the loop closes at Q when that foot is H's origin, and the distance along the
@@ -79,8 +82,8 @@ def hinge_placement(arm, handle: float, Q: np.ndarray) -> tuple[np.ndarray, np.n
     Q = Q.copy()
     Q[:, 0] = 0.0
     w = walk(bare, Q)
-    o = w.origin + handle * w.axes[0]
-    u = w.axes[2]
+    o = w.origin + (handle + link[0]) * w.axes[0]
+    u = np.cos(link[1]) * w.axes[2] - np.sin(link[1]) * w.axes[1]  # Rx(α)·z
     ez = np.array([0.0, 0.0, 1.0])
     b = u[:, 2]
     uo = np.einsum("ij,ij->i", u, o)
@@ -103,19 +106,19 @@ def hinge_placement(arm, handle: float, Q: np.ndarray) -> tuple[np.ndarray, np.n
 
 
 @lru_cache(maxsize=32)
-def derived_placement(arm, handle: float, name: str) -> tuple[float, float, float, float] | None:
+def derived_placement(arm, handle: float, name: str, link=(0.0, 0.0)) -> tuple[float, float, float, float] | None:
     """A hinge placement (SI) whose loop IK closes most often from random starts, among the
     PLACEMENT_CANDIDATES closest to closing of SAMPLES sampled arm configurations."""
     rng = np.random.default_rng(DERIVE_SEED)
     Q = random_configurations(arm, SAMPLES, rng)
-    pl, miss = hinge_placement(arm, handle, Q)
+    pl, miss = hinge_placement(arm, handle, Q, link)
     order = np.argsort(miss, kind="stable")[:PLACEMENT_CANDIDATES]
     best, best_rate = None, LOOSE_RATE - 1e-12
     for k in order:
         cand = (round(float(np.degrees(pl[k, 0])), 2), round(float(pl[k, 1]), 4),
                 round(float(np.degrees(pl[k, 2])), 2), round(float(pl[k, 3]), 4))
         si = (np.radians(cand[0]), cand[1], np.radians(cand[2]), cand[3])
-        model = hinge_model(arm, si, handle, name)
+        model = hinge_model(arm, si, handle, name, link)
         p_t, R_t = _hinge_target(rng)(ATTEMPTS)
         active = np.r_[np.ones(model.n - 1, bool), False]
         _, ok = ik_attempts(model, p_t, R_t, random_configurations(model, ATTEMPTS, rng), np.zeros(ATTEMPTS), active)
@@ -140,9 +143,9 @@ class ClosedLoop(Method):
             if robot.tool_rpy is None:
                 raise InputError("a closed loop needs a tool frame (xyz and rpy) that closes on the base", "tool")
             return MethodModel(robot.with_families(Family.TOOL), settings={"loop": "general"})
-        arm = convert(robot, "mdh")
+        arm, link = _arm(robot)
         handle = options.handle if options.handle is not None else robot.defaults.get("handle", HANDLE)
-        rod = options.rod if options.rod is not None else robot.defaults.get("rod", NOTES_ROD)
+        rod, rod_from = rod_of(options, robot)
         arm = with_rod(arm, rod)
         notes = []
         if options.placement is not None:
@@ -151,22 +154,37 @@ class ClosedLoop(Method):
         elif robot.defaults.get("placement") is not None:
             pl, origin = tuple(robot.defaults["placement"]), "robot"
         else:
-            pl, origin = derived_placement(arm, handle, f"{robot.name}+hinge"), "derived"
+            pl, origin = derived_placement(arm, handle, f"{robot.name}+hinge", link), "derived"
             if pl is None:
                 raise InputError(f"found no hinge placement that {robot.name}'s arm can close a loop with (the "
                                  f"handle {handle:g} m off the hinge axis); give --placement", "--placement")
             notes.append(derived_note(f"The hinge placement (α0, a0, θ1, d1) = ({_placement_text(pl)})", robot.name,
                                       "--placement"))
-        model = hinge_model(arm, pl, handle, f"{robot.name}+hinge")
+        model = hinge_model(arm, pl, handle, f"{robot.name}+hinge", link)
         n = model.n
         rod_param = last_d(arm)
         hinge_angle = model.joint_variable(n - 1)
-        notes.insert(0, f"{hinge_angle.symbol} is the hinge angle: computed from the loop, not measured. "
-                        f"{rod_param.symbol} = {model.joints[n - 2].d:g} m (the rod) is the known length.")
+        handle_row = [p for p in model.parameters if p.joint == n and p.family in (Family.A, Family.ALPHA)]
+        known_text = f" {rod_param.symbol} = {model.joints[n - 2].d:g} m (the rod) is the known length." if rod else ""
+        notes.insert(0, f"{hinge_angle.symbol} is the hinge angle: computed from the loop, not measured.{known_text}")
+        if any(link):
+            notes.append(f"{', '.join(p.symbol for p in handle_row)} carry the arm's own last link (DH a{robot.n} = "
+                         f"{link[0]:g} m, α{robot.n} = {np.degrees(link[1]):g}°) with the handle: only their sum with "
+                         "the handle is seen, and the arm's part is written back with the handle at its nominal.")
         settings = {"loop": "hinge", "placement": [float(v) for v in pl], "placement_from": origin,
-                    "handle": handle, "rod": rod}
-        return MethodModel(model, known={rod_param.name: model.joints[n - 2].d}, computed=(hinge_angle.name,),
-                           settings=settings, notes=tuple(notes))
+                    "handle": handle, "rod": rod, "link": [float(v) for v in link],
+                    "tip": tip_text(arm, rod, rod_from) + f"; the handle {handle:g} m beyond it, off the hinge axis"}
+        known = {rod_param.name: model.joints[n - 2].d} if rod else {}
+        return MethodModel(model, known=known, computed=(hinge_angle.name,), settings=settings, notes=tuple(notes))
+    def environment(self, exp):
+        """A door loop's row 1 places the arm relative to the hinge, and the handle row is the
+        door's (with a DH arm's own a_n, α_n folded in): the setup, not the robot."""
+        if self.general(exp):
+            return set()
+        n = exp.model.n
+        return {p.name for p in exp.model.active_parameters if p.joint in (1, n)
+                and p.family in (Family.A, Family.ALPHA, Family.THETA, Family.D)}
+
     def general(self, exp) -> bool:
         return exp.settings["loop"] == "general"
 
@@ -201,7 +219,7 @@ class ClosedLoop(Method):
         arm keeps its own; the handle replaces the arm's tool in the model, so the tool stays."""
         if self.general(exp):
             return super().user_robot(exp, values)
-        arm = convert(exp.robot, "mdh")
+        arm, link = _arm(exp.robot)
         placement = {p.name for p in arm.parameters if p.joint == 1 and p.family in
                      (Family.A, Family.ALPHA, Family.THETA, Family.D)}
         rod = exp.settings["rod"]
@@ -209,7 +227,14 @@ class ClosedLoop(Method):
         own = set(arm.all_parameter_names) - placement
         out = {nm: float(v) - (rod if nm == dn else 0.0) for nm, v in zip(exp.model.all_parameter_names, values)
                if nm in own and exp.model.parameter(nm).family is not Family.TOOL}
-        return convert(arm.with_values(out), exp.robot.convention)
+        robot = convert(arm.with_values(out), exp.robot.convention)
+        if exp.robot.convention != "dh":
+            return robot
+        n, m = exp.robot.n, exp.model
+        a_n = float(values[m.index(f"a{n}")]) - exp.settings["handle"]  # the handle row carries the arm's a_n, α_n
+        last = replace(robot.joints[-1], a=a_n, alpha=float(values[m.index(f"alpha{n}")]))
+        return replace(robot, joints=(*robot.joints[:-1], last), tool_xyz=exp.robot.tool_xyz,
+                       tool_rpy=exp.robot.tool_rpy)
 
     def make_poses(self, exp, count: int, rng):
         model = exp.model
@@ -236,7 +261,7 @@ class ClosedLoop(Method):
                 f"with the handle {s['handle']:g} m off the hinge axis (IK from random starts within the joint "
                 "limits found too few closures)")
         arm = replace(exp.model, joints=exp.model.joints[:-1])
-        other = derived_placement(arm, s["handle"], exp.model.name)
+        other = derived_placement(arm, s["handle"], exp.model.name, tuple(s["link"]))
         if other is not None and not np.allclose(other, s["placement"]):
             text += f"; try --placement {_placement_option(other)}"
         return text
@@ -247,6 +272,18 @@ class ClosedLoop(Method):
         angle = float(np.max(np.abs(r[:, 3:])))
         return mismatch(exp, source, length, angle, what="the loop does not close",
                         hint="are these poses of another loop, placement or robot?", strict=strict)
+
+
+def _arm(robot):
+    """(the arm in MDH rows, `link`): a DH arm's last link (a_n, α_n, beyond its last joint
+    frame) is taken out of the rows, for the handle row to carry (hinge_model); the arm's own
+    tool is the handle's in a door loop."""
+    if robot.convention != "dh":
+        return convert(robot, "mdh"), (0.0, 0.0)
+    last = robot.joints[-1]
+    bare = replace(robot, joints=(*robot.joints[:-1], replace(last, a=0.0, alpha=0.0)), tool_xyz=(0.0, 0.0, 0.0),
+                   tool_rpy=None)
+    return convert(bare, "mdh"), (float(last.a), float(last.alpha))
 
 
 def _placement_text(pl) -> str:

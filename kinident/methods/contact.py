@@ -20,7 +20,32 @@ from .defaults import derived_note, point_for, points_for, workspace
 ROD_MATCH = 1e-9  # m: a poses file's rod equals a given rod within this (17-digit files are exact)
 
 NOTES_POINT = (0.6, -0.4, 0.3)  # the reference tables' point, metres (docs/reference-tables.md)
-NOTES_ROD = 0.1  # the reference tables' probe rod, d6 = 0.1 m along the last z axis
+ROD_HELP = ("probe rod length along the last z axis, m (default: the robot file's `defaults: rod`, else none: the "
+            "tip is the robot's own tool point); known (a known length can fix the scale)")
+
+
+def rod_of(options, robot) -> tuple[float, str]:
+    """The probe rod (m) and where it comes from: --rod, the robot file's `defaults: rod`, or
+    none (0: the tip is the robot's own tool point). A rod is never assumed: a robot file whose
+    d_n already reaches the tip would come back scaled by (d_n + rod)/d_n."""
+    if options.rod is not None:
+        return float(options.rod), "--rod"
+    if robot.defaults.get("rod") is not None:
+        return float(robot.defaults["rod"]), "the robot file"
+    return 0.0, "none"
+
+
+def tip_text(model, rod: float, origin: str) -> str:
+    """One line: where the contact tip is (reports state it first)."""
+    dn = last_d(model)
+    tool = model.tool_xyz
+    at = (f"the tool point ({', '.join(f'{v:g}' for v in tool)}) m of the last frame" if any(tool)
+          else "the last frame's origin")
+    if rod == 0.0:
+        why = "no probe rod (the robot file declares none; --rod adds one)" if origin == "none" else "no probe rod"
+        return f"{at}, {dn.symbol} = {model.joints[-1].d:g} m: {why}"
+    return (f"{at} with {dn.symbol} = {model.joints[-1].d:g} m, of it the probe rod {rod:g} m along the last joint "
+            f"axis (from {origin})")
 
 
 def last_d(robot):
@@ -56,13 +81,14 @@ class PointContact(Method):
 
     point_option = "--point"  # the option that names the touched point(s)
 
-    def contacts(self, robot, options) -> tuple[list, list, bool]:
-        """(points, rods, rod known) for these options on this robot; points None when neither
-        the options nor the robot file give them (then they are derived from the workspace)."""
+    def contacts(self, robot, options) -> tuple[list, list, bool, str]:
+        """(points, rods, rod known, where the rods come from) for these options on this robot;
+        points None when neither the options nor the robot file give them (then they are derived
+        from the workspace)."""
         raise NotImplementedError
 
     def model(self, robot, options) -> MethodModel:
-        points, rods, rod_known = self.contacts(robot, options)
+        points, rods, rod_known, rod_from = self.contacts(robot, options)
         model = with_rod(robot, rods[0])
         derived = points is None
         if derived:
@@ -87,7 +113,7 @@ class PointContact(Method):
             notes.append(derived_note(f"The touched point{'s' if many else ''} {text} m", robot.name,
                                       self.point_option, plural=many))
         settings = {"points": [list(p) for p in points], "rods": list(rods),
-                    "points_from": "derived" if derived else "given"}
+                    "points_from": "derived" if derived else "given", "tip": tip_text(model, rods[0], rod_from)}
         return MethodModel(model, unknowns, np.array(points, dtype=float).reshape(-1), known, (), settings,
                            tuple(notes))
 
@@ -184,4 +210,4 @@ class PointContact(Method):
         return Jn.reshape(3 * N, m)
 
 
-__all__ = ["NOTES_POINT", "NOTES_ROD", "PointContact", "last_d", "split", "with_rod"]
+__all__ = ["NOTES_POINT", "PointContact", "ROD_HELP", "last_d", "rod_of", "split", "tip_text", "with_rod"]

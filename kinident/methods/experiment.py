@@ -27,7 +27,7 @@ POSE_CHUNK = 8192  # poses made per IK batch: bounds its memory (~30 MB) and let
 
 # The keyword arguments of `experiment` that say how the model is built (`plan`) and which
 # attach its poses (`attach_poses`): the convenience forms of the algorithms split on them.
-PLAN_KEYS = ("fix", "seed", "convention", "gains", "compliance", "tip", "root", "noise", "prior")
+PLAN_KEYS = ("fix", "seed", "convention", "gains", "compliance", "tip", "root", "noise", "prior", "repeatability")
 POSE_KEYS = ("poses", "poses_file", "group", "rod", "rows_of", "progress")
 
 
@@ -51,6 +51,7 @@ class Experiment:
     seed: int = 0
     noise: Noise | None = None  # the stated measurement noise (None: estimated from the residual)
     prior: Sizes = field(default_factory=lambda: sizes(DEFAULT_PRIOR, "--errors"))  # the robot's errors
+    repeatability: float = 0.0  # m, the RMS of the robot's return error (a floor no model removes)
     source: str = ""  # where the poses came from
     notes: tuple[str, ...] = ()
     warnings: tuple[str, ...] = field(default=())
@@ -69,6 +70,11 @@ class Experiment:
     @property
     def n_poses(self) -> int:
         return self.Q.shape[0]
+
+    @property
+    def tip(self) -> str:
+        """Where the measured point, or the contact tip, is (one line)."""
+        return self.method.tip(self)
 
     @cached_property
     def row_units(self) -> tuple[Unit, ...]:
@@ -131,7 +137,20 @@ class Experiment:
     def setup(self) -> dict:
         """The `plan` arguments that rebuild this experiment's model on `self.robot` (whose
         convention, gains and compliance are already applied)."""
-        return dict(fix=self.fixed or None, seed=self.seed, noise=self.noise, prior=self.prior)
+        return dict(fix=self.fixed or None, seed=self.seed, noise=self.noise, prior=self.prior,
+                    repeatability=self.repeatability)
+
+    def prior_sd(self, names) -> np.ndarray:
+        """(p,) the tolerance prior's sd (SI) of model parameters `names`: the prior's size for
+        their unit kind; inf (flat) for the measurement setup's parameters (a tracker frame, a
+        marker, a door's hinge: `Method.environment`) and for kinds the prior gives no size."""
+        env = self.method.environment(self)
+        out = np.full(len(names), np.inf)
+        for k, nm in enumerate(names):
+            e = self.prior.of(self.model.parameter(nm).unit)
+            if nm not in env and e:
+                out[k] = e
+        return out
 
     def without_untouched_points(self) -> tuple["Experiment", list[int]]:
         """The experiment without the unknown points that no pose touches (their unknowns leave
@@ -160,7 +179,7 @@ class Experiment:
 
 def plan(robot, method=None, options=None, *, fix=None, seed: int = 0, convention: str | None = None,
          gains: bool = False, compliance: bool = False, tip: str | None = None, root: str | None = None,
-         noise=None, prior=None) -> Experiment:
+         noise=None, prior=None, repeatability=None) -> Experiment:
     """The experiment before its poses (N = 0): robot, method, options, known parameters, the
     model, the unknowns and the settings, all validated. `experiment` adds the poses."""
     robot = prepare_robot(robot, convention, gains, compliance, tip, root)
@@ -183,13 +202,14 @@ def plan(robot, method=None, options=None, *, fix=None, seed: int = 0, conventio
                       fixed=fixed, computed=tuple(mm.computed), settings=dict(mm.settings),
                       Q=np.zeros((0, model.n)), group=np.zeros(0, dtype=int), rod=np.zeros(0), seed=seed,
                       noise=None if noise is None else noise_sizes(noise, model.reach),
-                      prior=sizes(DEFAULT_PRIOR if prior is None else prior, "--errors"), notes=tuple(notes))
+                      prior=sizes(DEFAULT_PRIOR if prior is None else prior, "--errors"),
+                      repeatability=_repeatability(repeatability, robot), notes=tuple(notes))
 
 
 def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=None, rod=None,
                poses_file=None, seed: int = 0, convention: str | None = None, gains: bool = False,
                compliance: bool = False, tip: str | None = None, root: str | None = None, noise=None,
-               prior=None, rows_of: str | None = None, progress=None) -> Experiment:
+               prior=None, repeatability=None, rows_of: str | None = None, progress=None) -> Experiment:
     """Build and validate an experiment.
 
     `robot`: a `Robot`, a built-in name, a YAML path, or a URDF path with the chain from `root` to
@@ -199,7 +219,9 @@ def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=
     value} or "NAME=VALUE" strings. `convention`: convert the robot first; `gains`, `compliance`:
     switch on the joint gains and the joint compliance under gravity. `noise`: the measurement
     noise ("20um" or "20um,0.01deg"; None: estimated from the residual where needed). `prior`:
-    how far the real robot may be from nominal ("1mm,0.1deg", the default). `poses`: a count of
+    how far the real robot may be from nominal ("1mm,0.1deg", the default). `repeatability`: the
+    RMS of the robot's return error ("0.1mm"; default the robot file's `defaults: repeatability`,
+    else 0), a floor of the predicted accuracy. `poses`: a count of
     random valid poses (default: the method's) or an (N, n) array with optional `group`/`rod`;
     or `poses_file`. Poses given are checked against the method (`Method.check_poses`): a gross
     mismatch in a poses file is an error naming the file; anything less, or in an array, a
@@ -207,7 +229,7 @@ def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=
     read. `rows_of`: the file an array of poses was read from, so that errors name its rows.
     """
     exp = plan(robot, method, options, fix=fix, seed=seed, convention=convention, gains=gains,
-               compliance=compliance, tip=tip, root=root, noise=noise, prior=prior)
+               compliance=compliance, tip=tip, root=root, noise=noise, prior=prior, repeatability=repeatability)
     return attach_poses(exp, poses, poses_file=poses_file, group=group, rod=rod, rows_of=rows_of, progress=progress)
 
 
@@ -235,6 +257,19 @@ def as_experiment(exp, method, options, setup: dict, **pose_defaults) -> Experim
         if pose_kw.get(k) is None and pose_kw.get("poses_file") is None:
             pose_kw[k] = v
     return attach_poses(plan(exp, method, options, **plan_kw), **pose_kw)
+
+
+def _repeatability(value, robot: Robot) -> float:
+    """The repeatability in m: given ("0.1mm" or metres), else the robot file's, else 0."""
+    if value is None:
+        return float(robot.defaults.get("repeatability", 0.0))
+    if isinstance(value, (int, float, np.floating)) and not isinstance(value, bool):
+        v = float(value)
+        if not np.isfinite(v) or v < 0 or v > MAX_LENGTH:
+            raise InputError(f"must be a length between 0 and {MAX_LENGTH:g} m, got {value!r}", "--repeatability")
+        return v
+    s = sizes(value, "--repeatability", need_length=True)
+    return float(s.length)
 
 
 def default_method(robot: Robot) -> str:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .contact import NOTES_ROD, PointContact
+from .contact import ROD_HELP, PointContact, rod_of
 from .options import Options, length, option, vector
 
 
@@ -19,8 +19,7 @@ class FixedPointOptions(Options):
     point: tuple | None = option(help="the touched point x,y,z in metres (default: the robot file's, else derived "
                                  "from the robot's workspace); unknown to the calibration, it is only used to "
                                  "make poses", parse=vector(3), metavar="X,Y,Z")
-    rod: float | None = option(help=f"probe rod length along the last z axis, m (default {NOTES_ROD}); "
-                               "known (a known length can fix the scale)", parse=length, metavar="M")
+    rod: float | None = option(help=ROD_HELP, parse=length, metavar="M")
 
 
 class FixedPoint(PointContact):
@@ -30,5 +29,5 @@ class FixedPoint(PointContact):
 
     def contacts(self, robot, options):
         point = options.point or robot.defaults.get("point")
-        rod = options.rod if options.rod is not None else robot.defaults.get("rod", NOTES_ROD)
-        return None if point is None else [tuple(point)], [rod], True
+        rod, origin = rod_of(options, robot)
+        return None if point is None else [tuple(point)], [rod], True, origin

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .contact import NOTES_ROD, PointContact
+from .contact import ROD_HELP, PointContact, rod_of
 from .options import Options, length, option, points
 
 
@@ -12,8 +12,7 @@ class MultiPointOptions(Options):
     points: tuple | None = option(help="the touched points as x,y,z;x,y,z;... in metres (default: the robot "
                                   "file's, else two derived from the robot's workspace)", parse=points,
                                   metavar="X,Y,Z;...")
-    rod: float | None = option(help=f"probe rod length along the last z axis, m (default {NOTES_ROD}); "
-                               "known (a known length can fix the scale)", parse=length, metavar="M")
+    rod: float | None = option(help=ROD_HELP, parse=length, metavar="M")
 
 
 class MultiPoint(PointContact):
@@ -25,5 +24,5 @@ class MultiPoint(PointContact):
 
     def contacts(self, robot, options):
         pts = options.points or robot.defaults.get("points")
-        rod = options.rod if options.rod is not None else robot.defaults.get("rod", NOTES_ROD)
-        return None if pts is None else [tuple(p) for p in pts], [rod], True
+        rod, origin = rod_of(options, robot)
+        return None if pts is None else [tuple(p) for p in pts], [rod], True, origin

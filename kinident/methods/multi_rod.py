@@ -12,15 +12,14 @@ from ..errors import InputError
 from .contact import PointContact
 from .options import Options, lengths, option, vector
 
-NOTES_RODS = (0.1, 0.07)  # the reference tables' two rods, metres
 
 
 @dataclass(frozen=True)
 class MultiRodOptions(Options):
     point: tuple | None = option(help="the touched point x,y,z in metres (default: the robot file's, else derived "
                                  "from the robot's workspace)", parse=vector(3), metavar="X,Y,Z")
-    rods: tuple | None = option(help="known rod lengths, comma-separated, m (default: the robot file's, else "
-                                "0.1,0.07)", parse=lengths, metavar="L1,L2,...")
+    rods: tuple | None = option(help="known rod lengths, comma-separated, m (default: the robot file's "
+                                "`defaults: rods`; no rods are assumed)", parse=lengths, metavar="L1,L2,...")
 
     def check(self) -> None:
         if self.rods is not None and (len(self.rods) < 2 or len(set(self.rods)) != len(self.rods)):
@@ -36,8 +35,14 @@ class MultiRod(PointContact):
 
     def contacts(self, robot, options):
         point = options.point or robot.defaults.get("point")
-        rods = options.rods or robot.defaults.get("rods") or NOTES_RODS
-        return None if point is None else [tuple(point)], list(rods), False
+        if options.rods:
+            rods, origin = options.rods, "--rods"
+        elif robot.defaults.get("rods"):
+            rods, origin = robot.defaults["rods"], "the robot file"
+        else:  # the method is rods of known lengths: they are never assumed
+            raise InputError(f"multi-rod needs the known lengths of its rods: give them (e.g. --rods 0.1,0.07), or "
+                             f"declare `defaults: rods` in {robot.name}'s robot file", "--rods")
+        return None if point is None else [tuple(point)], list(rods), False, origin
 
     def labels(self, exp, group, rod, at=lambda k: f"row {k + 1}"):
         if rod is not None and np.unique(np.asarray(rod, dtype=float)).size < 2:

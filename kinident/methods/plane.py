@@ -16,7 +16,7 @@ from ..model import Unit
 from ..model.parameters import method_parameter
 from .base import Method, MethodModel
 from .checks import mismatch, plane_fit
-from .contact import NOTES_ROD, last_d, with_rod
+from .contact import ROD_HELP, last_d, rod_of, tip_text, with_rod
 from .defaults import derived_note, plane_for, workspace
 from .options import Options, flag, length, option, vector
 
@@ -35,8 +35,7 @@ class PlaneOptions(Options):
     plane: tuple | None = option(help="the plane as nx,ny,nz,h with n·p = h (metres; default: the robot file's, "
                                  "else derived from the robot's workspace)", parse=_plane, metavar="NX,NY,NZ,H")
     plane_known: bool | None = option(help="the plane is known (default: unknown)", parse=flag, flag=True)
-    rod: float | None = option(help=f"probe rod length along the last z axis, m (default {NOTES_ROD}); "
-                               "known (a known length can fix the scale)", parse=length, metavar="M")
+    rod: float | None = option(help=ROD_HELP, parse=length, metavar="M")
 
 
 def targets(model, n: np.ndarray, h: float, k: int, rng: np.random.Generator) -> np.ndarray:
@@ -62,7 +61,7 @@ class Plane(Method):
     default_poses = 32
 
     def model(self, robot, options) -> MethodModel:
-        rod = options.rod if options.rod is not None else robot.defaults.get("rod", NOTES_ROD)
+        rod, rod_from = rod_of(options, robot)
         known_plane = bool(options.plane_known)
         model = with_rod(robot, rod)
         plane, origin, notes = options.plane or robot.defaults.get("plane"), "given", ()
@@ -79,7 +78,8 @@ class Plane(Method):
                         method_parameter("plane_h", Unit.LENGTH))
             values = np.array([0.0, 0.0, plane[3]])
         dn = last_d(model)
-        settings = {"plane": list(plane), "plane_known": known_plane, "rod": rod, "plane_from": origin}
+        settings = {"plane": list(plane), "plane_known": known_plane, "rod": rod, "plane_from": origin,
+                    "tip": tip_text(model, rod, rod_from)}
         return MethodModel(model, unknowns, values, {dn.name: model.joints[-1].d}, (), settings, notes)
 
     def row_units(self, exp):

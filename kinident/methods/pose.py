@@ -42,6 +42,12 @@ class Pose(Method):
             notes = ("The base frame is free: 6 base parameters join the unknowns.",)
         return MethodModel(robot, settings={"base": (options.base or Frame.KNOWN).value}, notes=notes)
 
+    def environment(self, exp):
+        """A free base is the measuring system's frame."""
+        if exp.settings["base"] != "free":
+            return set()
+        return {p.name for p in exp.model.active_parameters if p.family is Family.BASE}
+
     def row_units(self, exp):
         return (Unit.LENGTH,) * 3 + (Unit.ANGLE,) * 3
 

@@ -60,7 +60,17 @@ class Position(Method):
             robot = robot.with_families(Family.TOOL)
         settings = {"measure": list(options.measure or AXES), "base": (options.base or Frame.KNOWN).value,
                     "tool": (options.tool or Frame.KNOWN).value, "rod": options.rod or 0.0}
+        xyz = ", ".join(f"{v:g}" for v in robot.tool_xyz)
+        where = f"the tool point ({xyz}) m in the last frame" if any(robot.tool_xyz) else "the last frame's origin"
+        if options.rod:
+            where += f", with the offset {options.rod:g} m along the last joint axis (--rod)"
+        settings["tip"] = where + (" — free: the marker is fitted (--tool free)" if options.tool is Frame.FREE else "")
         return MethodModel(robot, settings=settings, notes=tuple(notes))
+
+    def environment(self, exp):
+        """A free base is the tracker's frame, a free tool the marker on the flange."""
+        free = {f for f, key in ((Family.BASE, "base"), (Family.TOOL, "tool")) if exp.settings[key] == "free"}
+        return {p.name for p in exp.model.active_parameters if p.family in free}
 
     def _rows(self, exp) -> list[int]:
         return [AXES.index(c) for c in exp.settings["measure"]]

@@ -20,6 +20,10 @@ configurations:
 # The reference tables' settings (docs/reference-tables.md): the touched point(s) and the
 # hinge loop's placement of the arm. The plane z = 0.3 m passes through the point.
 defaults:
+  # The reference tables' probe: a rod of 0.1 m along the last joint axis (D6 = 0.1 m, known),
+  # and the multi-rod experiment's two rods (docs/reference-tables.md).
+  rod: 0.1
+  rods: [0.1, 0.07]
   point: [0.6, -0.4, 0.3]
   points: [[0.6, -0.4, 0.3], [0.5, 0.3, -0.2]]
   plane: [0, 0, 1, 0.3]

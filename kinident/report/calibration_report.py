@@ -196,9 +196,9 @@ def monte_carlo_json(mc: MonteCarlo) -> str:
     return json_text(mc.to_dict())
 
 
-_MC_COLS = ["poses", "count", "solver", "trials", "converged", "before_median", "before_p95", "after_median",
-            "after_p95", "after_rms", "predicted_rms", "predicted_over_observed", "floor_rms", "expected_rms",
-            "expected_over_observed", "iterations_median", "seconds_median"]
+_MC_COLS = ["poses", "count", "solver", "trials", "not_worse", "converged", "before_median", "before_p95",
+            "after_median", "after_p95", "after_rms", "predicted_rms", "predicted_noise_rms", "predicted_floor_rms",
+            "predicted_over_observed", "floor_rms", "iterations_median", "seconds_median"]
 
 
 def monte_carlo_csv(mc: MonteCarlo) -> str:
@@ -222,22 +222,22 @@ def monte_carlo_markdown(mc: MonteCarlo) -> str:
            f"- Time: {d['seconds']:.3g} s", ""]
     rows = []
     for r in d["summary"]:
-        rows.append([r["poses"], r["count"], r["solver"], f"{100 * r['converged']:.1f}%",
+        rows.append([r["poses"], r["count"], r["solver"], f"{100 * r['not_worse']:.1f}%", f"{100 * r['converged']:.1f}%",
                      f"{_um(r['before_median'])} / {_um(r['before_p95'])}",
-                     f"{_um(r['after_median'])} / {_um(r['after_p95'])}", _um(r["predicted_rms"]), _um(r["floor_rms"]),
-                     _um(r["after_rms"]),
+                     f"{_um(r['after_median'])} / {_um(r['after_p95'])}", _um(r["after_rms"]),
+                     f"{_um(r['predicted_rms'])} ({_um(r['predicted_noise_rms'])} / {_um(r['predicted_floor_rms'])})",
                      "-" if r["predicted_over_observed"] is None else f"{r['predicted_over_observed']:.3f}",
-                     "-" if r["expected_over_observed"] is None else f"{r['expected_over_observed']:.3f}",
-                     f"{r['iterations_median']:g}", f"{1e3 * r['seconds_median']:.3g}"])
-    out.append(markdown_table(["poses", "N", "solver", "converged", "before median / p95 (µm)",
-                               "after median / p95 (µm)", "predicted RMS (µm)", "floor (µm)", "observed RMS (µm)",
-                               "predicted / observed", "√(pred² + floor²) / observed", "iterations", "ms per fit"],
-                              rows))
-    out += ["", "Converged: the solver's own test, and the cost within 1e-6 of a fit started at the true "
-            "values. Observed RMS: root-mean-square over the converged trials of each trial's validation RMS; "
-            "predicted: the covariance prediction (docs/calibration.md) at each trial's poses, likewise "
-            "combined; floor: a calibration on the same poses measured without noise, what the held "
-            "parameters leave."]
+                     _um(r["floor_rms"]), f"{r['iterations_median']:g}"])
+    out.append(markdown_table(["poses", "N", "solver", "not worse", "converged", "before median / p95 (µm)",
+                               "after median / p95 (µm)", "observed RMS (µm)",
+                               "predicted RMS (noise / floor) (µm)", "predicted / observed", "floor, measured (µm)",
+                               "iterations"], rows))
+    out += ["", "Not worse: the trials whose accuracy after calibration is at most their accuracy before. "
+            "Converged: the solver's own test, and the cost within 1e-6 of a fit started at the true values. "
+            "Observed RMS: root-mean-square over all trials of each trial's accuracy against the true robot; "
+            "predicted: the prediction (docs/calibration.md) at each trial's poses, likewise combined, with its "
+            "parts — the noise and the floor the held parameters leave under the prior; floor, measured: a "
+            "calibration on the same poses measured without noise."]
     for w in d["warnings"][:5]:
         out.append(f"- **Warning:** {w}")
     return "\n".join(out) + "\n"
