@@ -154,9 +154,6 @@ def test_kinident_residual_at_the_truth_is_the_truths_noise(method, kw, tmp_path
     assert np.abs(theirs - ours).max() < 1e-11  # both are the same residual, rounding apart
 
 
-@pytest.mark.xfail(strict=True, reason="issue 15: kinident's hinge loop converts the arm to MDH and drops the "
-                   "DH a6, α6 (they go to the tool, which the loop model replaces by the handle): on the random DH "
-                   "arm (a6 = 0.365 m) its nominal loop misses the truth's closed loop by ~1 m")
 def test_kinident_hinge_loop_of_a_dh_arm_is_the_truths(tmp_path):
     s = _true_as_nominal(_case("closed-loop", "random-dh").setup())
     data = E.measure(s, 20, np.random.default_rng(2))
@@ -179,7 +176,7 @@ def test_calibrating_from_the_truth_ends_at_the_noise(method, kw):
 
 
 SIMULATED = [("puma560", "fixed-point", ["--rod", "0.1"]), ("ur5", "fixed-point", ["--rod", "0.1"]),
-             ("puma560", "multi-point", ["--rod", "0.1"]), ("ur5", "multi-rod", []),
+             ("puma560", "multi-point", ["--rod", "0.1"]), ("ur5", "multi-rod", ["--rods", "0.1,0.07"]),
              ("puma560", "plane", ["--rod", "0.1"]), ("ur5", "plane", ["--rod", "0.1"]),
              ("puma560", "position", ["--base", "free", "--tool", "free"]), ("ur5", "pose", ["--base", "free"])]
 

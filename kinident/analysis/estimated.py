@@ -39,6 +39,7 @@ class EstimatedSet:
     weak_groups: list[tuple[str, ...]] = field(default_factory=list)  # ● that cannot be added together
     weak_together: tuple[str, ...] = ()  # ● that can all be added together (when no group conflicts)
     swaps: list = field(default_factory=list)  # ties.Swap: ◎ parameters kept instead of a partner
+    loose: list = field(default_factory=list)  # ◎ parameters whose tie holds to first order only, unmended
 
     def can_add_alone(self) -> list[str]:
         return [w for w, v in self.weak_alone.items() if v.verdict is FiniteMoves.IDENTIFIED]
@@ -68,7 +69,7 @@ def estimated_set(exp, result, progress=None) -> EstimatedSet:
         tests = [Test(nm, tuple(x for x in E if x != nm)) for nm in again] + [Test(w, tuple(E)) for w in W]
         for t, v in zip(tests, run(exp, tests, progress)):
             (verdicts if t.name not in W else weak)[t.name] = v
-    swaps = first_order_ties(exp, result, E, weak, progress)  # ties.py: ◎ ties that hold to first order only
+    swaps, loose = first_order_ties(exp, result, E, weak, progress)  # ties.py: ◎ ties that hold to first order only
     if swaps:
         order = {nm: k for k, nm in enumerate(exp.names)}
         E.sort(key=order.__getitem__)
@@ -79,7 +80,7 @@ def estimated_set(exp, result, progress=None) -> EstimatedSet:
         W = [w for w in W if w in weak]
         for t, v in zip([Test(w, tuple(E)) for w in W], run(exp, [Test(w, tuple(E)) for w in W], progress)):
             weak[t.name] = v
-    est = EstimatedSet(E, U, verdicts, left, weak, swaps=swaps)
+    est = EstimatedSet(E, U, verdicts, left, weak, swaps=swaps, loose=loose)
     alone = est.can_add_alone()
     pairs = list(combinations(alone, 2))
     if pairs:

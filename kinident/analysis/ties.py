@@ -8,12 +8,18 @@ but 0.5 mm of tool_y would need θ6 to turn 3.8 rad, far beyond the first order,
 absorb it — whereas tool_x and tool_y absorb any turn of θ6 exactly (the marker is a point on
 the flange). Keeping θ6 and dropping tool_y leaves a real tool_y error in the robot.
 
-So the estimated set's choice is checked for finite moves (finite.py): a ◎ or ● parameter k
-whose partner j would have to move more than TIE_MOVE of its trust region to follow a move δ of
-k (δ the finite check's larger step) is tested — fixed at ±δ, the estimated set refitted (for a
-● parameter that is its "added alone" test). If that is absorbed, the tie holds and nothing
-changes. If not, the sides are swapped when the swap is exact the other way: with k kept
-instead of j, j is absorbed for finite moves and k identified.
+So the estimated set's choice is checked for finite moves (finite.py): every ◎ parameter k, and
+a ● one whose partner j would have to move more than TIE_MOVE of its trust region to follow a
+move δ of k (δ the finite check's larger step), is tested — fixed at ±δ, the estimated set
+refitted (for a ● parameter that is its "added alone" test). If that is absorbed, the tie holds
+and nothing changes. If not, the sides are swapped when the swap is exact the other way: with k
+kept instead of j, j is absorbed for finite moves and k identified; a ◎ tie that no swap mends
+is reported (it stays nominal, and its error is part of the floor).
+
+The setup's side. When k is a parameter of the measurement setup (a tracker frame's base_z, the
+marker's tool_y: `Method.environment`) tied to a robot parameter j (D1 + base_z), the sides are
+swapped whenever that is exact, even if the tie holds: then j, which the setup duplicates, stays
+at nominal (its tolerance prior's mean), and the setup's frame, unknown anyway, takes the fit.
 """
 from __future__ import annotations
 
@@ -45,36 +51,50 @@ def _required_move(exp, k: str, j: str, b: float) -> float:
     return abs(b) * max(DELTAS) * scale(pk) / scale(pj) / bound
 
 
-def first_order_ties(exp, result, E: list[str], weak: dict, progress=None) -> list[Swap]:
-    """The swaps that make every dropped ◎ or ● parameter absorbed for finite moves (module
-    docstring); `E` is the estimated set (robot parameters), updated in place; `weak`: the ●
-    parameters' verdicts added alone to E."""
+def first_order_ties(exp, result, E: list[str], weak: dict, progress=None) -> tuple[list[Swap], list[str]]:
+    """(swaps, loose): the swaps that make every dropped ◎ or ● parameter absorbed for finite
+    moves (module docstring), and the ◎ parameters whose tie holds to first order only with no
+    swap to mend it (they stay nominal: a floor). `E` is the estimated set (robot parameters),
+    updated in place; `weak`: the ● parameters' verdicts added alone to E."""
+    env = exp.method.environment(exp)
     candidates = []
     for p in result.parameters:
         rel = p.relation
         if p.status not in (Status.COMBINATION, Status.WEAK) or rel is None or rel.kind is not RelationKind.LINEAR:
             continue
-        far = sorted((j for j, b in rel.partners.items() if j in E and _required_move(exp, p.name, j, b) > TIE_MOVE),
-                     key=lambda j: -abs(rel.partners[j]))
-        if far:
-            candidates.append((p.name, far))
+        partners = [j for j in rel.partners if j in E]
+        far = [j for j in partners if _required_move(exp, p.name, j, rel.partners[j]) > TIE_MOVE]
+        setup = p.name in env and any(j not in env for j in partners)  # the setup's parameter tied to the robot's
+        if far or setup or (p.status is Status.COMBINATION and partners):
+            first = [j for j in partners if j not in env] if setup else far
+            order = sorted(first, key=lambda j: -abs(rel.partners[j])) + [j for j in partners if j not in first]
+            candidates.append((p.name, order, setup))
     if not candidates:
-        return []
-    swaps = []
-    fresh = [k for k, _ in candidates if k not in weak]
+        return [], []
+    swaps, loose = [], []
+    fresh = [k for k, _, _ in candidates if k not in weak]
     tested = dict(zip(fresh, run(exp, [Test(k, tuple(E)) for k in fresh], progress)))
-    ties = [weak[k] if k in weak else tested[k] for k, _ in candidates]
-    for (k, far), tie in zip(candidates, ties):
-        if tie.verdict is FiniteMoves.ABSORBED:
+    for k, order, setup in candidates:
+        tie = weak.get(k) or tested[k]
+        if tie.verdict is FiniteMoves.ABSORBED and not setup:
             continue
-        for j in far:
+        for j in order if tie.verdict is not FiniteMoves.ABSORBED else [j for j in order if j not in env]:
+            if j not in E:
+                continue
             swapped = [k if x == j else x for x in E]
             vj, vk = run(exp, [Test(j, tuple(swapped)), Test(k, tuple(x for x in swapped if x != k))], progress)
             if vj.verdict is FiniteMoves.ABSORBED and vk.verdict is FiniteMoves.IDENTIFIED:
                 E[:] = swapped
                 swaps.append(Swap(kept=k, dropped=j, dropped_verdict=vj, kept_verdict=vk, tie_verdict=tie))
                 break
-    return swaps
+        else:
+            if tie.verdict is not FiniteMoves.ABSORBED and result_status(result, k) is Status.COMBINATION:
+                loose.append(k)
+    return swaps, loose
+
+
+def result_status(result, name: str):
+    return next(p.status for p in result.parameters if p.name == name)
 
 
 __all__ = ["Swap", "TIE_MOVE", "first_order_ties"]

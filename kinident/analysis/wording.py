@@ -40,7 +40,7 @@ def estimated_text(exp, p) -> str:
             return f"yes, undecided for finite moves ({v.message})"
         return "yes"
     if p.status in (Status.COMBINATION, Status.WEAK) and p.estimated:
-        return "yes: kept instead of its partner (the tie holds to first order only)"
+        return "yes: kept instead of a partner (see the notes)"
     if p.status is Status.WEAK and v is not None:
         if p.finite_moves is FiniteMoves.IDENTIFIED:
             return "can be added alone (--include-weak)"
@@ -78,8 +78,14 @@ def estimated_notes(exp, result, est) -> list[str]:
                    f"{absorbers(exp, v)}.")
     for s in est.swaps:
         k, j = _sym(exp, [s.kept, s.dropped])
-        out.append(f"{k} is kept instead of {j}: a finite move of {k} is not absorbed by {j} (their tie holds to first "
-                   f"order only), while {j} is absorbed exactly by {absorbers(exp, s.dropped_verdict)}.")
+        why = (f"a finite move of {k} is not absorbed by {j} (their tie holds to first order only)"
+               if s.tie_verdict.verdict is not FiniteMoves.ABSORBED else
+               f"{k} belongs to the measurement setup, {j} to the robot, which then keeps its nominal")
+        out.append(f"{k} is kept instead of {j}: {why}, while {j} is absorbed exactly by "
+                   f"{absorbers(exp, s.dropped_verdict)}.")
+    if est.loose:
+        out.append(f"{', '.join(_sym(exp, est.loose))}: tied to the estimated set at first order only (a finite move "
+                   "is not absorbed exactly), and no swap mends it: held at nominal, its error is part of the floor.")
     bad_u = [u for u in est.unknowns if est.verdicts[u].verdict is FiniteMoves.ABSORBED]
     if bad_u:
         out.append(f"The method's unknowns {', '.join(bad_u)} are not identifiable for finite moves.")

@@ -50,6 +50,7 @@ class PredictedAccuracy:
     validation_poses: int
     rigid: bool  # measured up to a rigid motion (joint-readings-only methods)
     held: tuple[str, ...] = ()  # the parameters of the floor
+    floor_parts: tuple = ()  # (name, m): each held parameter's own share of the floor, largest first
 
     def to_dict(self) -> dict:
         return {"rms": self.rms, "p95": self.p95, "noise_rms": self.noise_rms, "floor_rms": self.floor_rms,
@@ -58,8 +59,11 @@ class PredictedAccuracy:
 
 
 def validation_poses(model, count: int, seed: int) -> np.ndarray:
-    """Random configurations within the limits, drawn with np.random.SeedSequence([seed, 4])."""
-    return random_configurations(model, count, np.random.default_rng(np.random.SeedSequence([seed, 4])))
+    """Random configurations within the limits, drawn with np.random.SeedSequence([seed, 4]);
+    passive joints (a door's hinge) at 0 (Method.validation_model)."""
+    Q = random_configurations(model, count, np.random.default_rng(np.random.SeedSequence([seed, 4])))
+    Q[:, [i for i, j in enumerate(model.joints) if j.passive]] = 0.0
+    return Q
 
 
 def _weighted(exp, names, noise, values=None, unknowns=None):
@@ -112,9 +116,10 @@ def rigid_basis(points: np.ndarray) -> np.ndarray:
 
 
 def validation_jacobian(exp, names, QV, values=None) -> tuple[np.ndarray, np.ndarray]:
-    """(tool points (V, 3), J (3V, p)) at the validation configurations."""
-    values = exp.model.values if values is None else values
-    p, Jp, _, _ = tool_points(exp.model, QV, values, np.zeros(len(QV)), names=tuple(names))
+    """(tool points (V, 3), J (3V, p)) at the validation configurations, the user's tool point
+    (Method.validation_model: a probe rod or a door handle taken off)."""
+    model, values = exp.method.at_user_tool(exp, exp.model.values if values is None else values)
+    p, Jp, _, _ = tool_points(model, QV, values, np.zeros(len(QV)), names=tuple(names))
     return p, Jp.reshape(-1, len(names))
 
 
@@ -135,8 +140,8 @@ def predict_accuracy(exp, names, noise, QV=None, seed: int = 0, count: int = VAL
     names = tuple(names)
     held = held_parameters(exp, names) if held is None else tuple(held)
     QV = validation_poses(exp.model, count, seed) if QV is None else QV
-    V, p = len(QV), len(names)
-    A, col, MJ, w = _weighted(exp, names + held, noise)
+    V = len(QV)
+    A, col, _, _ = _weighted(exp, names + held, noise)
     k = len(names)
     m = len(exp.unknowns)
     cols_e = np.r_[np.arange(k), len(names + held) + np.arange(m)]
@@ -161,6 +166,8 @@ def predict_accuracy(exp, names, noise, QV=None, seed: int = 0, count: int = VAL
     Mv = Jh - Je @ (cov[:k] @ (Ae.T @ Ah))  # the held parameters' effect left after the fit's answer
     Mh = Mv * sd_h[None, :]
     msq_floor = np.sum(Mh ** 2, axis=1).reshape(V, 3).sum(axis=1)
+    share = np.sqrt(np.sum(Mh ** 2, axis=0) / V) if held else np.zeros(0)  # each held parameter's RMS
+    parts = tuple(sorted(((nm, float(s)) for nm, s in zip(held, share)), key=lambda x: -x[1]))
     rep2 = repeatability ** 2
     per = np.sqrt(msq_noise + msq_floor + rep2)
     rng = np.random.default_rng(np.random.SeedSequence([seed, 5]))
@@ -175,7 +182,7 @@ def predict_accuracy(exp, names, noise, QV=None, seed: int = 0, count: int = VAL
     return PredictedAccuracy(rms=float(np.sqrt(np.mean(per ** 2))), p95=float(np.percentile(norms, 95)), per_pose=per,
                              noise_rms=float(np.sqrt(msq_noise.mean())), floor_rms=float(np.sqrt(msq_floor.mean())),
                              repeatability=float(repeatability), noise=noise_t, poses=exp.n_poses,
-                             validation_poses=V, rigid=rigid, held=held)
+                             validation_poses=V, rigid=rigid, held=held, floor_parts=parts)
 
 
 RANDOM_ACCURACY_SETS = 10  # random pose sets whose median predicted accuracy `identify poses` compares

@@ -24,7 +24,8 @@ from ..methods import Experiment, JointReadings, plan, split_setup
 from ..model import Family, Parameter, Robot, Unit
 from ..design.accuracy import PredictedAccuracy, predict_accuracy
 from ..io.quantities import Noise
-from .checks import calibrated_analysis, goodness, held_out_check, prior_check, scale_check, score_tests
+from .checks import (calibrated_analysis, goodness, held_out_check, prediction_checks, prior_check, scale_check,
+                     score_tests, weakly_determined)
 from .data import Measurements, measurements
 from .fit import Fit, correlations, covariance, outliers, per_pose
 from .parameter_set import FitParameters
@@ -207,8 +208,10 @@ def _result(f: Fit, decision: Decision, fit_notes, meas: Measurements, flagged_r
         validation = validate(held.experiment, held.observation, P.v0, f.values, f.unknowns, held.source, held.rows)
     stated = exp.noise
     sigma = stated if stated is not None else Noise(noise["length"], noise["angle"] or noise["length"] / L)
-    predicted = predict_accuracy(decision.analysis.experiment, est.names, sigma, seed=exp.seed,
-                                 prior=carrier_sizes(exp, est), repeatability=exp.repeatability)
+    at = decision.analysis.experiment
+    predicted = predict_accuracy(at, est.names, sigma, seed=exp.seed, prior=carrier_sizes(exp, est),
+                                 repeatability=exp.repeatability)
+    baseline = predict_accuracy(at, (), sigma, seed=exp.seed, repeatability=exp.repeatability, samples=2)
     lengths = np.array([u is Unit.LENGTH for u in exp.row_units])
     length_rms = float(np.sqrt(np.mean(np.square(f.residual.reshape(exp.n_poses, -1)[:, lengths])))) * L
     warnings = []
@@ -224,8 +227,15 @@ def _result(f: Fit, decision: Decision, fit_notes, meas: Measurements, flagged_r
     if settings["include_weak"] and any(p.estimated and p.status is Status.WEAK for p in params):
         warnings.append("● weak parameters are estimated (--include-weak): their σ is large by nature")
     statuses = {p.name: p.status for p in decision.analysis.parameters}
+    if decision.prior_scale:
+        warnings.append(f"the common scale of {decision.prior_scale} rests on the tolerance prior alone (no known "
+                        f"length pins it): the predicted accuracy, {predicted.rms * 1e3:.3g} mm, is mostly that; give a "
+                        "length you know (--fix NAME=VALUE, a measured rod: --rod) or measure with rods of known, "
+                        "different lengths (--method multi-rod)")
     warnings += goodness(f, length_rms) + score_tests(f, est, statuses) + scale_check(exp, f.values)
-    warnings += prior_check(exp, est, f)
+    warnings += prior_check(exp, est, f) + prediction_checks(exp, predicted, baseline)
+    warnings += weakly_determined(exp, est, sd[: len(est.names)], carrier_sizes(exp, est),
+                                  skip=(decision.prior_setter,) if decision.prior_scale else ())
     re_notes, re_warnings = calibrated_analysis(exp, obs, f.values, f.unknowns, decision)
     warnings += re_warnings + held_out_check(validation if exp.method.observes is not JointReadings else None,
                                              predicted, sigma.length)

@@ -28,8 +28,9 @@ import numpy as np
 from ..analysis import Status, analyze
 from ..errors import InputError
 from ..methods import JointReadings
+from ..model.conventions import parallel_rows
 from .consistent import nominal_consistent
-from .prior import BEYOND, beyond_prior, likely_cause
+from .prior import BEYOND, beyond_prior, carrier_sizes, likely_cause
 from .validation import at_values
 
 GOODNESS = 1.5
@@ -37,6 +38,10 @@ SCORE_P = 1e-3
 ABSORBED = 1e-6  # ‖c⊥‖ / ‖c‖ below this: the held column is in the span of the estimated ones
 SCALE_TOL = 0.01
 HELD_OUT = 3.0  # a held-out error beyond this × the predicted one is reported
+FLOOR_DOMINATES = 2.0  # the floor above this × the noise part (and the repeatability) is reported
+LITTLE_GAIN = 0.7  # a predicted accuracy above this × the prior's own (nothing calibrated) is reported
+WEAK_POSTERIOR = 0.5  # an estimate whose σ is above this × its prior σ is mostly the prior's
+NEAR_PARALLEL = 0.02  # |sin| between consecutive axes (≈ 1.1°) below which d is ill-conditioned (not exactly parallel)
 MAX_NAMED = 6  # parameters named in one warning at most
 
 
@@ -144,7 +149,7 @@ def prior_check(exp, est, f) -> list[str]:
     names = list(est.names)
     idx = [exp.model.index(nm) for nm in names]
     delta = f.values[idx] - exp.model.values[idx]
-    far = beyond_prior(names, delta, exp.prior_sd(names))
+    far = beyond_prior(names, delta, carrier_sizes(exp, est))  # a carrier of the setup's parameter: flat
     if not far:
         return []
     items = ", ".join(f"{exp.model.parameter(nm).symbol} by {_size(d, exp.model.parameter(nm))} ({abs(d) / e:.3g}× "
@@ -182,6 +187,44 @@ def calibrated_analysis(exp, obs, values, unknowns, decision) -> tuple[list[str]
     return notes, warnings
 
 
+def prediction_checks(exp, predicted, baseline) -> list[str]:
+    """What the prediction says the calibration cannot do: parameters it cannot see that leave
+    most of the error (the floor), and a calibration predicted to gain little over nominal
+    (`baseline`: the same prediction with nothing estimated, the prior's own error)."""
+    out = []
+    if predicted is None or not np.isfinite(predicted.rms):
+        return out
+    if predicted.floor_rms > FLOOR_DOMINATES * max(predicted.noise_rms, predicted.repeatability) and predicted.floor_parts:
+        top = [nm for nm, s in predicted.floor_parts if s >= 0.25 * predicted.floor_parts[0][1]]
+        out.append(f"the parameters this experiment cannot see stay at nominal, and their tolerance leaves "
+                   f"{predicted.floor_rms * 1e3:.3g} mm over the workspace (most from {_sym(exp, top)}), against "
+                   f"{predicted.noise_rms * 1e3:.3g} mm from the noise: `identify analyze` says why each is not seen; "
+                   "another method or more varied poses would see them")
+    if baseline is not None and np.isfinite(baseline.rms) and predicted.rms > LITTLE_GAIN * baseline.rms:
+        out.append(f"the calibration is predicted to gain little: {baseline.rms * 1e3:.3g} mm before (the tolerance "
+                   f"prior alone) and {predicted.rms * 1e3:.3g} mm after; this experiment cannot calibrate this robot "
+                   "much better than its tolerances (more poses, a known length, or another method)")
+    return out
+
+
+def weakly_determined(exp, est, sd, prior, skip=()) -> list[str]:
+    """Estimated robot parameters the data barely pin: posterior σ above WEAK_POSTERIOR × the
+    prior's (their estimates rest on the prior more than on the data)."""
+    names = [nm for nm, s, e in zip(est.names, sd, prior)
+             if nm not in skip and np.isfinite(e) and e > 0 and s > WEAK_POSTERIOR * e]
+    if not names:
+        return []
+    remedy = "more or better-spread poses (identify poses) would pin them"
+    near = []
+    if exp.robot.convention in ("dh", "mdh"):  # Hayati's β for nearly parallel axes (Hayati & Mirmirani 1985)
+        near = [i for i in parallel_rows(exp.robot, NEAR_PARALLEL) if i not in parallel_rows(exp.robot)]
+    if near:
+        remedy = (f"axes {', '.join(f'{i - 1} and {i}' for i in near)} are nearly parallel, where d is ill-conditioned: "
+                  "Hayati's parameters (--convention hayati) describe them well; or " + remedy)
+    return [f"the data barely determine {_sym(exp, names)} (σ above {WEAK_POSTERIOR:g}× their tolerance): their "
+            f"estimates rest on the prior; {remedy}"]
+
+
 def held_out_check(validation, predicted, noise_length: float) -> list[str]:
     """External measurements: the held-out tool-point error against the prediction (with the
     held-out points' own noise, 3 coordinates of it)."""
@@ -197,5 +240,5 @@ def held_out_check(validation, predicted, noise_length: float) -> list[str]:
 
 
 __all__ = ["ABSORBED", "GOODNESS", "HELD_OUT", "MAX_NAMED", "SCALE_TOL", "SCORE_P", "calibrated_analysis", "goodness",
-           "held_out_check",
+           "held_out_check", "prediction_checks", "weakly_determined",
            "prior_check", "scale_check", "score_tests"]

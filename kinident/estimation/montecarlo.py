@@ -122,10 +122,13 @@ class MonteCarlo:
 
 
 def tool_error(exp, QV, values, truth, rigid: bool) -> np.ndarray:
-    """Per-pose tool-position error (V,) of a robot at `values` against `truth`."""
+    """Per-pose tool-position error (V,) of a robot at `values` against `truth`, at the user's
+    tool point (Method.validation_model)."""
     zero = np.zeros(len(QV))
-    p, _ = tool_pose(exp.model, QV, values, zero)
-    t, _ = tool_pose(exp.model, QV, truth, zero)
+    model, values = exp.method.at_user_tool(exp, values)
+    _, truth = exp.method.at_user_tool(exp, truth)
+    p, _ = tool_pose(model, QV, values, zero)
+    t, _ = tool_pose(model, QV, truth, zero)
     if rigid:
         R, c = kabsch(p, t)
         p = p @ R.T + c

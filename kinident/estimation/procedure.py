@@ -11,9 +11,10 @@ simulation scores is what a user runs.
 The scale. A joint-readings experiment with no known length that pins it sees only the ratios of
 the lengths: the ◎ parameter whose relation is a common scale of lengths (the "scale setter")
 has no effect on the data at all. Held at nominal it would pin the scale by its own tolerance
-(0.5 mm on an 82 mm d6 is 0.6 % of every length); it is estimated under the prior instead, which
-then alone decides the scale: where the lengths deviate least from nominal (a few 1e-4 for an
-arm's tolerances), and the report says so. Its σ is the prior's.
+(0.5 mm on an 82 mm d6 is 0.6 % of every length), or, when it is the setup's (a door loop's d
+along the hinge axis, 0 by assumption), by an assumption; it is estimated under the prior
+instead, which then alone decides the scale: where the robot's lengths deviate least from
+nominal (a few 1e-4 for an arm's tolerances), and the report says so.
 """
 from __future__ import annotations
 
@@ -42,6 +43,8 @@ class Decision:
     analysis: Analysis
     parameters: FitParameters
     notes: tuple[str, ...] = ()
+    prior_scale: str = ""  # what the scale setter scales, when it is estimated under the prior alone
+    prior_setter: str = ""  # its name
 
 
 def decide(exp, obs, include_weak: bool = False, progress=None) -> Decision:
@@ -51,9 +54,11 @@ def decide(exp, obs, include_weak: bool = False, progress=None) -> Decision:
     analysis = analyze(at, progress=progress)
     est = fit_parameters(analysis, include_weak)
     setter = scale_setter(analysis) if exp.method.observes is JointReadings else None
-    if setter is not None and np.isfinite(exp.prior_sd([setter])[0]):
+    rel = analysis.parameter(setter).relation if setter is not None else None
+    if rel is not None and np.isfinite(exp.prior_sd([nm for nm in rel.scaled if nm != setter])).any():
+        # the prior of the robot's lengths in the scale decides it (the setter itself may be the
+        # setup's, a door loop's d along the hinge axis, with no prior of its own)
         p = exp.model.parameter(setter)
-        rel = analysis.parameter(setter).relation
         what = "all lengths" if rel.kind is RelationKind.SCALE else ", ".join(rel.scaled_symbols)
         order = {q.name: k for k, q in enumerate(exp.model.active_parameters)}
         held = {k: v for k, v in est.held.items() if k != setter}
@@ -61,6 +66,8 @@ def decide(exp, obs, include_weak: bool = False, progress=None) -> Decision:
         notes.append(f"no length pins the common scale of {what}: the data see only their ratios, so {p.symbol}, "
                      "which sets it, is estimated under the prior alone (the scale where the lengths deviate least "
                      "from nominal; its σ is the prior's)")
+        return Decision(analysis=analysis, parameters=est, notes=tuple(notes), prior_scale=what,
+                        prior_setter=setter)
     return Decision(analysis=analysis, parameters=est, notes=tuple(notes))
 
 

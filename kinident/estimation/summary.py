@@ -56,6 +56,12 @@ def calibration_dict(cal) -> dict:
                      for s in cal.structure],
         "notes": list(cal.notes), "warnings": list(cal.warnings),
     }
+    if cal.predicted is not None:  # the total is chosen_rms (as `identify poses` names it), its parts beside it
+        pa = cal.predicted
+        out["predicted_accuracy"] = {"chosen_rms": _f(pa.rms), "chosen_p95": _f(pa.p95), "noise_rms": _f(pa.noise_rms),
+                                     "floor_rms": _f(pa.floor_rms), "repeatability": _f(pa.repeatability),
+                                     "held": list(pa.held), "validation_poses": pa.validation_poses,
+                                     "up_to_rigid_motion": bool(pa.rigid)}
     if cal.before_angle is not None:
         out["residuals"].update(before_angle=_stats(cal.before_angle), after_angle=_stats(cal.after_angle))
     flagged = set(int(x) for x in cal.outliers)

@@ -137,6 +137,19 @@ class Method:
         rpy = ", ".join(f"{np.degrees(v):g}" for v in m.tool_rpy)
         return f"the tool frame at ({xyz}) m, rpy ({rpy})° in the last frame"
 
+    def validation_model(self, exp: Experiment) -> Robot:
+        """The method's model with its tool point where the user's robot has its own (a probe rod
+        or a door handle taken off again), in the model's parameters: accuracy is judged there, at
+        the point the calibrated robot will be used with (the predicted accuracy, the Monte Carlo
+        trials); the passive joints of its configurations are at 0."""
+        return exp.model
+
+    def at_user_tool(self, exp: Experiment, values: np.ndarray) -> tuple[Robot, np.ndarray]:
+        """(validation_model, `values` moved to it): model values (any, e.g. calibrated) with the
+        user's tool point in place of the method's."""
+        model = self.validation_model(exp)
+        return model, np.asarray(values, dtype=float) + (model.values - exp.model.values)
+
     def environment(self, exp: Experiment) -> set[str]:
         """The model parameters that describe the measurement setup, not the robot (a tracker
         frame, a marker, a door's hinge): a calibration puts no tolerance prior on them."""

@@ -176,6 +176,15 @@ class ClosedLoop(Method):
                     "tip": tip_text(arm, rod, rod_from) + f"; the handle {handle:g} m beyond it, off the hinge axis"}
         known = {rod_param.name: model.joints[n - 2].d} if rod else {}
         return MethodModel(model, known=known, computed=(hinge_angle.name,), settings=settings, notes=tuple(notes))
+    def validation_model(self, exp):
+        """The handle taken off again (and the rod): the arm's own tool point, in the handle
+        row's frame at hinge angle 0, where it sits at (−handle, −rod·sin α_n, −rod·cos α_n)."""
+        if self.general(exp):
+            return exp.model
+        s, m = exp.settings, exp.model
+        alpha = m.joints[-1].alpha
+        return replace(m, tool_xyz=(-s["handle"], -s["rod"] * np.sin(alpha), -s["rod"] * np.cos(alpha)))
+
     def environment(self, exp):
         """A door loop's row 1 places the arm relative to the hinge, and the handle row is the
         door's (with a DH arm's own a_n, α_n folded in): the setup, not the robot."""

@@ -7,6 +7,8 @@ is than the first one (the model's d_n already holds the first rod).
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from ..errors import InputError
@@ -68,6 +70,15 @@ def with_rod(robot, rod: float):
     return robot.with_values({dn.name: robot.joints[-1].d + rod})
 
 
+def rod_off(model, rod: float):
+    """The model with its tool point `rod` back along the last joint axis: the robot's own tool
+    point, the probe rod that `with_rod` put into d_n taken off again."""
+    if not rod:
+        return model
+    x, y, z = model.tool_xyz
+    return replace(model, tool_xyz=(x, y, z - rod))
+
+
 def split(count: int, parts: int) -> list[int]:
     base, extra = divmod(count, parts)
     return [base + (k < extra) for k in range(parts)]
@@ -119,6 +130,9 @@ class PointContact(Method):
 
     def row_units(self, exp):
         return (Unit.LENGTH,) * 3
+
+    def validation_model(self, exp):
+        return rod_off(exp.model, exp.settings["rods"][0])
 
     def make_poses(self, exp, count: int, rng: np.random.Generator):
         points, rods = exp.settings["points"], exp.settings["rods"]
@@ -210,4 +224,4 @@ class PointContact(Method):
         return Jn.reshape(3 * N, m)
 
 
-__all__ = ["NOTES_POINT", "PointContact", "ROD_HELP", "last_d", "rod_of", "split", "tip_text", "with_rod"]
+__all__ = ["NOTES_POINT", "PointContact", "ROD_HELP", "last_d", "rod_of", "rod_off", "split", "tip_text", "with_rod"]

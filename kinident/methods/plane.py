@@ -16,7 +16,7 @@ from ..model import Unit
 from ..model.parameters import method_parameter
 from .base import Method, MethodModel
 from .checks import mismatch, plane_fit
-from .contact import ROD_HELP, last_d, rod_of, tip_text, with_rod
+from .contact import ROD_HELP, last_d, rod_of, rod_off, tip_text, with_rod
 from .defaults import derived_note, plane_for, workspace
 from .options import Options, flag, length, option, vector
 
@@ -84,6 +84,9 @@ class Plane(Method):
 
     def row_units(self, exp):
         return (Unit.LENGTH,)
+
+    def validation_model(self, exp):
+        return rod_off(exp.model, exp.settings["rod"])
 
     def normal(self, exp, unknowns):
         """The unit normal n, the offset h and dn/du, dn/dv (None for a known plane)."""

@@ -27,6 +27,13 @@ RATIO = (0.25, 3.0)  # measured / predicted (issue 15)
 # minority of those; a rescaling of all lengths (the issue's ×0.002 and ×(d6 + 0.1)/d6) is far
 # outside. calibrated/nominal, the issue's figure, moves by the true errors themselves (~1e-3).
 SCALE_TOL = 1e-3
+# Where no known length pins the scale (a joint-readings experiment sees only the ratios of the
+# lengths), the scale rests on the tolerance prior: about e/‖φ‖ ≈ 1e-3 for 0.5 mm errors on an
+# arm's ~0.5 m of lengths, which no tool can better; where the data barely determine the lengths
+# (nearly parallel axes), their median moves by their σ. A run that says so in a warning naming
+# the scale or the barely determined parameters passes within SCALE_WARNED, which still catches
+# every rescaling the issue reports (×0.002, ×(d6 + 0.1)/d6).
+SCALE_WARNED = 5e-3
 # Corrections within the prior (issue 15, item 2: warn on corrections far beyond it): no link
 # parameter moves more than 10 error sizes (0.5 mm, 0.05°) from nominal. The truth's errors are
 # N(0, e²): 6e already has odds of 2e-9; a ◎ partner it legitimately carries (D2 + D3) adds about
@@ -137,7 +144,7 @@ def verdict(o: Outcome) -> list[str]:
     bad = []
     if not o.after <= AFTER_OVER_BEFORE * o.before:
         bad.append(f"after {fmt(o.after)} > {AFTER_OVER_BEFORE}× before {fmt(o.before)}")
-    if not (o.drift is not None and abs(o.drift) <= SCALE_TOL):
+    if not _scale_holds(o):
         bad.append(f"scale: median calibrated/true − 1 = {o.drift:+.2e} (calibrated/nominal {o.scale:.6g})")
     name, size = o.largest
     if size > CORRECTION_TOL and not o.warnings:
@@ -149,6 +156,13 @@ def verdict(o: Outcome) -> list[str]:
     return bad
 
 
+def _scale_holds(o: Outcome) -> bool:
+    if o.drift is None:
+        return False
+    warned = any("scale" in w or "barely determine" in w for w in o.warnings)
+    return abs(o.drift) <= (SCALE_WARNED if warned else SCALE_TOL)
+
+
 def brief(o: Outcome) -> str:
     """One line for an expected failure: which requirements break, and the figures."""
     if o.exit != 0:
@@ -156,7 +170,7 @@ def brief(o: Outcome) -> str:
     keys = []
     if not o.after <= AFTER_OVER_BEFORE * o.before:
         keys.append("worse than nominal")
-    if not (o.drift is not None and abs(o.drift) <= SCALE_TOL):
+    if not _scale_holds(o):
         keys.append("scale")
     if o.largest[1] > CORRECTION_TOL and not o.warnings:
         keys.append("correction beyond the prior")

@@ -45,6 +45,10 @@ class Setup:
     def joint_readings(self) -> bool:
         return self.method in JOINT_READINGS
 
+    def errors_option(self) -> str:
+        """--errors: the tolerance the user states, the true robot's error sizes."""
+        return f"{LENGTH_ERROR * 1e3:.6g}mm,{math.degrees(ANGLE_ERROR):.6g}deg"
+
     def noise_option(self) -> str:
         """--noise as identify reads it; the angle part is ours where the method has angle rows."""
         if self.method in ("pose", "closed-loop"):

@@ -189,8 +189,8 @@ def evaluate(setup: Setup, data: Data, extra: tuple = (), predict=True, folder=N
         data_file.write_text(data_csv(data), encoding="utf-8")
         cal_file, report_file = folder / "calibrated.yaml", folder / "report.json"
         argv = ["calibrate", robot_file, "--method", setup.method, *_options(setup), "--data", data_file,
-                "--noise", setup.noise_option(), "--output-robot", cal_file, "--format", "json",
-                "--output", report_file, *extra]
+                "--noise", setup.noise_option(), "--errors", setup.errors_option(), "--output-robot", cal_file,
+                "--format", "json", "--output", report_file, *extra]
         code, _, err = identify(argv)
         rigid = setup.joint_readings or setup.options.get("--base") == "free"
         Q = score_configurations(setup.true)
