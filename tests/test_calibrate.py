@@ -253,18 +253,18 @@ def test_pose_order_does_not_change_the_estimate(order):
 @given(st.floats(-0.5, 0.5), st.floats(-0.5, 0.5), st.floats(-3, 3), st.floats(-2, 2))
 def test_the_measuring_frame_goes_into_the_base_only(x, y, yaw, z):
     # The same measurements in a tracker frame moved by T: the calibrated tool points move by T
-    # at every configuration, and the link parameters are unchanged — except the carriers of the
-    # held base parameters (D1 carries D1 + base_z, θ1 carries θ1 + base_yaw): base_z = 0 in a
-    # tilted tracker frame is another point along axis 1, a different split of the same FK.
+    # at every configuration, and the link parameters are unchanged. The tracker frame's base_z
+    # and base_yaw are estimated in place of the D1 and θ1 they duplicate (analysis/ties.py), so
+    # no link parameter carries a base parameter and the frame goes into the base alone.
     _, _, data_exp, obs = _truth_and_data("position-base-tool", noise=(1e-5, 1e-5))
     a = kinident.calibrate(data_exp, obs)
     T = frame_matrix((x, y, z), (0.1, -0.05, yaw))
     b = kinident.calibrate(data_exp, Points(obs.xyz @ T[:3, :3].T + T[:3, 3]))
     carriers = {g.carrier.name for g in a.estimated.regroupings
                 if any(p.family is Family.BASE for p, _ in g.carried)}
-    assert carriers == {"d1", "theta1"}
+    assert carriers == set() and {"base_z", "base_yaw"} <= set(a.estimated.names)
     same = [(p.estimate, q.estimate) for p, q in zip(a.parameters, b.parameters)
-            if p.parameter.family is not Family.BASE and p.parameter.name not in carriers]
+            if p.parameter.family is not Family.BASE]
     assert np.allclose(*zip(*same), atol=1e-8)  # the solver's xtol on ~1e-2 corrections: ~1e-10
     Q = np.random.default_rng(4).uniform(-3, 3, (20, data_exp.model.n))
     pa = fk(a.experiment.model, Q, a.values)[:, :3, 3]

@@ -48,11 +48,13 @@ def test_ur5_reference_figures(ur5):
     assert _rms(held) == pytest.approx(0.56e-3, abs=0.01e-3)
     # All identifiable parameters: the plain fit of the reference, 0.106 mm.
     assert cal.validation.rms_after == pytest.approx(0.106e-3, abs=0.002e-3)
-    # By hand: d2, d3, d4 lie along the parallel axes 2, 3, 4 (translations that commute), the
-    # tracker's z and yaw act along and about axis 1, the reflector's z along axis 6.
+    # By hand: d2, d3, d4 lie along the parallel axes 2, 3, 4 (translations that commute); the
+    # tracker's z and yaw act along and about axis 1 and the reflector's z along axis 6, so the
+    # setup's frames are estimated and D1, θ1, D6 keep their nominal (analysis/ties.py).
     texts = {g.text for g in cal.estimated.regroupings}
-    assert {"D2 carries D2 + D3 + D4", "D1 carries D1 + base_z", "θ1 carries θ1 + base_yaw",
-            "D6 carries D6 + tool_z"} <= texts
+    assert "D2 carries D2 + D3 + D4" in texts
+    est = set(cal.estimated.names)
+    assert {"base_z", "base_yaw", "tool_z"} <= est and not {"d1", "theta1", "d6"} & est
     assert cal.noise["length"] == pytest.approx(np.sqrt(np.mean(cal.after ** 2) / 3), rel=0.05)
 
 

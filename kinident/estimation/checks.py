@@ -179,8 +179,8 @@ def calibrated_analysis(exp, obs, values, unknowns, decision) -> tuple[list[str]
     notes, warnings = [], []
     if res.rank > decision.analysis.rank and gained:
         notes.append(f"{_sym(exp, gained)}: identifiable at the calibrated robot but not at the nominal one — seen "
-                     "only through the deviations the calibration found (a fitted plane's tilt, a loop's misclosure), "
-                     "so they stay nominal")
+                     "only through the deviations the calibration found (axes no longer exactly parallel, a fitted "
+                     "constraint tilted), so they stay nominal")
     if res.rank < decision.analysis.rank and lost:
         warnings.append(f"{_sym(exp, lost)}: identifiable at the nominal robot but not at the calibrated one — the "
                         "estimate rests on the nominal geometry; check the robot file against the robot")
