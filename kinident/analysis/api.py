@@ -95,7 +95,8 @@ class Analysis:
             out["estimated_set"] = {
                 "parameters": list(est.names), "unknowns": list(est.unknowns), "left": list(est.left),
                 "weak_alone": est.can_add_alone(), "weak_groups": [list(g) for g in est.weak_groups],
-                "weak_together": list(est.weak_together)}
+                "weak_together": list(est.weak_together),
+                "refit_poses": est.refit.count if est.refit is not None else None}
         if e is not None:
             out.update({"version": __version__, "seed": e.seed, "reach_L": e.model.reach, "convention": e.robot.convention,
                         "settings": plain(e.settings), "options": plain(e.options.given()),

@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 from itertools import combinations
 
 from .finite import Test, Verdict, run
+from .refit_poses import RefitPoses, refit_poses
 from .status import FiniteMoves, Status
 
 
@@ -35,6 +36,7 @@ class EstimatedSet:
     weak_alone: dict[str, Verdict] = field(default_factory=dict)  # each ●, added alone
     weak_groups: list[tuple[str, ...]] = field(default_factory=list)  # ● that cannot be added together
     weak_together: tuple[str, ...] = ()  # ● that can all be added together (when no group conflicts)
+    refit: RefitPoses | None = None  # the poses the refits ran on (refit_poses.py)
 
     def can_add_alone(self) -> list[str]:
         return [w for w, v in self.weak_alone.items() if v.verdict is FiniteMoves.IDENTIFIED]
@@ -48,8 +50,9 @@ def estimated_set(exp, result, progress=None) -> EstimatedSet:
     E = [p.name for p in result.parameters if p.status is Status.IDENTIFIABLE]
     W = [p.name for p in result.parameters if p.status is Status.WEAK]
     U = [p.name for p in exp.unknowns]
+    poses = refit_poses(exp, E)
     tests = [Test(nm, tuple(x for x in E if x != nm)) for nm in E + U] + [Test(w, tuple(E)) for w in W]
-    got = {(t.name, t.free): v for t, v in zip(tests, run(exp, tests, progress))}
+    got = {(t.name, t.free): v for t, v in zip(tests, run(exp, tests, progress, poses))}
     verdicts = {t.name: got[(t.name, t.free)] for t in tests[: len(E) + len(U)]}
     weak = {t.name: got[(t.name, t.free)] for t in tests[len(E) + len(U):]}
     left: list[str] = []
@@ -62,14 +65,14 @@ def estimated_set(exp, result, progress=None) -> EstimatedSet:
         left.append(out)
         again = [nm for nm in absorbed[1:]] + [u for u in U if verdicts[u].verdict is FiniteMoves.ABSORBED]
         tests = [Test(nm, tuple(x for x in E if x != nm)) for nm in again] + [Test(w, tuple(E)) for w in W]
-        for t, v in zip(tests, run(exp, tests, progress)):
+        for t, v in zip(tests, run(exp, tests, progress, poses)):
             (verdicts if t.name not in W else weak)[t.name] = v
-    est = EstimatedSet(E, U, verdicts, left, weak)
+    est = EstimatedSet(E, U, verdicts, left, weak, refit=poses)
     alone = est.can_add_alone()
     pairs = list(combinations(alone, 2))
     if pairs:
         tests = [Test(a, tuple(E) + (b,)) for a, b in pairs] + [Test(b, tuple(E) + (a,)) for a, b in pairs]
-        res = run(exp, tests, progress)
+        res = run(exp, tests, progress, poses)
         n = len(pairs)
         for i, (a, b) in enumerate(pairs):
             if res[i].verdict is FiniteMoves.ABSORBED or res[n + i].verdict is FiniteMoves.ABSORBED:
@@ -77,7 +80,7 @@ def estimated_set(exp, result, progress=None) -> EstimatedSet:
     if len(alone) >= 2 and not est.weak_groups:
         if len(alone) > 2:
             tests = [Test(w, tuple(E) + tuple(x for x in alone if x != w)) for w in alone]
-            res = run(exp, tests, progress)
+            res = run(exp, tests, progress, poses)
             if any(v.verdict is FiniteMoves.ABSORBED for v in res):
                 est.weak_groups.append(tuple(alone))
         if not est.weak_groups:

@@ -30,10 +30,10 @@ vector per pose). A method whose unknowns belong to pose groups (the contact met
 gets each problem's own copy of them through the group labels; this is verified numerically
 before it is used, and any other method is evaluated problem by problem.
 
-Memory. The refits run on at most FINITE_POSES poses (all of them when there are fewer, a spread
-subset per group otherwise). A parameter identified on a subset is identified on all poses
-(every exact solution for all poses is one for the subset); an absorbed one is confirmed by
-evaluating its solution on all poses, chunk by chunk.
+Poses. The refits run on a D-optimal subset of the poses (refit_poses.py). A parameter
+identified on a subset is identified on all poses (every exact solution for all poses is one
+for the subset); an absorbed one is confirmed by evaluating its solution on all poses, chunk by
+chunk; a test left undecided on the subset runs again on the subset's spread candidates.
 """
 from __future__ import annotations
 
@@ -45,6 +45,7 @@ from ..kinematics import tool_points
 from ..model.parameters import unit_scales
 from . import factor as fac
 from .lsq import MAX_ITERATIONS, REACHED_FLOOR, batched_lm
+from .refit_poses import RefitPoses, refit_poses
 from .status import FiniteMoves
 
 DELTAS = (1e-3, 3e-3)
@@ -55,7 +56,6 @@ LENGTH_BOUND = 0.05
 STARTS = 2
 START_FRACTION = 0.3
 MAX_ITER = 100
-FINITE_POSES = 512
 DOUBT = 0.5  # a run stopped at the limit below half the best converged leftover may be heading lower
 MOVED = 1e-3  # a parameter moved to absorb if its move is ≥ 0.1% of the largest (scaled): a scale moves ~δ²
 BATCH_POSES = 50_000  # problems × poses per stacked walk (a few MB per step)
@@ -252,31 +252,30 @@ class _Evaluator:
         return cost, Jt @ J, (Jt @ r[:, :, None])[:, :, 0]
 
 
-def subset_for_refits(exp):
-    """At most FINITE_POSES poses, spread over each group (all poses when there are fewer)."""
-    n = exp.n_poses
-    if n <= FINITE_POSES:
-        return exp, False
-    groups = np.unique(exp.group)
-    per = max(1, FINITE_POSES // len(groups))
-    rows = []
-    for g in groups:
-        idx = np.flatnonzero(exp.group == g)
-        rows.append(idx[np.unique(np.linspace(0, len(idx) - 1, min(per, len(idx))).astype(int))])
-    return exp.subset(np.sort(np.concatenate(rows))), True
-
-
-def run(exp, tests: list[Test], progress=None) -> list[Verdict]:
-    """The verdict of every test (see the module docstring)."""
+def run(exp, tests: list[Test], progress=None, poses: RefitPoses | None = None) -> list[Verdict]:
+    """The verdict of every test (see the module docstring), refitted on `poses` (default: the
+    D-optimal subset for the tests' free parameters, refit_poses.py). Tests left undecided on
+    that subset run again on its spread candidates."""
     if not tests:
         return []
-    sub, partial = subset_for_refits(exp)
+    if poses is None:
+        poses = refit_poses(exp, [nm for t in tests for nm in t.free])
+    out = _run_on(exp, tests, poses.exp, poses.partial, progress)
+    again = [i for i, v in enumerate(out) if v.verdict is FiniteMoves.UNDECIDED]
+    if again and poses.spread is not None:
+        redo = _run_on(exp, [tests[i] for i in again], poses.spread, poses.spread.n_poses < exp.n_poses, progress)
+        for i, v in zip(again, redo):
+            out[i] = v
+    return out
+
+
+def _run_on(exp, tests: list[Test], sub, partial: bool, progress=None) -> list[Verdict]:
     P = _Problems(sub, tests)
     ev = _Evaluator(P, sub)
     lower, upper = -np.tile(P.bound, (len(P.shift), 1)), np.tile(P.bound, (len(P.shift), 1))
     floor_cost = 0.5 * FLOOR ** 2 * ev.M
     if progress is not None:
-        progress(f"finite-move checks: {len(tests)} parameters, {len(P.shift)} refits")
+        progress(f"finite-move checks: {len(tests)} parameters, {len(P.shift)} refits on {sub.n_poses} poses")
     res = batched_lm(ev, P.x0, lower, upper, P.free, floor_cost, max_iter=MAX_ITER)
     rms = np.sqrt(2.0 * res.cost / max(ev.M, 1))
     out = []

@@ -11,6 +11,7 @@ absorbed" in the estimated column, two answers to two named questions.
 from __future__ import annotations
 
 from .finite import DELTAS, STARTS
+from .refit_poses import MARGIN
 from .status import FiniteMoves, Status
 
 
@@ -60,6 +61,15 @@ def finite_warnings(result, est) -> list[str]:
     return out
 
 
+def _refit_poses(exp, est) -> str:
+    """Which poses the refits used: all, or the D-optimal subset (refit_poses.py)."""
+    r = est.refit
+    if r is None or not r.partial:
+        return f", on all {exp.n_poses} poses" if exp.n_poses else ""
+    return (f", on {r.count} of the {exp.n_poses} poses: a D-optimal subset, {MARGIN:g} times the {r.full_rank} "
+            "that give the estimated set full first-order rank")
+
+
 def estimated_notes(exp, result, est) -> list[str]:
     if est is None:
         return []
@@ -69,7 +79,7 @@ def estimated_notes(exp, result, est) -> list[str]:
     out = [f"Estimated set: the {len(est.names)} identifiable parameters{unk}; "
            + ("every one is identified for finite moves" if ok else "see the Estimated column")
            + f" (each fixed at nominal ± {DELTAS[0]:g} and ± {DELTAS[1]:g} in scaled units, the rest refitted from "
-           f"up to {STARTS} starts; docs/analysis.md)."]
+           f"up to {STARTS} starts{_refit_poses(exp, est)}; docs/analysis.md)."]
     for nm in est.left:
         v = est.verdicts[nm]
         out.append(f"{_sym(exp, [nm])[0]} left the estimated set: a finite move of it is absorbed exactly by "

@@ -6,16 +6,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import solve_triangular
-
 from ..analysis import rank
+from ..analysis.doptimal import gains, logdet_pd, pose_blocks, ridge, whiten
 from ..blas import single_thread_blas
 from ..errors import InputError
 from ..methods import Experiment
-from .indices import criterion_from_eigenvalues, logdet_pd
+from .indices import criterion_from_eigenvalues
 
 SHORTLIST = 24  # exact evaluations per step for O2..O5 (after the first-order estimate)
-RIDGE = 1e-10
 MAX_PASSES = 20
 
 
@@ -76,21 +74,10 @@ def prepare_candidates(setup: Experiment) -> Candidates:
     base = np.array(sorted(base), dtype=int)
     if base.size == 0:
         raise InputError("no parameter is identifiable with these candidate poses; nothing to select for")
-    Js = S.J_full[:, :p]
-    Jn = S.J_full[:, p:]
+    A, rn, c_min = pose_blocks(S.J_full, base, p, N)
+    Js, Jn = S.J_full[:, :p], S.J_full[:, p:]
     m = Jn.shape[1]
-    if m:
-        _, sv, Vt = np.linalg.svd(Jn, full_matrices=False)
-        rn = rank.numerical_rank(sv)
-        C = Jn @ Vt[:rn].T
-    else:
-        rn, C = 0, np.zeros((Mrows, 0))
-    A = np.hstack([Js[:, base], C]).reshape(N, k, -1)
-    c_min = 0
-    if rn:
-        sv_i = np.linalg.svd(C.reshape(N, k, rn), compute_uv=False)
-        c_min = int(np.min(np.sum(sv_i > rank.RTOL * max(float(sv[0]), 1e-300), axis=1)))
-    delta = RIDGE * max(float(np.einsum("nkd,nkd->", A, A)) / (N * A.shape[2]), 1e-300)
+    delta = ridge(A)
     return Candidates(experiment=setup, N=N, k=k, names=names, base=base, Js=Js.reshape(N, k, p),
                       Jn=Jn.reshape(N, k, m), A=A, pb=int(base.size), rn=int(rn), delta=delta, c_min=c_min)
 
@@ -141,25 +128,11 @@ def logdet_schur(cand: Candidates, M: np.ndarray) -> float:
     return ld
 
 
-def whiten(L: np.ndarray, X: np.ndarray) -> np.ndarray:
-    """Y with Y Yᵀ = X L⁻ᵀ L⁻¹ Xᵀ = X M⁻¹ Xᵀ, X (n, k, q), M = L Lᵀ (q, q)."""
-    n, k, q = X.shape
-    Linv = solve_triangular(L, np.eye(q), lower=True, check_finite=False)
-    return (X.reshape(-1, q) @ Linv.T).reshape(n, k, q)
-
-
 def d_gains(cand: Candidates, M: np.ndarray, which=None, sign: float = 1.0) -> np.ndarray:
     """log det S(M ± A_iᵀA_i) − log det S(M) for candidates `which` (default all), by the
-    matrix determinant lemma on M and on M_nn: log det(I ± A_i M⁻¹ A_iᵀ) − log det(I ± C_i M_nn⁻¹ C_iᵀ)."""
+    matrix determinant lemma on M and on M_nn (analysis/doptimal.py)."""
     A = cand.A if which is None else cand.A[np.asarray(which, dtype=int)]
-    eye = np.eye(cand.k)
-    Y = whiten(np.linalg.cholesky(M), A)
-    g = logdet_pd(eye + sign * (Y @ np.swapaxes(Y, 1, 2)))
-    if cand.rn:
-        pb = cand.pb
-        Yc = whiten(np.linalg.cholesky(M[pb:, pb:]), np.ascontiguousarray(A[:, :, pb:]))
-        g = g - logdet_pd(eye + sign * (Yc @ np.swapaxes(Yc, 1, 2)))
-    return g
+    return gains(A, cand.pb, cand.rn, M, sign)
 
 
 def _add_gains(cand: Candidates, M: np.ndarray, pool=None) -> np.ndarray:

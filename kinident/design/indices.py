@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..analysis.doptimal import logdet_pd  # noqa: F401  (one log det for the selection and the analysis)
 from ..analysis.rank import RTOL
 
 NAMES = ("O1", "O2", "O3", "O4", "O5")
@@ -93,45 +94,6 @@ def criterion_from_eigenvalues(lam: np.ndarray, criterion: str) -> np.ndarray:
         if criterion == "O5":
             return np.where(ok, 1.0 / np.sum(1.0 / np.sqrt(safe), axis=-1), 0.0)
     raise ValueError(f"unknown criterion {criterion!r}")
-
-
-def logdet_pd(G: np.ndarray) -> np.ndarray:
-    """log det of a stack of symmetric positive definite matrices (..., k, k), by Cholesky.
-    Entries that are not numerically positive definite give -inf.
-
-    Small matrices (k <= SMALL, the rank-k updates of one pose) are factored by a Cholesky
-    vectorised over the stack: a loop over the k columns, each step one numpy operation on all
-    matrices, twice as fast as numpy's per-matrix routine."""
-    G = np.asarray(G, dtype=float)
-    k = G.shape[-1]
-    if 0 < k <= SMALL and G.ndim >= 2:
-        return _logdet_columns(G)
-    try:
-        L = np.linalg.cholesky(G)
-        return 2.0 * np.sum(np.log(np.diagonal(L, axis1=-2, axis2=-1)), axis=-1)
-    except np.linalg.LinAlgError:
-        sign, ld = np.linalg.slogdet(G)
-        return np.where(sign > 0, ld, -np.inf)
-
-
-SMALL = 8
-
-
-def _logdet_columns(G: np.ndarray) -> np.ndarray:
-    shape, k = G.shape[:-2], G.shape[-1]
-    Gt = np.moveaxis(G.reshape(-1, k, k), 0, -1)  # (k, k, n): each entry a vector over the stack
-    L = np.zeros_like(Gt)
-    out = np.zeros(Gt.shape[2])
-    ok = np.ones(Gt.shape[2], dtype=bool)
-    for j in range(k):
-        s = Gt[j, j] - np.sum(L[j, :j] ** 2, axis=0)
-        ok &= s > 0
-        ljj = np.sqrt(np.where(s > 0, s, 1.0))
-        L[j, j] = ljj
-        out += np.log(ljj)
-        for i in range(j + 1, k):
-            L[i, j] = (Gt[i, j] - np.sum(L[i, :j] * L[j, :j], axis=0)) / ljj
-    return np.where(ok, 2.0 * out, -np.inf).reshape(shape)
 
 
 __all__ = ["NAMES", "SOURCES", "observability", "observability_batch", "criterion_from_eigenvalues",
