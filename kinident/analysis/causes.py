@@ -218,7 +218,7 @@ def _hayati_gain(setup, result, comp) -> str:
     if h.get("rank") is None or h["rank"] <= result.rank:
         return ""
     hexp = comp.experiments["hayati"]
-    hres = classify(hexp, higher=False)
+    hres = classify(hexp, F=comp.factors.get("hayati"), higher=False)  # the factor of its own pass
     for q in hres.parameters:
         if q.relation is not None and _parallel_translations(hexp, [q.name, *q.relation.partners], 2):
             return ""

@@ -58,6 +58,7 @@ class Completeness:
     conventions: dict = field(default_factory=dict)  # convention -> {"rank": r_c, "missing": [names]}
     convention: str = ""
     experiments: dict = field(default_factory=dict, repr=False)  # convention -> its Experiment (not in JSON)
+    factors: dict = field(default_factory=dict, repr=False)  # convention -> its first-order Factor
 
 
 def _frames_at(robot, wk, k_step: int | None):
@@ -177,9 +178,10 @@ def completeness(exp, F: fac.Factor, directions) -> Completeness:
 
 
 def other_conventions(exp, this: Completeness, progress=None) -> dict:
-    """The rank and missing directions of the same experiment in the other conventions (their
-    experiments are kept in `this.experiments`)."""
-    out = {}
+    """The rank and missing directions of the same experiment in the other conventions, all in
+    one pass over the poses (their experiments and factors are kept in `this.experiments` and
+    `this.factors`: the Hayati remedy of causes.py classifies on that factor)."""
+    out, jobs = {}, []
     labels = exp.method.file_labels(exp)
     for conv in ("dh", "mdh", "hayati"):
         if conv == exp.robot.convention:
@@ -196,11 +198,15 @@ def other_conventions(exp, this: Completeness, progress=None) -> dict:
             out[conv] = {"rank": None, "missing": [], "why": str(err)}
             continue
         dirs = complement_directions(other.model, other.Q[0]) if other.n_poses else []
-        Fo = fac.accumulate(other, fac.robot_columns(other, twist_columns(other, dirs)), progress,
-                            f"{conv} parameterisation")
-        c = completeness(other, Fo, dirs)
-        this.experiments[conv] = other
-        out[conv] = {"rank": c.rank, "complete_rank": c.complete_rank, "missing": [d.name for d in c.missing]}
+        out[conv] = None  # keeps the conventions' order
+        jobs.append((conv, other, dirs))
+    if jobs:
+        factors = fac.accumulate_many([(o, fac.robot_columns(o, twist_columns(o, d))) for _, o, d in jobs], progress,
+                                      "other parameterisations")
+        for (conv, other, dirs), Fo in zip(jobs, factors):
+            c = completeness(other, Fo, dirs)
+            this.experiments[conv], this.factors[conv] = other, Fo
+            out[conv] = {"rank": c.rank, "complete_rank": c.complete_rank, "missing": [d.name for d in c.missing]}
     return out
 
 
