@@ -16,7 +16,7 @@ import sys
 from ..errors import InputError
 from ..io import stdout_text
 from ..version import __version__
-from .commands import REGISTRY
+from .commands import COMMANDS, registrations
 from .progress import say
 
 # argparse takes "-0.6,0.4,0.3" for an option name; any token that starts like a negative
@@ -39,13 +39,16 @@ class _Parser(argparse.ArgumentParser):
                 file.write(stdout_text(message, stream=file))
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
+    """The parser; with `argv` naming a command first, only that command is registered (its
+    modules alone are imported: the same parse, a faster start)."""
     parser = _Parser(prog="identify", description="Which kinematic parameters can your measurement "
                      "method identify? Jacobians, rank analysis, pose selection. The reference cases "
                      "it reproduces are in docs/reference-tables.md.")
     parser.add_argument("--version", action="version", version=f"identify {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser, metavar="COMMAND")
-    for register in REGISTRY:
+    first = argv[0] if argv else None
+    for register in registrations([first] if first in COMMANDS else None):
         register(sub)
     return parser
 
@@ -62,7 +65,8 @@ def _quiet_stdout() -> None:
 
 def main(argv: list[str] | None = None) -> int:
     try:
-        parser = build_parser()
+        argv = sys.argv[1:] if argv is None else list(argv)
+        parser = build_parser(argv)
         args = parser.parse_args(argv)
     except KeyboardInterrupt:
         print("identify: interrupted; nothing written", file=sys.stderr)

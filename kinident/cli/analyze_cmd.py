@@ -6,7 +6,6 @@ from ..analysis.sweep import parse_counts
 from ..io import emit
 from ..methods import experiment
 from ..report import formats, render
-from ..report.plots import analysis_figures
 from .arguments import (add_experiment_arguments, add_output_arguments, add_plots_argument, checked_output,
                         experiment_kwargs, plot_outputs, plots_folder)
 from .progress import Progress, warn_unless_shown
@@ -38,6 +37,8 @@ def run_analyze(args) -> int:
                          **experiment_kwargs(args))
         progress(f"analysing {exp.model.name} / {exp.method.name} with {exp.n_poses:,} poses")
         result = analyze(exp, order=args.order, profiles=not args.no_profile, sweep=counts, progress=progress)
+        if folder:  # the plots' module (matplotlib, the selection's indices) only when asked for
+            from ..report.plots import analysis_figures
         plots = plot_outputs(folder, analysis_figures(result, result.sweep) if folder else {})
     emit([*plots, (render(result, args.format), target, args.format == "json")], args.ascii)
     warn_unless_shown("analyze", result.warnings, args.format, target)

@@ -1,32 +1,50 @@
-"""One registry of output formats per result type: every `--format` choice comes from here."""
+"""One registry of output formats per result type: every `--format` choice comes from here.
+
+The writers are imported when a result is rendered, not with the registry: a command then
+loads only its own report modules (`identify analyze` does not import the pose selection's or
+the calibration's), which keeps the start-up of the main job near the bare numpy import.
+"""
 from __future__ import annotations
 
-from ..analysis import Analysis
-from ..design import Selection
-from ..estimation import Calibration, MonteCarlo
-from ..model import Robot
-from . import analysis_report, calibration_report, html, jacobian_table, robot_table, selection_report
+from importlib import import_module
 
-REGISTRY: dict[type, dict] = {
-    Analysis: {**analysis_report.FORMATS, "html": html.analysis_html},
-    Selection: {**selection_report.FORMATS, "html": html.selection_html},
-    Calibration: calibration_report.CALIBRATION_FORMATS,
-    MonteCarlo: calibration_report.MONTE_CARLO_FORMATS,
-    Robot: robot_table.FORMATS,
-    robot_table.RobotList: robot_table.LIST_FORMATS,
-    jacobian_table.JacobianTable: jacobian_table.FORMATS,
-    jacobian_table.SymbolicJacobian: jacobian_table.SYMBOLIC_FORMATS,
+
+def _writers(module: str, table: str, keys: tuple[str, ...]) -> dict:
+    def writer(key):
+        def write(result):
+            return getattr(import_module(f".{module}", __package__), table)[key](result)
+        return write
+    return {k: writer(k) for k in keys}
+
+
+def _one(module: str, name: str):
+    def write(result):
+        return getattr(import_module(f".{module}", __package__), name)(result)
+    return write
+
+
+TEXT = ("md", "csv", "json")
+# result type's name -> {format: writer}; the first format is the default.
+REGISTRY: dict[str, dict] = {
+    "Analysis": {**_writers("analysis_report", "FORMATS", TEXT), "html": _one("html", "analysis_html")},
+    "Selection": {**_writers("selection_report", "FORMATS", TEXT), "html": _one("html", "selection_html")},
+    "Calibration": _writers("calibration_report", "CALIBRATION_FORMATS", TEXT),
+    "MonteCarlo": _writers("calibration_report", "MONTE_CARLO_FORMATS", TEXT),
+    "Robot": _writers("robot_table", "FORMATS", TEXT),
+    "RobotList": _writers("robot_table", "LIST_FORMATS", TEXT),
+    "JacobianTable": _writers("jacobian_table", "FORMATS", TEXT),
+    "SymbolicJacobian": _writers("jacobian_table", "SYMBOLIC_FORMATS", ("md", "json")),
 }
 
 
 def formats(kind: type) -> tuple[str, ...]:
     """The format names a result type can be written in (the first is the default)."""
-    return tuple(REGISTRY[kind])
+    return tuple(REGISTRY[kind.__name__])
 
 
 def render(result, fmt: str) -> str:
     """`result` as text in format `fmt`."""
-    table = REGISTRY[type(result)]
+    table = REGISTRY[type(result).__name__]
     if fmt not in table:
         raise ValueError(f"{type(result).__name__} has no format {fmt!r}; choose from {', '.join(table)}")
     return table[fmt](result)
