@@ -126,12 +126,32 @@ class Plane(Method):
         _, _, off = plane_fit(tips)
         return mismatch(exp, source, off, what="the tips are not on one plane", strict=strict)
 
+    def _per_group(self, exp, unknowns):
+        """The planes of a stacked evaluation (finite.py: each refit problem its own copy of the
+        poses, told apart by group labels, and its own 3 unknowns): n (N, 3) and h (N,) per
+        pose, or None for the one plane of an ordinary experiment."""
+        U = np.asarray(unknowns, dtype=float)
+        if exp.settings["plane_known"] or U.size == 3:
+            return None
+        W = U.reshape(-1, 3)
+        n0 = np.array(exp.settings["plane"][:3])
+        t1, t2 = tangents(n0)
+        m = n0[None, :] + W[:, :1] * t1[None, :] + W[:, 1:2] * t2[None, :]
+        n = m / np.linalg.norm(m, axis=1)[:, None]
+        return n[exp.group], W[exp.group, 2]
+
     def residual(self, exp, obs, values, unknowns):
         p, _ = tool_pose(exp.model, exp.Q, values, exp.rod)
+        stacked = self._per_group(exp, unknowns)
+        if stacked is not None:
+            return np.einsum("ni,ni->n", p, stacked[0]) - stacked[1]
         n, h, _ = self.normal(exp, unknowns)
         return p @ n - h
 
     def tool_rows(self, exp, obs, values, unknowns, Jp, Jr, walk):
+        stacked = self._per_group(exp, unknowns)
+        if stacked is not None:
+            return np.einsum("ni,nip->np", stacked[0], Jp)
         n, _, _ = self.normal(exp, unknowns)
         return np.einsum("i,nip->np", n, Jp)
 
