@@ -24,8 +24,9 @@ def tool_points(robot: Robot, Q: np.ndarray, values: np.ndarray, rod: np.ndarray
     translation column is unchanged. Returns (p (N,3), Jp (N,3,p), Jr (N,3,p)|None, walk), with
     columns `names` (default `robot.parameter_names`).
     """
-    p, Jp, Jr, w = jacobian_blocks(robot, Q, values, names, rotation=True)
-    if np.any(rod):
+    rodded = bool(np.any(rod))  # the rod's columns need the rotation ones; otherwise only when asked
+    p, Jp, Jr, w = jacobian_blocks(robot, Q, values, names, rotation=rotation or rodded)
+    if rodded:
         z = w.axes[2]
         p = p + rod[:, None] * z
         Jp = Jp + rod[:, None, None] * np.cross(Jr, z[:, :, None], axis=1)
