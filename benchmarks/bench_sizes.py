@@ -1,0 +1,186 @@
+#!/usr/bin/env python3
+"""Benchmark: issue 16's table ("Fast at every size"), one command per row, measured against target.
+
+    python benchmarks/bench_sizes.py ROW [--repeat 5]      ROW: one of the names below, or all
+
+  main       identify analyze puma560 --method fixed-point, whole process, against the bare
+             `python -c "import numpy, scipy.linalg"` (the floor), interleaved; target <= 1.5x
+  joints     analyze(position, 1,000 poses) for 6 (puma560), 12 and 30 joints (benchmarks/chains.py);
+             targets <= 1 / 2 / 10 s
+  million    analyze(puma560, pose, 10^6 poses); target <= 10 s and memory flat (the analysis'
+             RSS growth at 10^6 poses no more than at 10^5)
+  poses100k  identify poses ur10 --method position --count 30 --candidates 100000; targets <= 5 s,
+             D-efficiency >= 0.995, peak <= 400 MiB
+  poses      select_poses(puma560, pose, 30 of 1,000 / 10,000 candidates); targets <= 0.4 / 0.8 s
+  plane      analyze(puma560, plane) at its default poses; target <= 0.5 s
+  jacobian   jacobian(measure="pose") / fk at 10^4 poses for 12 and 30 joints, and for the PUMA at
+             10^2 and 10^6 poses; target <= 2x
+
+Every figure is measured in a fresh subprocess (its peak RSS from getrusage is printed with it):
+the median of --repeat runs of the timed call after one warm-up run in the same process (the
+whole-process rows: the median of --repeat interleaved runs). Wall and CPU (user + system)
+times are given: on a shared machine the wall time also counts the other processes. The child
+processes run with bytecode caching allowed (PYTHONDONTWRITEBYTECODE dropped), as an installed
+package runs. The load average is printed before and after each row. Reports only; no assertions.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+ENV["PYTHONPATH"] = os.pathsep.join([str(ROOT), str(ROOT / "benchmarks"), ENV.get("PYTHONPATH", "")])
+
+# The child: times `call` (a Python expression after `setup`), --repeat times after a warm-up.
+CHILD = r"""
+import json, resource, statistics, sys, time
+from kinident.blas import single_thread_blas
+{setup}
+rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+walls, cpus, out = [], [], None
+for k in range({repeat} + {warm}):
+    t, c = time.perf_counter(), time.process_time()
+    with single_thread_blas():
+        out = {call}
+    if k >= {warm}:
+        walls.append(time.perf_counter() - t); cpus.append(time.process_time() - c)
+print(json.dumps({{"wall": statistics.median(walls), "cpu": statistics.median(cpus), "rss_before_mb": rss0 / 1024,
+                  "rss_peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, "extra": {extra}}}))
+"""
+
+
+def child(setup: str, call: str, repeat: int, extra: str = "None", warm: int = 1) -> dict:
+    code = CHILD.format(setup=setup, call=call, repeat=repeat, extra=extra, warm=warm)
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=ENV, cwd=ROOT)
+    if r.returncode:
+        raise SystemExit(f"benchmark child failed:\n{r.stderr[-2000:]}")
+    return json.loads(r.stdout.strip().splitlines()[-1])
+
+
+def load() -> str:
+    return "load average " + " ".join(f"{x:.1f}" for x in os.getloadavg())
+
+
+def verdict(ok: bool) -> str:
+    return "met" if ok else "NOT met"
+
+
+def show(what: str, r: dict, target: float, unit: str = "s") -> None:
+    print(f"  {what:44s} {r['wall']:8.3f} {unit} wall  {r['cpu']:8.3f} {unit} CPU  peak {r['rss_peak_mb']:6.0f} MiB  "
+          f"target <= {target:g} {unit}: {verdict(r['wall'] <= target)} (CPU {verdict(r['cpu'] <= target)})")
+
+
+def row_main(repeat: int) -> None:
+    print(f"main job: identify analyze puma560 --method fixed-point, whole process ({repeat} interleaved runs)")
+    cmd = [sys.executable, "-m", "kinident", "analyze", "puma560", "--method", "fixed-point"]
+    bare = [sys.executable, "-c", "import numpy, scipy.linalg"]
+    subprocess.run(cmd, cwd=ROOT, env=ENV, stdout=subprocess.DEVNULL, check=True)  # writes the bytecode
+    times = {0: [], 1: []}
+    cpu = {0: [], 1: []}
+    for _ in range(repeat):
+        for key, c in ((0, bare), (1, cmd)):
+            r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            t = time.perf_counter()
+            subprocess.run(c, cwd=ROOT, env=ENV, stdout=subprocess.DEVNULL, check=True)
+            times[key].append(time.perf_counter() - t)
+            r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpu[key].append(r1.ru_utime + r1.ru_stime - r0.ru_utime - r0.ru_stime)
+    w0, w1 = statistics.median(times[0]), statistics.median(times[1])
+    c0, c1 = statistics.median(cpu[0]), statistics.median(cpu[1])
+    print(f"  floor {w0:.3f} s wall, {c0:.3f} s CPU; main job {w1:.3f} s wall, {c1:.3f} s CPU (peak RSS of all "
+          f"children {resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024:.0f} MiB)")
+    print(f"  ratio {w1 / w0:.2f} wall, {c1 / c0:.2f} CPU; target <= 1.5: {verdict(w1 / w0 <= 1.5)} "
+          f"(CPU {verdict(c1 / c0 <= 1.5)})")
+
+
+def row_joints(repeat: int) -> None:
+    print("analyze, position method, 1,000 random valid poses (seed 0), finite-move checks included")
+    for n, target in ((6, 1.0), (12, 2.0), (30, 10.0)):
+        robot = "'puma560'" if n == 6 else f"chain({n})"
+        setup = (f"import kinident\nfrom chains import chain\n"
+                 f"exp = kinident.experiment({robot}, 'position', poses=1000, seed=0)")
+        r = child(setup, "kinident.analyze(exp)", repeat if n < 30 else max(1, repeat // 3),
+                  extra="{'rank': out.rank, 'refit_poses': out.estimated.refit.count}")
+        show(f"{n} joints (rank {r['extra']['rank']}, refits on {r['extra']['refit_poses']} poses)", r, target)
+
+
+def row_million(repeat: int) -> None:
+    print("analyze(puma560, 'pose') at 10^5 and 10^6 random poses (seed 0), finite-move checks included")
+    growth = {}
+    for n in (100_000, 1_000_000):
+        setup = f"import kinident\nexp = kinident.experiment('puma560', 'pose', poses={n}, seed=0)"
+        r = child(setup, "kinident.analyze(exp)", 1, warm=0)
+        growth[n] = r["rss_peak_mb"] - r["rss_before_mb"]
+        show(f"{n:,} poses (RSS {r['rss_before_mb']:.0f} MiB before, +{growth[n]:.0f})", r, 10.0 if n > 100_000 else 1.0)
+    print(f"  memory: the analysis adds {growth[1_000_000]:.0f} MiB at 10^6 poses, {growth[100_000]:.0f} MiB at 10^5 "
+          f"(the poses themselves are in 'before'); flat: {verdict(growth[1_000_000] <= max(1.2 * growth[100_000], growth[100_000] + 50))}")
+
+
+def row_poses100k(repeat: int) -> None:
+    print("identify poses ur10 --method position --count 30 --candidates 100000 (in one process: candidates, "
+          "selection, summary)")
+    setup = "from kinident.design import select_poses"
+    r = child(setup, "select_poses('ur10', 'position', count=30, poses=100_000)", 1, warm=0,
+              extra="out.d_efficiency")
+    show("time", r, 5.0)
+    print(f"  D-efficiency {r['extra']:.4f} (target >= 0.995: {verdict(r['extra'] >= 0.995)}); peak "
+          f"{r['rss_peak_mb']:.0f} MiB (target <= 400: {verdict(r['rss_peak_mb'] <= 400)})")
+
+
+def row_poses(repeat: int) -> None:
+    print("select_poses(puma560, 'pose', 30 poses) from N random candidates (made outside the timing)")
+    for n, target in ((1000, 0.4), (10_000, 0.8)):
+        setup = f"import kinident\nfrom kinident.design import select_poses\nexp = kinident.experiment('puma560', 'pose', poses={n})"
+        r = child(setup, "select_poses(exp, count=30)", repeat, extra="out.d_efficiency")
+        show(f"{n:,} candidates (D-eff {r['extra']:.4f})", r, target)
+
+
+def row_plane(repeat: int) -> None:
+    print("analyze(puma560, 'plane') at its 32 default poses, finite-move checks included")
+    setup = "import kinident\nexp = kinident.experiment('puma560', 'plane')"
+    show("plane analysis", child(setup, "kinident.analyze(exp)", repeat), 0.5)
+
+
+def row_jacobian(repeat: int) -> None:
+    print("jacobian(robot, Q, 'pose') / fk(robot, Q), random poses within the limits (seed 0)")
+    for label, robot, n in (("chain12", "chain(12)", 10_000), ("chain30", "chain(30)", 10_000),
+                            ("puma560", "kinident.load_robot('puma560')", 100),
+                            ("puma560", "kinident.load_robot('puma560')", 1_000_000)):
+        setup = (f"import numpy as np, kinident\nfrom chains import chain\nr = {robot}\n"
+                 f"Q = np.random.default_rng(0).uniform(r.limits[:, 0], r.limits[:, 1], ({n}, r.n))")
+        number = 200 if n <= 100 else 1
+        reps = repeat if n < 1_000_000 else max(1, repeat // 2)
+        loop = f"[f(r, Q) for _ in range({number})]"
+        t_fk = child(setup + "\nf = kinident.fk", loop, reps)
+        t_j = child(setup + "\nf = lambda r, Q: kinident.jacobian(r, Q, 'pose')", loop, reps)
+        ratio, cratio = t_j["wall"] / t_fk["wall"], t_j["cpu"] / t_fk["cpu"]
+        print(f"  {label:10s} {n:>9,} poses: FK {t_fk['wall'] / number * 1e3:9.3f} ms, Jacobian "
+              f"{t_j['wall'] / number * 1e3:9.3f} ms; ratio {ratio:.2f} wall, {cratio:.2f} CPU; peak "
+              f"{t_j['rss_peak_mb']:.0f} MiB; target <= 2: {verdict(ratio <= 2)} (CPU {verdict(cratio <= 2)})")
+
+
+ROWS = {"main": row_main, "joints": row_joints, "million": row_million, "poses100k": row_poses100k,
+        "poses": row_poses, "plane": row_plane, "jacobian": row_jacobian}
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("row", choices=[*ROWS, "all"])
+    ap.add_argument("--repeat", type=int, default=5)
+    args = ap.parse_args(argv)
+    print(f"python {sys.version.split()[0]}, {os.cpu_count()} CPUs; {load()}")
+    for name in (ROWS if args.row == "all" else [args.row]):
+        ROWS[name](args.repeat)
+        print(f"  ({load()})")
+
+
+if __name__ == "__main__":
+    main()
