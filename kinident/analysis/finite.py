@@ -28,7 +28,8 @@ All problems are solved together (lsq.batched_lm): one evaluation walks the chai
 every problem, each pose repeated per problem with its own parameter vector (`walk` takes one
 vector per pose). A method whose unknowns belong to pose groups (the contact methods' points)
 gets each problem's own copy of them through the group labels; this is verified numerically
-before it is used, and any other method is evaluated problem by problem.
+before it is used (the plane method takes one plane per group there), and any other method is
+evaluated problem by problem.
 
 Poses. The refits run on a D-optimal subset of the poses (refit_poses.py). A parameter
 identified on a subset is identified on all poses (every exact solution for all poses is one
