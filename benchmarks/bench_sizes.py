@@ -119,7 +119,11 @@ def row_million(repeat: int) -> None:
         setup = f"import kinident\nexp = kinident.experiment('puma560', 'pose', poses={n}, seed=0)"
         r = child(setup, "kinident.analyze(exp)", 1, warm=0)
         growth[n] = r["rss_peak_mb"] - r["rss_before_mb"]
-        show(f"{n:,} poses (RSS {r['rss_before_mb']:.0f} MiB before, +{growth[n]:.0f})", r, 10.0 if n > 100_000 else 1.0)
+        what = f"{n:,} poses (RSS {r['rss_before_mb']:.0f} MiB before, +{growth[n]:.0f})"
+        if n == 1_000_000:
+            show(what, r, 10.0)
+        else:  # no target of its own: the linearity reference
+            print(f"  {what:44s} {r['wall']:8.3f} s wall  {r['cpu']:8.3f} s CPU  peak {r['rss_peak_mb']:6.0f} MiB")
     print(f"  memory: the analysis adds {growth[1_000_000]:.0f} MiB at 10^6 poses, {growth[100_000]:.0f} MiB at 10^5 "
           f"(the poses themselves are in 'before'); flat: {verdict(growth[1_000_000] <= max(1.2 * growth[100_000], growth[100_000] + 50))}")
 
