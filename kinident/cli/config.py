@@ -342,7 +342,7 @@ def _given(command: str, argv) -> set[str]:
     """The options the command line gave (parsed again with every default suppressed)."""
     from . import build_parser
 
-    fresh = build_parser()
+    fresh = build_parser(list(argv))
     for act in _commands(fresh)[command]._actions:
         act.default = argparse.SUPPRESS
     ns = fresh.parse_args(argv)
