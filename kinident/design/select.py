@@ -50,6 +50,7 @@ from .exchange import (MAX_PASSES, Candidates, MinRank, _full_rank, _greedy_cont
                        d_gains, detmax, exact_sigma, exact_sigma_batch, lower_bound, min_full_rank,
                        prepare_candidates)
 from ..io.quantities import noise_sizes
+from ..io.poses_file import check_candidates_differ
 from .accuracy import predicted_accuracy
 from .fedorov import fedorov, steepest_fedorov
 from .indices import NAMES, criterion_from_eigenvalues, observability, observability_batch
@@ -208,6 +209,7 @@ def select_poses(robot, method=None, options=None, *, count: int | None = None, 
         cands = experiment(robot, method, options, fix=fix, poses=candidates, poses_file=candidates_file, seed=seed,
                            convention=convention, gains=gains, tip=tip, root=root, progress=progress)
     _check_memory(cands, cands.n_poses, str(candidates_file) if candidates_file is not None else "--candidates")
+    check_candidates_differ(cands.Q, str(candidates_file) if candidates_file is not None else "candidates")
     with single_thread_blas():
         if minimum:
             count = min_full_rank(cands, progress=progress).count
@@ -307,7 +309,7 @@ def _best_of_starts(cand: Candidates, prefix: list[int], count: int, criterion: 
     if des is not None and criterion == "O1" and cand.N > count:
         rng = np.random.default_rng(RESTART_SEED)
         p = _spread(des.weights / des.weights.sum())
-        kick = min(max(2, count // 6), cand.N - count)
+        kick = min(max(2, count // 6), cand.N - count, count)  # no more than the set holds (--min may give 1)
         for r in range(RESTARTS):
             if progress:
                 progress(f"exchange from kick {r + 1} of {RESTARTS}")

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 
 from ..errors import InputError
+from .bounds import MAX_POSES
 from .poses_file import poses_csv, read_poses
 
 ANGLE_UNITS = {"rad": 1.0, "deg": math.pi / 180.0}
@@ -18,17 +19,17 @@ ANGLE_UNITS = {"rad": 1.0, "deg": math.pi / 180.0}
 
 def read_data(path, n: int, labels: tuple[str, ...] = (), measured: tuple[str, ...] = (),
               optional: tuple[int, ...] = (), revolute: tuple[int, ...] = (), angles: str = "rad",
-              allowed: tuple[str, ...] = ()):
+              allowed: tuple[str, ...] = (), max_rows: int = MAX_POSES):
     """(Q (N, n) in SI, {column: values}, [names of the columns skipped]) from a data file.
     `labels` and `measured` are the columns the method needs; `optional` joint indices (a
     passive hinge) may be absent;
     `revolute` lists the joint indices that `angles="deg"` converts; `allowed` columns are read
-    when present."""
+    when present. More than `max_rows` rows is an error, found at the first row beyond it."""
     if angles not in ANGLE_UNITS:
         raise InputError(f"expected rad or deg, got {angles!r}", "--angles")
     skipped: list[str] = []
     Q, cols = read_poses(str(path), n, tuple(labels) + tuple(measured), optional, allowed=tuple(allowed),
-                         ignored=skipped)
+                         max_rows=max_rows, ignored=skipped)
     if angles != "rad":
         Q = Q.copy()
         Q[:, list(revolute)] *= ANGLE_UNITS[angles]

@@ -7,22 +7,35 @@ row (1-based, the header is row 1): a column given twice, a column the method do
 blank line between poses, a semicolon-separated file (a spreadsheet in a locale with decimal
 commas), bytes that are not UTF-8. The file is read as a stream, so memory is the poses
 themselves (8 bytes per value), not the text.
+
+Reading is bounded at every step, so that no input can take the memory or the time before it
+is refused: a regular file or a pipe only (not /dev/zero nor another device), lines of at most
+MAX_LINE_CHARS, a header of at most MAX_COLUMNS columns (and the checks of its columns linear
+in their number), rows up to `max_rows` (refused at the first row beyond it).
 """
 from __future__ import annotations
 
 import csv
 import math
+import os
+import re
+import stat
+from collections import Counter
 
 import numpy as np
 
 from ..errors import InputError
+from .bounds import MAX_COLUMNS, MAX_LINE_CHARS, MAX_POSES
 
 PROGRESS_ROWS = 100_000  # report progress every so many rows
 _CHUNK = 65_536  # rows per block of the growing arrays
+_JOINT = re.compile(r"q[0-9]+")  # ASCII digits: q² or q٣ are not joint columns (int() reads '٣' as 3)
+_UNDECODED = re.compile("[\udc80-\udcff]")  # a byte that is not UTF-8, kept by errors="surrogateescape"
 
 
 def read_poses(path: str, n: int, extra: tuple[str, ...] = (), optional: tuple[int, ...] = (),
-               allowed: tuple[str, ...] = (), max_rows: int | None = None, progress=None, ignored: list | None = None):
+               allowed: tuple[str, ...] = (), max_rows: int | None = MAX_POSES, progress=None,
+               ignored: list | None = None):
     """Read a poses file. Returns (Q (N, n), {column: values}) for the columns in `extra`
     (required) and `allowed` (read when present). `optional` lists joint indices (0-based)
     that may be absent, e.g. a passive hinge, and then read as 0. `max_rows`: more poses are
@@ -33,22 +46,53 @@ def read_poses(path: str, n: int, extra: tuple[str, ...] = (), optional: tuple[i
     Every problem is an InputError naming the file and the row.
     """
     path = str(path)
+    check_readable(path)
     try:
-        fh = open(path, newline="", encoding="utf-8-sig")
+        fh = open(path, newline="", encoding="utf-8-sig", errors="surrogateescape")
     except OSError as exc:
         raise InputError(f"cannot read ({exc.strerror or exc})", path) from None
     with fh:
-        reader = csv.reader(fh)
+        reader = csv.reader(_lines(fh, path))
         try:
             return _read(reader, path, n, extra, optional, allowed, max_rows, progress, ignored)
-        except UnicodeDecodeError:
-            line, byte = _bad_utf8(path)
-            raise InputError(f"not UTF-8 text (byte {byte:#04x}); save the file as UTF-8 CSV",
-                             f"{path}: row {line}") from None
         except csv.Error as exc:
             raise InputError(f"not a CSV row ({exc})", f"{path}: row {reader.line_num}") from None
         except OSError as exc:
             raise InputError(f"cannot read ({exc.strerror or exc})", path) from None
+
+
+def check_readable(path: str) -> None:
+    """A CSV input is a regular file or a pipe: a device (/dev/zero never ends), a folder or a
+    socket is refused before it is read."""
+    try:
+        mode = os.stat(path).st_mode
+    except OSError as exc:
+        raise InputError(f"cannot read ({exc.strerror or exc})", path) from None
+    if stat.S_ISDIR(mode):
+        raise InputError("is a folder; give a CSV file", path)
+    if not (stat.S_ISREG(mode) or stat.S_ISFIFO(mode)):
+        raise InputError("not a regular file or a pipe (a device or a socket); give a CSV file", path)
+
+
+def _lines(fh, path: str):
+    """The file's lines, each read with a bound (a line without an end cannot fill the memory)
+    and checked for bytes that are not UTF-8 (named with their line, in one pass: a pipe cannot
+    be read twice)."""
+    k = 0
+    while True:
+        line = fh.readline(MAX_LINE_CHARS + 2)  # + the line end, \r\n
+        if not line:
+            return
+        k += 1
+        if len(line) > MAX_LINE_CHARS and len(line.rstrip("\r\n")) > MAX_LINE_CHARS:
+            raise InputError(f"a line longer than {MAX_LINE_CHARS:,} characters: not a CSV file of poses or data",
+                             f"{path}: row {k}")
+        if not line.isascii():
+            bad = _UNDECODED.search(line)
+            if bad is not None:
+                raise InputError(f"not UTF-8 text (byte {ord(bad.group()) - 0xdc00:#04x}); save the file as UTF-8 CSV",
+                                 f"{path}: row {k}")
+        yield line
 
 
 def _read(reader, path, n, extra, optional, allowed, max_rows, progress, ignored):
@@ -60,10 +104,16 @@ def _read(reader, path, n, extra, optional, allowed, max_rows, progress, ignored
     want = [f"q{i + 1}" for i in range(n)]
     if len(header) == 1 and ";" in header[0]:
         raise InputError("semicolon-separated; export the file as comma-separated with a decimal point", at1)
-    dup = sorted({h for h in header if h and header.count(h) > 1})
+    if len(header) > MAX_COLUMNS:  # refused before any check that looks at every column
+        raise InputError(f"{len(header):,} columns; a poses or data file has at most {MAX_COLUMNS:,}", at1)
+    dup = sorted(h for h, k in Counter(header).items() if h and k > 1)
     if dup:
         raise InputError(f"column {dup[0]!r} is given twice", at1)
-    qcols = [c for c in header if c[:1] == "q" and c[1:].isdigit()]
+    odd = next((c for c in header if c[:1] == "q" and c[1:].isdigit() and not _JOINT.fullmatch(c)), None)
+    if odd is not None:  # q² or q٣: a joint column spelt with a digit that is not 0-9
+        raise InputError(f"column {odd!r} names a joint with a digit that is not 0-9; the joint columns are "
+                         f"q1..q{n}", at1)
+    qcols = [c for c in header if _JOINT.fullmatch(c)]
     if len(qcols) > n or any(not 1 <= int(c[1:]) <= n for c in qcols):
         raise InputError(f"wrong joint columns: {', '.join(qcols)} for a {n}-joint model (expected q1..q{n})", at1)
     missing = [c for k, c in enumerate(want) if c not in header and k not in optional]
@@ -81,7 +131,7 @@ def _read(reader, path, n, extra, optional, allowed, max_rows, progress, ignored
     elif unknown:
         cols = f"q1..q{n}" + "".join(f", {c}" for c in (*extra, *allowed))
         raise InputError(f"column {unknown[0]!r} is not used here (the columns are {cols})", at1)
-    pos = {c: header.index(c) for c in header if c}
+    pos = {c: k for k, c in enumerate(header) if c}  # the columns are distinct (checked above)
     qpos = [(k, pos[c]) for k, c in enumerate(want) if c in pos]
     cpos = [(c, pos[c]) for c in (*extra, *allowed) if c in pos]
     width = len(header)
@@ -125,18 +175,6 @@ def _read(reader, path, n, extra, optional, allowed, max_rows, progress, ignored
     return Q, cols
 
 
-def _bad_utf8(path: str) -> tuple[int, int]:
-    """The line (1-based) and the first byte that is not UTF-8 (the decoder reads ahead in
-    blocks, so its own position says little)."""
-    with open(path, "rb") as fh:
-        for k, line in enumerate(fh, start=1):
-            try:
-                line.decode("utf-8-sig" if k == 1 else "utf-8")
-            except UnicodeDecodeError as exc:
-                return k, exc.object[exc.start]
-    return 0, 0
-
-
 def _short(text: str) -> str:
     return repr(text) if len(text) <= 40 else repr(text[:37] + "...")
 
@@ -149,6 +187,15 @@ def _number(text: str, path: str, row: int, col: str) -> float:
     if not math.isfinite(v):
         raise InputError(f"{_short(text)} in column {col} (must be finite)", f"{path}: row {row}")
     return v
+
+
+def check_candidates_differ(Q, where: str) -> None:
+    """Candidates that are all one pose (a file of one row repeated) leave nothing to choose:
+    refused, naming the file, before any selection starts."""
+    Q = np.asarray(Q)
+    if len(Q) > 1 and bool(np.all(Q == Q[:1])):
+        raise InputError(f"all {len(Q):,} candidates are the same pose: there is nothing to choose from; "
+                         "give candidate poses that differ", where)
 
 
 def poses_csv(columns) -> str:

@@ -3,6 +3,9 @@
 The schema is documented in README.md. Every problem is an `InputError` naming the file and
 the field, e.g. ``my.yaml: joints[2].alpha: not a number``. A key given twice is an error
 (YAML would silently keep the last), and so is a magnitude beyond the bounds of `bounds.py`.
+The file is bounded before it is parsed (MAX_ROBOT_FILE_BYTES, a regular file) and while it is
+composed: more than MAX_YAML_NODES values, aliases expanded, is an alias bomb, refused at the
+line where the count runs over; an alias to itself (a recursive structure) too.
 """
 from __future__ import annotations
 
@@ -13,7 +16,8 @@ import yaml
 
 from ..errors import InputError
 from ..model import CONVENTIONS, Joint, Robot
-from .bounds import MAX_ANGLE, MAX_COMPLIANCE, MAX_GAIN, MAX_JOINTS, MAX_LENGTH, MAX_POINTS, MAX_ROBOT_FILE_BYTES
+from .bounds import (MAX_ANGLE, MAX_COMPLIANCE, MAX_GAIN, MAX_JOINTS, MAX_LENGTH, MAX_POINTS, MAX_ROBOT_FILE_BYTES,
+                     MAX_YAML_NODES)
 from .urdf import is_urdf, load_urdf
 
 MODELS_DIR = Path(__file__).resolve().parent.parent / "models"
@@ -25,7 +29,35 @@ DEFAULT_KEYS = {"point", "points", "plane", "rod", "rods", "placement", "handle"
 
 
 class _Loader(yaml.SafeLoader):
-    """SafeLoader that refuses a mapping key given twice."""
+    """SafeLoader that refuses a mapping key given twice, and counts the values it composes,
+    each alias as the size of what it names, so that an alias bomb stops at MAX_YAML_NODES."""
+
+    def __init__(self, stream) -> None:
+        super().__init__(stream)
+        self._total = 0
+        self._sizes: dict = {}  # anchor -> values under it (absent while it is being composed)
+
+    def _count(self, n: int, mark) -> None:
+        self._total += n
+        if self._total > MAX_YAML_NODES:
+            raise yaml.composer.ComposerError(None, None, f"more than {MAX_YAML_NODES:,} values, aliases expanded: "
+                                              "no robot file has so many (an alias bomb?)", mark)
+
+    def compose_node(self, parent, index):
+        event = self.peek_event()
+        if isinstance(event, yaml.AliasEvent):
+            if event.anchor in self.anchors:
+                if event.anchor not in self._sizes:
+                    raise yaml.composer.ComposerError(None, None, f"alias *{event.anchor} refers to the value it "
+                                                      "is in (a recursive structure)", event.start_mark)
+                self._count(self._sizes[event.anchor], event.start_mark)
+            return super().compose_node(parent, index)
+        before = self._total
+        node = super().compose_node(parent, index)
+        self._count(1, event.start_mark)
+        if event.anchor is not None:
+            self._sizes[event.anchor] = self._total - before
+        return node
 
 
 def _mapping(loader: _Loader, node, deep: bool = False):
@@ -180,9 +212,9 @@ def robot_from_dict(doc, label: str = "<robot>") -> Robot:
     units = doc.get("units") or {}
     _check_keys(units, {"length", "angle"}, at("units"))
     lu, au = units.get("length", "m"), units.get("angle", "deg")
-    if lu not in LENGTH_UNITS:
+    if not isinstance(lu, str) or lu not in LENGTH_UNITS:  # a list or a mapping is no unit (nor hashable)
         raise InputError(f"unknown length unit {_short(lu)} (use m or mm)", at("units.length"))
-    if au not in ANGLE_UNITS:
+    if not isinstance(au, str) or au not in ANGLE_UNITS:
         raise InputError(f"unknown angle unit {_short(au)} (use deg or rad)", at("units.angle"))
     u = _Units(lu, au)
 

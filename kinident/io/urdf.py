@@ -6,7 +6,10 @@ neighbours: those before a moving joint into its placement, those after the last
 tool frame. The result is a robot in convention "urdf" (`kinident.model.placements`): per
 moving joint its placement x, y, z, roll, pitch, yaw and its offset, the parameters URDF-based
 calibration tools use. Mimic joints and closed chains on the way are errors naming the joint;
-a missing, branching or ambiguous tip is an error listing the candidate tips.
+a missing, branching or ambiguous tip is an error listing the candidate tips. Bounded before any
+work: at most MAX_ROBOT_FILE_BYTES, link and joint names unique (a name given twice is an error
+naming it: which one would a joint attach to?), at most MAX_JOINTS moving joints on the chain,
+and the checks of the tree linear in its size (20,000 fixed joints are read in seconds).
 
 Writing URDFs is `urdf_out`.
 """
@@ -23,7 +26,7 @@ import numpy as np
 from ..errors import InputError
 from ..model import Joint, Robot
 from ..model.rotations import rpy_from_rotation
-from .bounds import MAX_ANGLE, MAX_LENGTH
+from .bounds import MAX_ANGLE, MAX_JOINTS, MAX_LENGTH, MAX_ROBOT_FILE_BYTES
 
 URDF_SUFFIXES = (".urdf",)
 MOVING = {"revolute": "R", "continuous": "R", "prismatic": "P"}
@@ -56,7 +59,12 @@ def _parse(path: str):
     except ImportError:
         raise InputError("reading URDF files needs yourdfpy: pip install 'kinident[urdf]'", path) from None
     if not Path(path).is_file():
-        raise InputError("no such file", path)
+        raise InputError("no such file" if not Path(path).exists() else "not a regular file", path)
+    size = Path(path).stat().st_size
+    if size == 0:
+        raise InputError("empty file: not a URDF robot", path)
+    if size > MAX_ROBOT_FILE_BYTES:
+        raise InputError(f"{size:,} bytes is no robot file (at most {MAX_ROBOT_FILE_BYTES:,})", path)
     records: list[logging.LogRecord] = []
 
     class _Keep(logging.Handler):
@@ -73,7 +81,7 @@ def _parse(path: str):
         with warnings.catch_warnings(), np.errstate(invalid="ignore", over="ignore"):
             warnings.simplefilter("ignore", RuntimeWarning)
             model = yourdfpy.URDF.load(path, build_scene_graph=False, load_meshes=False)
-    except (ValueError, TypeError, AttributeError, KeyError, IndexError) as exc:
+    except (ValueError, TypeError, AttributeError, KeyError, IndexError, SyntaxError) as exc:  # lxml's are SyntaxErrors
         problem = (f"not a valid URDF ({type(exc).__name__}: {exc}); a joint or link may lack a required element "
                    "or attribute, or hold a non-number")
     except OSError as exc:
@@ -96,6 +104,10 @@ def read_chain(path, tip: str | None = None, root: str | None = None) -> Chain:
     path = str(path)
     model = _parse(path).robot
     links = [lk.name for lk in model.links]
+    for kind, names in (("link", links), ("joint", [j.name for j in model.joints])):
+        twice = _twice(names)
+        if twice:
+            raise InputError(f"given twice ({kind} names must be unique)", f"{path}: {kind} {twice}")
     known = set(links)
     parent_joint: dict[str, object] = {}
     children: dict[str, list] = {lk: [] for lk in links}
@@ -144,19 +156,35 @@ def read_chain(path, tip: str | None = None, root: str | None = None) -> Chain:
     if not chain.moving:
         raise InputError(f"no moving joint between {chain.root!r} and {tip!r}; candidate tips: {_listing(leaves)}",
                          "--tip")
+    if len(chain.moving) > MAX_JOINTS:
+        raise InputError(f"{len(chain.moving)} moving joints from {chain.root!r} to {tip!r}; at most {MAX_JOINTS} "
+                         "(the analysis is cubic in the parameters)", path)
     return chain
 
 
+def _twice(names) -> str | None:
+    """The first name given twice (in file order), or None."""
+    seen = set()
+    for name in names:
+        if name in seen:
+            return name
+        seen.add(name)
+    return None
+
+
 def _no_cycle(parent_joint: dict, path: str) -> None:
-    """A cycle of parents (every link of it has a parent): a closed chain."""
+    """A cycle of parents (every link of it has a parent): a closed chain. Each link is
+    walked up from once: a walk stops at a link an earlier walk cleared, so this is linear."""
+    cleared: set = set()
     for start in parent_joint:
-        seen, link = set(), start
-        while link in parent_joint:
-            if link in seen:
+        walk, link = set(), start
+        while link in parent_joint and link not in cleared:
+            if link in walk:
                 raise InputError("closes a loop of links (closed chains are not supported)",
                                  f"{path}: joint {parent_joint[link].name}")
-            seen.add(link)
+            walk.add(link)
             link = parent_joint[link].parent
+        cleared |= walk
 
 
 def _below(top, links, parent_joint, children) -> list[str]:

@@ -12,13 +12,13 @@ import numpy as np
 
 from ..errors import InputError
 from ..io import load_robot, read_poses
+from ..io.bounds import MAX_POSES  # beyond this a count is a typo; the analysis streams, but the poses are held
 from ..model import Family, Parameter, Robot, Unit, convert, lookup
 from ..model.robot import CONVENTIONS
 from .base import Method, MethodJacobian
 from .options import MAX_LENGTH, Options
 from .registry import build_options, get_method
 
-MAX_POSES = 10_000_000  # beyond this a count is a typo; the analysis streams, but the poses are held
 LIMIT_SLACK = 1e-9  # rad or m: readings this far outside a limit are rounding, not a mistake
 POSE_CHUNK = 8192  # poses made per IK batch: bounds its memory (~30 MB) and lets Ctrl-C and progress in
 
