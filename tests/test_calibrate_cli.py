@@ -139,7 +139,7 @@ def test_bad_options_exit_2(argv, needle, data, tmp_path, capsys):
     (["--errors", "1furlong"], "unknown unit"),
     (["--noise", "0um"], "larger than 0"),
     (["--noise=-3um"], "at least 0"),
-    (["--monte-carlo", "0"], "--monte-carlo"),
+    (["--monte-carlo", "0", "--format", "csv"], "--monte-carlo"),  # csv: the report's suffix is d.csv's
     (["--solver", "gn"], "only with --monte-carlo"),
     (["--errors", "1e300m"], "beyond the bound of 1000 m"),  # no overflow, no numpy warning
     (["--errors", "1mm,2000rad"], "beyond the bound of 1000 rad"),

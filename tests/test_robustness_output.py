@@ -148,14 +148,18 @@ def test_a_failing_special_output_leaves_the_other_output_unwritten(work):
 
 
 def test_plots_are_committed_with_the_report(work):
-    """--plots are staged with the report: when the report cannot be written, no PNG is left
-    (the plots folder itself, made before the work, stays empty)."""
+    """--plots are staged with the report: when the report cannot be written, no PNG is left,
+    and a plots folder that did not exist is not made (issue 18)."""
     if not os.path.exists("/dev/full"):
         pytest.skip("no /dev/full")
-    code, _, err = run(["analyze", "planar3r", "--method", "position", "--no-profile", "--plots", "figs",
-                        "--output", "/dev/full"], work)
-    assert code == 2, err
-    assert list((work / "figs").iterdir()) == []
+    (work / "old").mkdir()
+    for folder in ("figs", "old"):
+        code, _, err = run(["analyze", "planar3r", "--method", "position", "--no-profile", "--plots", folder,
+                            "--output", "/dev/full"], work)
+        assert code == 2, err
+        one_error_line(err, "--output /dev/full", "cannot write: no space left on device")
+    assert not (work / "figs").exists() and list((work / "old").iterdir()) == []
+    assert not [p for p in work.iterdir() if p.name.endswith((".tmp", ".probe"))]
 
 
 def test_a_fifo_is_written_through(work):
@@ -185,10 +189,11 @@ def test_modes_follow_the_umask_and_a_replaced_file_keeps_its_mode(work):
     assert code == 0 and stat.S_IMODE(os.stat(work / "a.md").st_mode) == 0o644
     code, _, _ = run(["robots", "--output", "b.md"], work, umask=0o077)
     assert code == 0 and stat.S_IMODE(os.stat(work / "b.md").st_mode) == 0o600
-    os.chmod(work / "a.md", 0o640)
-    code, _, _ = run(["robots", "--format", "csv", "--output", "a.md"], work, umask=0o022)
-    assert code == 0 and stat.S_IMODE(os.stat(work / "a.md").st_mode) == 0o640
-    assert (work / "a.md").read_text().startswith("name,dof")  # replaced, not appended
+    os.replace(work / "a.md", work / "a.txt")  # a name that says no format: any format may replace it
+    os.chmod(work / "a.txt", 0o640)
+    code, _, _ = run(["robots", "--format", "csv", "--output", "a.txt"], work, umask=0o022)
+    assert code == 0 and stat.S_IMODE(os.stat(work / "a.txt").st_mode) == 0o640
+    assert (work / "a.txt").read_text().startswith("name,dof")  # replaced, not appended
 
 
 def test_files_are_utf8_whatever_the_locale_and_stdout_falls_back_to_ascii(work):

@@ -225,6 +225,8 @@ def test_convert_bad_input_exits_2_without_output(tmp_path, capsys):
     out = tmp_path / "x.yaml"
     assert main(["convert", UR5, "--to", "mdh", "--output", str(out)]) == 2  # several tips
     assert not out.exists()
+    capsys.readouterr()
+    out = tmp_path / "x.urdf"  # a URDF is named .urdf (x.yaml is refused: issue 18)
     assert main(["convert", "fourbar", "--to", "urdf", "--output", str(out)]) == 2
     assert "closed loop" in capsys.readouterr().err and not out.exists()
 

@@ -1,9 +1,11 @@
 """Layer 8, the command line: `identify robots | show | jacobian | analyze | poses | convert`.
 
 User errors (InputError, bad options) exit 2 with one line on stderr; anything else is an
-internal error and exits 1, also without a traceback unless IDENTIFY_DEBUG is set. Ctrl-C
-prints one line and exits 130 with nothing written; a closed stdout or a reader that went
-away (`identify robots | head -1`) ends quietly with exit 0.
+internal error and exits 1, also without a traceback unless IDENTIFY_DEBUG is set. A signal
+(Ctrl-C, SIGTERM, SIGHUP: `kinident.io.interrupt`) prints one line and exits 128 + its number
+(130, 143, 129), its staged files removed; the line says "nothing written" unless outputs
+were already in place, and then names them. A closed stdout or a reader that went away
+(`identify robots | head -1`) ends quietly with exit 0.
 """
 from __future__ import annotations
 
@@ -14,7 +16,8 @@ import re
 import sys
 
 from ..errors import InputError
-from ..io import stdout_text
+from ..io import StdoutError, printable, stdout_text
+from ..io import interrupt
 from ..version import __version__
 from .commands import REGISTRY
 from .progress import say
@@ -30,7 +33,7 @@ class _Parser(argparse.ArgumentParser):
         self._negative_number_matcher = _NEGATIVE
 
     def error(self, message: str):  # one line, exit 2 (argparse prints the whole usage)
-        self.exit(2, f"{self.prog}: error: {message}\n")
+        self.exit(2, f"{self.prog}: error: {printable(message, lines=False)}\n")
 
     def _print_message(self, message, file=None):  # help and errors on any terminal encoding
         if message:
@@ -61,23 +64,72 @@ def _quiet_stdout() -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run `identify ARGV`; the exit status. Signals are handled for the run and the handlers
+    put back after it (`entry`, the process's, keeps them until the process exits)."""
+    previous = interrupt.install()
+    try:
+        return _main(argv)
+    except KeyboardInterrupt as exc:  # the run's one signal, raised while its last line was printed
+        return _late(exc)
+    finally:
+        interrupt.finish(previous)
+
+
+def entry() -> None:
+    """The `identify` command: `main` with the signal handlers installed for the whole process,
+    so that a signal after the run, while the interpreter exits, changes nothing."""
+    interrupt.install()
+    code = main()
+    interrupt.ignore()
+    sys.exit(code)
+
+
+_FINAL: dict = {}  # the exit status of the line printed last, should a signal cut the exit path
+
+
+def _end(code: int, command: str, kind: str, message: str) -> int:
+    """Print the run's last line and record its status together (signals held)."""
+    with interrupt.held():
+        say(command, kind, message)
+        _FINAL["code"] = code
+    return code
+
+
+def _late(exc: KeyboardInterrupt) -> int:
+    if "code" in _FINAL:
+        return _FINAL["code"]
+    return _interrupted("", exc)
+
+
+def _interrupted(command: str, exc: KeyboardInterrupt) -> int:
+    kind = exc.kind if isinstance(exc, interrupt.Interrupted) else "interrupted"
+    code = exc.code if isinstance(exc, interrupt.Interrupted) else 130
+    return _end(code, command, kind, interrupt.summary())
+
+
+def _main(argv: list[str] | None) -> int:
+    interrupt.begin()
+    _FINAL.clear()
     try:
         parser = build_parser()
         args = parser.parse_args(argv)
-    except KeyboardInterrupt:
-        print("identify: interrupted; nothing written", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as exc:
+        return _interrupted("", exc)
+    except OSError as exc:  # help or an error message on a stream that cannot take it
+        return _stream_error(exc, "")
     try:
         code = int(args.run(args) or 0)
         if sys.stdout is not None:
             sys.stdout.flush()
+        interrupt.finish({})  # done: a signal now changes nothing
         return code
+    except StdoutError as exc:
+        _quiet_stdout()  # what is buffered for stdout can never be written: do not try again at exit
+        return _end(2, args.command, "error", str(exc))
     except InputError as exc:
-        say(args.command, "error", str(exc))
-        return 2
-    except KeyboardInterrupt:
-        say(args.command, "interrupted", "nothing written")
-        return 130
+        return _end(2, args.command, "error", str(exc))
+    except KeyboardInterrupt as exc:
+        return _interrupted(args.command, exc)
     except BrokenPipeError:
         _quiet_stdout()
         return 0
@@ -85,13 +137,26 @@ def main(argv: list[str] | None = None) -> int:
         if exc.errno == errno.EBADF:  # stdout closed under us: as quiet as a closed pipe
             _quiet_stdout()
             return 0
+        if exc.errno == errno.ENOSPC or exc.errno == errno.EIO:  # the final flush of stdout
+            return _stream_error(exc, args.command)
         return _internal(args, exc)
     except Exception as exc:  # an internal error: ours, not the user's
+        if interrupt.STATE.raised is not None:  # a signal some code wrapped (an import's __set_name__)
+            return _interrupted(args.command, interrupt.Interrupted(interrupt.STATE.raised))
         return _internal(args, exc)
+
+
+def _stream_error(exc: OSError, command: str) -> int:
+    if exc.errno in (errno.EPIPE, errno.EBADF):
+        _quiet_stdout()
+        return 0
+    _quiet_stdout()
+    why = exc.strerror or str(exc)
+    return _end(2, command, "error", f"stdout: cannot write: {why[:1].lower()}{why[1:]}")
 
 
 def _internal(args, exc: BaseException) -> int:
     if os.environ.get("IDENTIFY_DEBUG"):
         raise exc
-    say(args.command, "internal error", f"{type(exc).__name__}: {exc} (set IDENTIFY_DEBUG=1 for a traceback)")
-    return 1
+    return _end(1, args.command, "internal error",
+                f"{type(exc).__name__}: {exc} (set IDENTIFY_DEBUG=1 for a traceback)")

@@ -11,9 +11,19 @@ from dataclasses import fields
 from pathlib import Path
 
 from ..errors import InputError
-from ..io import check_output, robot_path
+from ..io import check_new_folder, check_output, robot_path
 from ..methods import METHODS, cli_name
 from ..model import CONVENTIONS
+from ..report.plots import FIGURE_STEMS, png_bytes
+
+# Every file a run writes, by option: each is checked against the run's inputs and against the
+# others before the work starts (`checked_output`, `plots_folder`).
+OUTPUT_OPTIONS = ("output", "output_robot", "summary", "truth")
+PLOT_FILES = {"analyze": FIGURE_STEMS["analysis"], "poses": FIGURE_STEMS["selection"],
+              "calibrate": FIGURE_STEMS["calibration"], "simulate": FIGURE_STEMS["monte_carlo"]}
+# What a file's suffix says it holds: an output named for another format is refused.
+SUFFIXES = {"md": (".md", ".markdown"), "csv": (".csv",), "json": (".json",), "html": (".html", ".htm"),
+            "yaml": (".yaml", ".yml"), "urdf": (".urdf",), "png": (".png",)}
 
 
 def _option_fields() -> dict:
@@ -61,37 +71,36 @@ def add_experiment_arguments(p: argparse.ArgumentParser, poses: bool = True) -> 
 
 
 def add_plots_argument(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--plots", metavar="DIR", help="also write the plots as PNG files into DIR (created if missing; "
-                   "needs matplotlib: pip install 'kinident[plots]')")
+    p.add_argument("--plots", metavar="DIR", help="also write the plots as PNG files into DIR (created, if missing, "
+                   "when the report is written; needs matplotlib: pip install 'kinident[plots]')")
 
 
-def plots_folder(args) -> Path | None:
-    """The --plots folder, created if its parent exists; checked before the work starts."""
+def plots_folder(args) -> dict | None:
+    """{file stem: Target} of every plot the run may write into --plots DIR, checked before the
+    work starts as `--output` is: never over an input or another output (a link to one
+    included). A missing DIR is made only when the plots are committed, with the report."""
     if not getattr(args, "plots", None):
         return None
     try:
         import matplotlib  # noqa: F401
     except ImportError:
         raise InputError("plots need matplotlib: pip install 'kinident[plots]'", "--plots") from None
-    folder = Path(args.plots)
-    if folder.exists() and not folder.is_dir():
-        raise InputError("not a folder", f"--plots {args.plots}")
-    if not folder.exists():
-        if not (folder.parent if str(folder.parent) else Path(".")).is_dir():
-            raise InputError("its parent folder does not exist", f"--plots {args.plots}")
-        folder.mkdir()
-    return folder
+    stems = PLOT_FILES[args.command]
+    targets = check_new_folder(args.plots, [f"{stem}.png" for stem in stems], "--plots", inputs=inputs(args),
+                               others=_outputs(args, but="plots"))
+    return dict(zip(stems, targets))
 
 
-def plot_outputs(folder: Path | None, figures: dict) -> list:
-    """`emit` outputs (PNG bytes, target, False) of {file stem: Figure} in the --plots folder, so
-    that the plots are committed with the report: an error or Ctrl-C leaves none of them."""
+def plot_outputs(folder: dict | None, figures: dict) -> list:
+    """`emit` outputs (PNG bytes, target, False) of {file stem: Figure}, to the targets
+    `plots_folder` checked, so that the plots are committed with the report: an error or a
+    signal leaves none of them (and no new folder)."""
     if folder is None:
         return []
-    from ..report.plots import png_bytes
-
-    return [(png_bytes(fig), check_output(str(folder / f"{stem}.png"), "--plots"), False)
-            for stem, fig in figures.items()]
+    unknown = sorted(set(figures) - set(folder))
+    if unknown:  # ours: report/plots.py's FIGURE_STEMS must list every stem
+        raise RuntimeError(f"plot {unknown[0]!r} was not checked before the work")
+    return [(png_bytes(fig), folder[stem], False) for stem, fig in figures.items()]
 
 
 def add_output_arguments(p: argparse.ArgumentParser, formats=None, output_help: str | None = None) -> None:
@@ -121,11 +130,42 @@ def inputs(args) -> list[tuple[str, str]]:
     return out
 
 
-def checked_output(args, name: str = "output", others: tuple[str, ...] = ()):
-    """`check_output` for the option `--NAME`, with the run's inputs and its other outputs."""
+def _outputs(args, but: str | None = None) -> list[tuple[str, str]]:
+    """The run's outputs as (option, path), but `but`: the output options given, the --plots
+    folder and the plots that may be written there."""
+    out = [("--" + o.replace("_", "-"), getattr(args, o)) for o in OUTPUT_OPTIONS
+           if o != but and getattr(args, o, None) is not None]
+    folder = getattr(args, "plots", None)
+    if folder and but != "plots":
+        out.append(("--plots", folder))
+        out += [("--plots", str(Path(folder) / f"{stem}.png")) for stem in PLOT_FILES.get(args.command, ())]
+    return out
+
+
+def checked_output(args, name: str = "output", others: tuple[str, ...] = (), fmt: str | None = None,
+                   strict: bool = False):
+    """`check_output` for the option `--NAME`, with the run's inputs and all its other outputs
+    (`others` is kept for the callers that name them; every output option is checked anyway).
+    `fmt`: what the file holds (default --format for --output and --summary); a name whose
+    suffix says another format is refused, and with `strict` a name without `fmt`'s suffix."""
     option = "--" + name.replace("_", "-")
-    other = [("--" + o.replace("_", "-"), getattr(args, o, None)) for o in others]
-    return check_output(getattr(args, name, None), option, inputs=inputs(args), others=other)
+    target = check_output(getattr(args, name, None), option, inputs=inputs(args), others=_outputs(args, but=name))
+    chosen = fmt is None and name in ("output", "summary")  # the format is --format's
+    if chosen:
+        fmt = getattr(args, "format", None)
+    if target is not None and not target.special and fmt is not None:
+        _check_suffix(target.path, fmt, f"{option} {target.path}", strict, chosen)
+    return target
+
+
+def _check_suffix(path: str, fmt: str, where: str, strict: bool, chosen: bool) -> None:
+    suffix = Path(path).suffix.lower()
+    said = next((f for f, sx in SUFFIXES.items() if suffix in sx), None)
+    wanted = SUFFIXES.get(fmt, ())
+    if (said is not None and said != fmt) or (strict and suffix not in wanted):
+        also = f" or give --format {said}" if chosen and said in ("md", "csv", "json") else ""
+        named = f"its name says {said}" if said is not None else "its name has no " + " or ".join(wanted)
+        raise InputError(f"this output is {fmt} but {named}; name it *{wanted[0]}{also}", where)
 
 
 def method_options(args) -> dict:
@@ -139,6 +179,6 @@ def experiment_kwargs(args) -> dict:
                 convention=args.convention, gains=args.gains, tip=args.tip, root=args.root)
 
 
-__all__ = ["OPTION_FIELDS", "add_experiment_arguments", "add_output_arguments", "add_plots_argument",
+__all__ = ["OPTION_FIELDS", "OUTPUT_OPTIONS", "PLOT_FILES", "SUFFIXES", "add_experiment_arguments", "add_output_arguments", "add_plots_argument",
            "add_robot_arguments", "checked_output", "experiment_kwargs", "inputs", "method_options", "plot_outputs",
            "plots_folder"]

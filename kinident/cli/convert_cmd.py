@@ -39,7 +39,7 @@ def add_convert(sub) -> None:
 
 
 def run_convert(args) -> int:
-    target = checked_output(args)
+    target = checked_output(args, fmt="urdf" if args.to == "urdf" else "yaml", strict=True)
     robot = prepare_robot(args.robot, tip=args.tip, root=args.root)
     if args.to == "urdf":
         text = robot_urdf(robot)

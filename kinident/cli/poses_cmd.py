@@ -44,7 +44,7 @@ def add_poses(sub) -> None:
 
 def run_poses(args) -> int:
     summary = checked_output(args, "summary", others=("output",))
-    output = checked_output(args, "output", others=("summary",))
+    output = checked_output(args, "output", others=("summary",), fmt="csv")
     folder = plots_folder(args)
     with Progress("identify poses") as progress:
         sel = select_poses(args.robot, count=args.count, minimum=args.min, candidates=args.candidates,

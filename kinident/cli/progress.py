@@ -1,11 +1,13 @@
 """Progress and warnings on stderr. Progress is one overwritten status line, shown only when
-stderr is a terminal, and at most every INTERVAL seconds (a terminal is slow to write to)."""
+stderr is a terminal, and at most every INTERVAL seconds (a terminal is slow to write to).
+Every line goes through `printable`: a name or a path with control characters is shown
+escaped, on one line, never obeyed by the terminal."""
 from __future__ import annotations
 
 import sys
 import time
 
-from ..io import stdout_text
+from ..io import interrupt, printable, stdout_text
 
 INTERVAL = 0.1  # s between two updates of the status line
 
@@ -19,20 +21,20 @@ class Progress:
         self.last = 0.0
 
     def __call__(self, msg: str) -> None:
+        interrupt.check()  # a signal some library swallowed still ends the run here
         if not self.on:
             return
         now = time.monotonic()
         if now - self.last < INTERVAL and self.shown:
             return
         self.last = now
-        sys.stderr.write(stdout_text(f"\r{self.prefix}: {msg}\033[K", stream=sys.stderr))
-        sys.stderr.flush()
+        line = stdout_text(printable(f"{self.prefix}: {msg}", lines=False), stream=sys.stderr)
+        _write(f"\r{line}\033[K")  # our own controls: back to the line's start, clear to its end
         self.shown = True
 
     def done(self) -> None:
         if self.shown:
-            sys.stderr.write("\r\033[K")
-            sys.stderr.flush()
+            _write("\r\033[K")
             self.shown = False
 
     def __enter__(self) -> "Progress":
@@ -42,11 +44,23 @@ class Progress:
         self.done()
 
 
-def say(command: str, kind: str, message: str) -> None:
-    """One line on stderr, `identify COMMAND: KIND: MESSAGE`, in what stderr can encode."""
-    if sys.stderr is not None:
-        sys.stderr.write(stdout_text(f"identify {command}: {kind}: {message}\n", stream=sys.stderr))
+def _write(text: str) -> None:
+    """Write to stderr; a stderr that cannot take it (closed, full, a hung-up terminal) has
+    nowhere to report that, so it is dropped."""
+    if sys.stderr is None:
+        return
+    try:
+        sys.stderr.write(text)
         sys.stderr.flush()
+    except (OSError, ValueError):
+        pass
+
+
+def say(command: str, kind: str, message: str) -> None:
+    """One line on stderr, `identify COMMAND: KIND: MESSAGE` (`identify: KIND: MESSAGE` without
+    a command), control characters escaped, in what stderr can encode."""
+    head = f"identify {command}" if command else "identify"
+    _write(stdout_text(printable(f"{head}: {kind}: {message}", lines=False), stream=sys.stderr) + "\n")
 
 
 def warn(command: str, message: str) -> None:

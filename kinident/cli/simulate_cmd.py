@@ -62,7 +62,7 @@ def run_simulate(args) -> int:
                              f"--truth {args.truth}")
         if not is_urdf(args.truth):
             check_robot_output(args.truth, "--truth")
-    target = checked_output(args, "output", others=("truth",))
+    target = checked_output(args, "output", others=("truth",), fmt=None if args.monte_carlo is not None else "csv")
     truth_target = checked_output(args, "truth", others=("output",))
     folder = plots_folder(args)
     kw = experiment_kwargs(args)

@@ -7,25 +7,31 @@
 - A FIFO or a character device (/dev/null, /dev/stdout, a terminal) is opened and written to,
   never replaced by a regular file; block devices and sockets are refused.
 - An output that names an input of the same run (robot file, poses file, candidates file) or
-  another output of the run is refused, and so is a folder that cannot be written: all this is
-  checked by `check_output` before any long work starts.
+  another output of the run is refused, and so is a folder, a name that ends in a slash (it
+  names a folder) and a folder that cannot be written: all this is checked by `check_output`
+  before any long work starts. Files in a folder that does not exist yet (`--plots NEWDIR`) are
+  staged beside it and the folder is made when they are committed, so that an error or a
+  signal leaves no empty folder.
+- Signals (`interrupt`): temporary files are made, recorded, renamed and removed with signals
+  held, so that an interrupt leaves none behind and the last line can say what was written.
 - Text is UTF-8 in files. On stdout it is encoded as the terminal or locale asks; where the
-  marks ○ ● ◎ × cannot be encoded the whole text falls back to ASCII (`to_ascii`).
+  marks ○ ● ◎ × cannot be encoded the whole text falls back to ASCII (`to_ascii`). Control
+  characters are escaped on stdout, on stderr and on a terminal given as a file (`printable`).
 """
 from __future__ import annotations
 
 import errno
 import os
-import signal
 import stat
 import sys
 import tempfile
-from contextlib import contextmanager
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import InputError
-from .text import MARKS, ascii_json, encodable, to_ascii
+from . import interrupt
+from .text import MARKS, ascii_json, encodable, printable, to_ascii
 
 UTF8 = "utf-8"
 
@@ -33,16 +39,53 @@ UTF8 = "utf-8"
 @dataclass(frozen=True)
 class Target:
     """Where one output goes: `path` as the user gave it, `real` the file actually written
-    (the symlink's target), `special` True for a FIFO or character device (written in place)."""
+    (the symlink's target), `special` True for a FIFO or character device (written in place),
+    `new_folder` True when `real`'s folder is made at the commit (`check_new_folder`)."""
 
     path: str
     option: str
     real: Path
     special: bool
+    new_folder: bool = False
 
 
 def _why(exc: OSError) -> str:
     return exc.strerror or str(exc)
+
+
+def _cannot_write(exc: OSError) -> str:
+    """'cannot write: no space left on device'."""
+    why = _why(exc)
+    return f"cannot write: {why[:1].lower()}{why[1:]}"
+
+
+def names_folder(output: str) -> bool:
+    """Does the name say it is a folder: a trailing slash, or '.' or '..' last?"""
+    text = str(output)
+    return text.endswith(("/", os.sep)) or os.path.basename(text) in (".", "..")
+
+
+def _conflict(real: Path, exists: bool, where: str, inputs, others) -> None:
+    """Refuse `real` when it is an input of the run or another of its outputs (a link to one too)."""
+    for kind, pairs in (("an input", inputs), ("another output", others)):
+        for opt, other in pairs:
+            if other is None or other == "-":
+                continue
+            other = Path(other)
+            if os.path.realpath(other) == str(real) or (exists and other.exists() and same_file(real, other)):
+                raise InputError(f"is {kind} of this run ({opt} {other}); choose another file", where)
+
+
+def _probe(folder: Path, name: str, where: str) -> None:
+    """The only sure test that the folder takes a new file (permissions, read-only mounts,
+    /proc): create and remove a temporary file there, signals held so none is left."""
+    try:
+        with interrupt.held():
+            fd, probe = tempfile.mkstemp(dir=folder, prefix=f".{name}.", suffix=".probe")
+            os.close(fd)
+            os.unlink(probe)
+    except OSError as exc:
+        raise InputError(f"cannot write in folder {folder} ({_why(exc)})", where) from None
 
 
 def same_file(a, b) -> bool:
@@ -68,6 +111,8 @@ def check_output(output: str | None, option: str = "--output", inputs=(), others
     where = f"{option} {output}"
     if not str(output).strip():
         raise InputError("empty file name", option)
+    if names_folder(output):
+        raise InputError("ends in a slash (or '.'), which names a folder; give a file name", where)
     path = Path(output)
     real = Path(os.path.realpath(path))  # through symlinks: the file that would change
     try:
@@ -84,13 +129,7 @@ def check_output(output: str | None, option: str = "--output", inputs=(), others
             raise InputError("is a block device or a socket; refusing to write a report there", where)
         special = stat.S_ISFIFO(st.st_mode) or stat.S_ISCHR(st.st_mode)
     if not special:
-        for kind, pairs in (("an input", inputs), ("another output", others)):
-            for opt, other in pairs:
-                if other is None or other == "-":
-                    continue
-                other = Path(other)
-                if os.path.realpath(other) == str(real) or (st is not None and other.exists() and same_file(real, other)):
-                    raise InputError(f"is {kind} of this run ({opt} {other}); choose another file", where)
+        _conflict(real, st is not None, where, inputs, others)
     if special:  # opened by the name given: a FIFO, a device, /dev/stdout
         if not os.access(path, os.W_OK):
             raise InputError("cannot write (permission denied)", where)
@@ -100,13 +139,29 @@ def check_output(output: str | None, option: str = "--output", inputs=(), others
         raise InputError("folder does not exist", where)
     if st is not None and not os.access(real, os.W_OK):
         raise InputError("the file exists and is read-only", where)
-    try:  # the only sure test that the folder takes a new file (permissions, read-only mounts, /proc)
-        fd, probe = tempfile.mkstemp(dir=folder, prefix=f".{real.name}.", suffix=".probe")
-        os.close(fd)
-        os.unlink(probe)
-    except OSError as exc:
-        raise InputError(f"cannot write in folder {folder} ({_why(exc)})", where) from None
+    _probe(folder, real.name, where)
     return Target(str(output), option, real, False)
+
+
+def check_new_folder(folder: str, names, option: str, inputs=(), others=()) -> list[Target]:
+    """The targets of files `names` in `folder` (`--plots DIR`), checked as `check_output`
+    checks one output. A folder that does not exist is made only when they are committed: its
+    parent must be a folder that takes a new file, and the folder must not be named as an
+    input or another output."""
+    where = f"{option} {folder}"
+    if not str(folder).strip():
+        raise InputError("empty folder name", option)
+    path = Path(folder)
+    if path.exists() or path.is_symlink():
+        if not path.is_dir():
+            raise InputError("not a folder", where)
+        return [check_output(str(path / name), option, inputs, others) for name in names]
+    real = Path(os.path.realpath(path))
+    _conflict(real, False, where, inputs, others)
+    if not real.parent.is_dir():
+        raise InputError("its parent folder does not exist", where)
+    _probe(real.parent, real.name, where)
+    return [Target(str(path / name), option, real / name, False, True) for name in names]
 
 
 def _umask() -> int:
@@ -124,16 +179,18 @@ class Staged:
         self._special: list[tuple[str, Target]] = []
 
     def add(self, text: str | bytes, target: Target) -> None:
-        """Stage `text` (or bytes: a PNG) for `target`."""
+        """Stage `text` (or bytes: a PNG) for `target` (beside its folder if that is made at
+        the commit: the same file system, so the rename stays atomic)."""
         if target.special:
             self._special.append((text, target))
             return
-        folder = target.real.parent
+        folder = target.real.parent.parent if target.new_folder else target.real.parent
         try:
-            fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{target.real.name}.", suffix=".tmp")
+            with interrupt.held():  # a temporary file is recorded as soon as it exists
+                fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{target.real.name}.", suffix=".tmp")
+                self._temps.append((tmp, target))
         except OSError as exc:
             raise InputError(f"cannot write in folder {folder} ({_why(exc)})", f"{target.option} {target.path}") from None
-        self._temps.append((tmp, target))
         try:
             with (os.fdopen(fd, "wb") if isinstance(text, bytes) else
                   os.fdopen(fd, "w", encoding=UTF8, newline="")) as fh:
@@ -152,27 +209,41 @@ class Staged:
                 os.chmod(tmp, 0o666 & ~_umask())
         except OSError as exc:
             self.discard()
-            raise InputError(f"cannot write ({_why(exc)})", f"{target.option} {target.path}") from None
+            raise InputError(_cannot_write(exc), f"{target.option} {target.path}") from None
 
     def discard(self) -> None:
-        for tmp, _ in self._temps:
-            try:
-                os.unlink(tmp)
-            except OSError:
-                pass
-        self._temps.clear()
+        with interrupt.held():  # a second signal must not leave half of them
+            for tmp, _ in self._temps:
+                try:
+                    os.unlink(tmp)
+                except OSError:
+                    pass
+            self._temps.clear()
 
     def commit(self) -> None:
-        """Special files first (they are the ones that fail: /dev/full), then the renames."""
+        """Special files first (they are the ones that fail: /dev/full; not held, since a FIFO
+        without a reader blocks), then the folders to make and the renames, signals held:
+        every file is replaced, or none."""
+        interrupt.check()
         for text, target in self._special:
             _write_special(text, target)
-        with deferred_interrupt():
+        made: list[Path] = []
+        with interrupt.held():
             try:
                 for tmp, target in self._temps:
+                    if target.new_folder and not target.real.parent.is_dir():
+                        target.real.parent.mkdir()
+                        made.append(target.real.parent)
                     os.replace(tmp, target.real)
+                    interrupt.wrote(target.path)
             except OSError as exc:
                 self.discard()
-                raise InputError(f"cannot write ({_why(exc)})", f"{target.option} {target.path}") from None
+                for folder in made:
+                    try:
+                        os.rmdir(folder)  # empty unless this commit put files there (then they stay)
+                    except OSError:
+                        pass
+                raise InputError(_cannot_write(exc), f"{target.option} {target.path}") from None
             self._temps.clear()
 
     def __enter__(self) -> "Staged":
@@ -183,42 +254,50 @@ class Staged:
             self.discard()
 
 
+FIFO_POLL = 0.05  # s between two tries to open a FIFO that has no reader yet
+
+
+def _open_special(path: Path):
+    """The file descriptor of a FIFO or a device, opened for writing. A FIFO without a reader
+    is tried every FIFO_POLL seconds rather than waited for in open(2): a signal that comes
+    just before a blocking open would not interrupt it, and the run could not end."""
+    if not stat.S_ISFIFO(os.stat(path).st_mode):
+        return os.open(path, os.O_WRONLY)
+    while True:
+        try:
+            fd = os.open(path, os.O_WRONLY | os.O_NONBLOCK)
+        except OSError as exc:
+            if exc.errno != errno.ENXIO:  # ENXIO: no reader yet
+                raise
+            time.sleep(FIFO_POLL)
+            continue
+        os.set_blocking(fd, True)
+        return fd
+
+
 def _write_special(text: str | bytes, target: Target) -> None:
+    """Write to a FIFO or a device in place; recorded once open (a FIFO waits for a reader)."""
     try:
-        with (open(target.real, "wb") if isinstance(text, bytes) else
-              open(target.real, "w", encoding=UTF8, newline="")) as fh:
+        fd = _open_special(target.real)
+        with (os.fdopen(fd, "wb") if isinstance(text, bytes) else
+              os.fdopen(fd, "w", encoding=UTF8, newline="")) as fh:
+            record = interrupt.wrote(target.path, complete=False)
+            if not isinstance(text, bytes) and fh.isatty():  # a terminal given by name: /dev/tty
+                text = printable(text)
             fh.write(text)
     except OSError as exc:
         if exc.errno == errno.EPIPE:
             raise BrokenPipeError(exc.errno, exc.strerror) from None
-        raise InputError(f"cannot write ({_why(exc)})", f"{target.option} {target.path}") from None
-
-
-@contextmanager
-def deferred_interrupt():
-    """Hold a Ctrl-C until the block is done (the renames of a commit), then raise it."""
-    if signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
-        yield
-        return
-    caught = []
-    try:
-        previous = signal.signal(signal.SIGINT, lambda *a: caught.append(a))
-    except ValueError:  # not the main thread: signals go elsewhere
-        yield
-        return
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, previous)
-        if caught:
-            raise KeyboardInterrupt
+        raise InputError(_cannot_write(exc), f"{target.option} {target.path}") from None
+    record[1] = True
 
 
 def stdout_text(text: str, ascii: bool = False, json: bool = False, stream=None) -> str:
-    """`text` as it can be shown on `stream` (default stdout): ASCII when asked, or when the
-    stream cannot encode the marks ○ ● ◎ ×; otherwise only the characters the stream cannot
-    encode are spelled in ASCII."""
+    """`text` as it can be shown on `stream` (default stdout), its control characters escaped
+    (`printable`): ASCII when asked, or when the stream cannot encode the marks ○ ● ◎ ×;
+    otherwise only the characters the stream cannot encode are spelled in ASCII."""
     stream = sys.stdout if stream is None else stream
+    text = printable(text)
     encoding = getattr(stream, "encoding", None) or UTF8
     if ascii or not encodable(MARKS, encoding):
         return ascii_json(text) if json else to_ascii(text)
@@ -243,11 +322,21 @@ def emit(outputs, ascii: bool = False) -> None:
             else:
                 staged.add((ascii_json(text) if is_json else to_ascii(text)) if ascii else text, target)
         staged.commit()
-    for text in shown:
-        if sys.stdout is None:  # stdout was closed before we started: nothing to show
-            return
-        sys.stdout.write(text)
-        sys.stdout.flush()
+    if shown and sys.stdout is not None:  # None: stdout was closed before we started
+        record = interrupt.wrote("stdout", complete=False)
+        try:
+            for text in shown:
+                sys.stdout.write(text)
+                sys.stdout.flush()
+        except OSError as exc:
+            if exc.errno in (errno.EPIPE, errno.EBADF):  # a reader that went away: quiet, as the CLI says
+                raise
+            raise StdoutError(_cannot_write(exc), "stdout") from None
+        record[1] = True
+
+
+class StdoutError(InputError):
+    """stdout cannot take the report (a full disk): what is buffered for it can never be written."""
 
 
 def write_text(text: str, output: str | None, option: str = "--output", ascii: bool = False,
@@ -263,5 +352,5 @@ def write_bytes(data: bytes, output, option: str = "--output") -> None:
         staged.commit()
 
 
-__all__ = ["Staged", "Target", "check_output", "deferred_interrupt", "emit", "same_file", "stdout_text",
-           "write_bytes", "write_text"]
+__all__ = ["Staged", "StdoutError", "Target", "check_new_folder", "check_output", "emit", "names_folder", "same_file",
+           "stdout_text", "write_bytes", "write_text"]

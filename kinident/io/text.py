@@ -4,6 +4,10 @@ The marks follow `kinident.analysis.Status.ascii_mark` (o * @ x # =); Greek lett
 spelled out (α0 -> alpha0, the code names), mathematical signs get their usual ASCII forms.
 Markdown tables are re-aligned after the change of widths. JSON stays JSON: its non-ASCII
 characters become \\u escapes, so that the data are unchanged.
+
+The terminal is not an input channel: `printable` escapes the control characters a name or a
+path may carry (ESC, BEL, the other C0 and C1 controls, DEL, the bidirectional overrides) before
+anything reaches a terminal.
 """
 from __future__ import annotations
 
@@ -24,6 +28,11 @@ ASCII = {
     "⁹": "9", "₀": "_0", "₁": "_1", "₂": "_2", "₃": "_3", "₄": "_4", "₅": "_5", "₆": "_6", "₇": "_7",
     "₈": "_8", "₉": "_9", "ᵢ": "_i", "ₙ": "_n", "\u00a0": " ", "\ufeff": "",
 }
+# C0 controls but newline and tab, DEL, C1 controls, line/paragraph separators, bidi embeddings,
+# overrides and isolates (they reorder what the terminal shows).
+_CONTROL = re.compile("[\x00-\x08\x0b-\x1f\x7f-\x9f\u2028\u2029\u202a-\u202e\u2066-\u2069]")
+_CONTROL_LINE = re.compile("[\x00-\x1f\x7f-\x9f\u2028\u2029\u202a-\u202e\u2066-\u2069]")
+_NAMED = {"\n": "\\n", "\r": "\\r", "\t": "\\t"}
 _TABLE_LINE = re.compile(r"^\|.*\|\s*$")
 _CELL_SPLIT = re.compile(r"(?<!\\)\|")
 
@@ -78,6 +87,20 @@ def _realign(rows: list[str]) -> list[str]:
     return out
 
 
+def _escape(m: re.Match) -> str:
+    c = m.group()
+    return _NAMED.get(c) or f"\\u{ord(c):04x}"
+
+
+def printable(text: str, lines: bool = True) -> str:
+    """`text` with its control characters escaped (ESC -> \\u001b, CR -> \\r): what a terminal
+    shows, and nothing it obeys. `lines`: keep newlines and tabs (a report); else the text
+    stays on one line (an error message, a file name with a newline). The escapes are JSON's,
+    so JSON text stays JSON with the same data."""
+    pattern = _CONTROL if lines else _CONTROL_LINE
+    return pattern.sub(_escape, text) if pattern.search(text) else text
+
+
 def ascii_json(text: str) -> str:
     """JSON text with every non-ASCII character as a \\u escape (the same data)."""
     if text.isascii():
@@ -85,4 +108,4 @@ def ascii_json(text: str) -> str:
     return json.dumps(json.loads(text), indent=2, ensure_ascii=True) + "\n"
 
 
-__all__ = ["ASCII", "MARKS", "ascii_json", "encodable", "to_ascii"]
+__all__ = ["ASCII", "MARKS", "ascii_json", "encodable", "printable", "to_ascii"]

@@ -24,6 +24,7 @@ import numpy as np
 
 from ..analysis import Status
 from ..design import SOURCES
+from ..io import write_bytes
 
 DPI = 100  # figures are sized in inches for this: 8 in -> 800 px, 10-11 pt text stays legible
 STATUS_COLOURS = {"identifiable": "#2e7d32", "weak": "#ef6c00", "combination": "#1565c0",
@@ -40,10 +41,10 @@ def _figure(width: float, height: float, rows: int = 1, cols: int = 1, **kw):
 
 
 def save(fig, path) -> Path:
-    """Write `fig` as a PNG (deterministic: no software or date metadata)."""
-    path = Path(path)
-    fig.savefig(path, format="png", dpi=DPI, metadata={"Software": None})
-    return path
+    """Write `fig` as a PNG (deterministic: no software or date metadata), atomically and
+    never over a folder (`kinident.io.write_bytes`)."""
+    write_bytes(png_bytes(fig), str(path), "path")
+    return Path(path)
 
 
 def png_bytes(fig) -> bytes:
@@ -180,6 +181,12 @@ def criterion_figure(curve, label: str, title: str):
 
 
 # -- the figures of a result ------------------------------------------------------------------
+# The file stems each function below may give (`--plots` checks every one before the work).
+FIGURE_STEMS = {"analysis": ("singular-values", "status", "rank-vs-poses"), "selection": ("coverage", "criterion"),
+                "calibration": ("residuals", "parameters"),
+                "monte_carlo": ("validation-random", "validation-chosen", "predicted-observed")}
+
+
 def analysis_figures(a, sweep=None) -> dict:
     """{file stem: Figure} for an `Analysis` (and a `RankSweep`, if any)."""
     e = a.experiment
@@ -388,7 +395,7 @@ def monte_carlo_figures(mc) -> dict:
     return figs
 
 
-__all__ = ["analysis_figures", "calibration_figures", "coverage_figure", "criterion_figure", "monte_carlo_figures",
+__all__ = ["FIGURE_STEMS", "analysis_figures", "calibration_figures", "coverage_figure", "criterion_figure", "monte_carlo_figures",
            "parameters_figure", "png_bytes", "predicted_observed_figure", "rank_sweep_figure", "residuals_figure",
            "save", "selection_figures", "singular_values_figure", "status_figure", "validation_rms_figure",
            "write_figures"]

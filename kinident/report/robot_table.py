@@ -152,14 +152,32 @@ def to_json(robot: Robot) -> str:
 
 
 def to_csv(robot: Robot) -> str:
-    """One row per joint, code names, SI (a hayati row has beta instead of d)."""
+    """One row per joint, code names, SI, in the robot's own convention: DH, MDH or Hayati rows
+    (a hayati row has beta instead of d), or a "urdf" robot's joint placements (as Markdown
+    shows them: the origin's xyz and rpy with its fixed turn, the axis, the offset)."""
+    if robot.convention == "urdf":
+        return _placements_csv(robot)
     head = ["joint", "type", "a", "d", "alpha", "theta", "beta", "gain", "limit_min", "limit_max", "passive"]
     rows = []
     for i, j in enumerate(robot.joints, start=1):
-        lo, hi = j.limits if j.limits is not None else ("", "")
         rows.append([i, j.type, repr(j.a), "" if j.beta is not None else repr(j.d), repr(j.alpha), repr(j.theta),
-                     "" if j.beta is None else repr(j.beta), repr(j.gain), repr(lo) if lo != "" else "",
-                     repr(hi) if hi != "" else "", str(j.passive).lower()])
+                     "" if j.beta is None else repr(j.beta), repr(j.gain), *_limit_cells(j), str(j.passive).lower()])
+    return csv_text(head, rows)
+
+
+def _limit_cells(j) -> list[str]:
+    return [repr(v) for v in j.limits] if j.limits is not None else ["", ""]
+
+
+def _placements_csv(robot: Robot) -> str:
+    head = ["joint", "name", "type", "x", "y", "z", "roll", "pitch", "yaw", "axis_x", "axis_y", "axis_z", "offset",
+            "gain", "limit_min", "limit_max", "passive"]
+    rows = []
+    for i, j in enumerate(robot.joints, start=1):
+        rpy = rpy_from_rotation(placement_matrix(j)[:3, :3])
+        offset = j.theta if j.type == "R" else j.d
+        rows.append([i, j.name or "", j.type, *(repr(float(v) + 0.0) for v in (j.x, j.y, j.z, *rpy, *j.axis, offset)),
+                     repr(j.gain), *_limit_cells(j), str(j.passive).lower()])
     return csv_text(head, rows)
 
 
