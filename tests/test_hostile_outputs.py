@@ -193,6 +193,20 @@ def test_show_csv_of_a_urdf_carries_its_placements(work, capsys):
         assert np.abs(_fk_from_csv(rows, q) - ref).max() < 1e-12
 
 
+def test_same_seed_same_bytes_for_monte_carlo(work, capsys):
+    """Issue 18: no wall time in the Monte Carlo report (md and json); --timings prints them on stderr."""
+    outs = []
+    for extra in ([], ["--timings"]):
+        for fmt in ("md", "json"):
+            code, out, err = run([*SIM, "--monte-carlo", "2", "--solver", "lm", "--format", fmt, *extra], capsys)
+            assert code == 0, err
+            outs.append(out)
+            assert ("timings:" in err) == bool(extra)
+    assert outs[0] == outs[2] and outs[1] == outs[3]
+    assert "seconds" not in outs[1] and "Time" not in outs[0] and json.loads(outs[1])["trials"] == 2
+    refused([*SIM, "--timings"], work, capsys, "--timings", "only with --monte-carlo")
+
+
 CONTROLS = "\x1b[31m\x07\x9b\x7f\u202e"  # ESC (a colour), BEL, C1 CSI, DEL, a bidi override
 
 

@@ -19,7 +19,7 @@ from ..report import formats, render
 from ..report.plots import monte_carlo_figures
 from .arguments import (add_experiment_arguments, add_output_arguments, add_plots_argument, checked_output,
                         experiment_kwargs, plot_outputs, plots_folder)
-from .progress import Progress, warn
+from .progress import Progress, say, warn
 
 ERRORS = "1mm,0.1deg"
 NOISE = "20um"
@@ -45,6 +45,8 @@ def add_simulate(sub) -> None:
     p.add_argument("--chosen", action="store_true", help="also measure poses chosen by identify poses (same count) "
                    "on the same trials")
     p.add_argument("--candidates", type=int, metavar="N", help="candidates for --chosen (default 1000)")
+    p.add_argument("--timings", action="store_true", help="with --monte-carlo: print the wall times on stderr (the "
+                   "report has none, so that the same seed gives the same bytes)")
     add_output_arguments(p, formats(MonteCarlo), output_help="write the data (or the Monte Carlo report) to this file")
     add_plots_argument(p)
     p.set_defaults(run=run_simulate)
@@ -74,7 +76,8 @@ def run_simulate(args) -> int:
         return _monte_carlo(args, exp, errors, noise, kw, target, folder)
     if folder is not None:
         raise InputError("only with --monte-carlo", "--plots")
-    for flag, name in ((args.solver, "--solver"), (args.chosen, "--chosen"), (args.candidates, "--candidates")):
+    for flag, name in ((args.solver, "--solver"), (args.chosen, "--chosen"), (args.candidates, "--candidates"),
+                       (args.timings, "--timings")):
         if flag:
             raise InputError("only with --monte-carlo", name)
     rng = np.random.default_rng(np.random.SeedSequence([exp.seed, 6]))
@@ -125,4 +128,7 @@ def _monte_carlo(args, exp, errors, noise, kw, target, folder) -> int:
     emit([*plots, (render(mc, args.format), target, args.format == "json")], args.ascii)
     for w in mc.warnings[:5]:
         warn("simulate", w)
+    if args.timings:
+        fits = ", ".join(f"{r['poses']} {r['solver']} {1e3 * r['seconds_median']:.3g} ms" for r in mc.summary())
+        say("simulate", "timings", f"{mc.seconds:.3g} s in all; median per fit: {fits}")
     return 0

@@ -81,8 +81,10 @@ def monte_carlo_dict(mc) -> dict:
         "noise": {"length": _f(mc.noise[0]), "angle": _f(mc.noise[1]) if mc.angle_rows else None},
         "validation_poses": mc.validation_poses, "up_to_rigid_motion": bool(mc.rigid),
         "estimated": list(mc.estimated), "regroupings": list(mc.regroupings),
-        "summary": [{k: (_f(v) if isinstance(v, float) else v) for k, v in row.items()} for row in mc.summary()],
-        "trials_data": [], "seconds": _f(mc.seconds), "warnings": list(mc.warnings),
+        # no wall times: the same seed gives the same bytes (`simulate --timings` prints them on stderr)
+        "summary": [{k: (_f(v) if isinstance(v, float) else v) for k, v in row.items() if k != "seconds_median"}
+                    for row in mc.summary()],
+        "trials_data": [], "warnings": list(mc.warnings),
     }
     for s in mc.sets:
         out["trials_data"].append({

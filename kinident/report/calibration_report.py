@@ -198,7 +198,7 @@ def monte_carlo_json(mc: MonteCarlo) -> str:
 
 _MC_COLS = ["poses", "count", "solver", "trials", "converged", "before_median", "before_p95", "after_median",
             "after_p95", "after_rms", "predicted_rms", "predicted_over_observed", "floor_rms", "expected_rms",
-            "expected_over_observed", "iterations_median", "seconds_median"]
+            "expected_over_observed", "iterations_median"]  # no wall times: the same seed, the same bytes
 
 
 def monte_carlo_csv(mc: MonteCarlo) -> str:
@@ -218,8 +218,7 @@ def monte_carlo_markdown(mc: MonteCarlo) -> str:
            "configurations" + (", up to a rigid motion (joint readings cannot see where the arm stands)"
                                if d["up_to_rigid_motion"] else ""),
            f"- Estimated: {len(d['estimated'])} parameters" + (f"; {'; '.join(d['regroupings'])}" if d["regroupings"]
-                                                               else ""),
-           f"- Time: {d['seconds']:.3g} s", ""]
+                                                               else ""), ""]
     rows = []
     for r in d["summary"]:
         rows.append([r["poses"], r["count"], r["solver"], f"{100 * r['converged']:.1f}%",
@@ -228,10 +227,10 @@ def monte_carlo_markdown(mc: MonteCarlo) -> str:
                      _um(r["after_rms"]),
                      "-" if r["predicted_over_observed"] is None else f"{r['predicted_over_observed']:.3f}",
                      "-" if r["expected_over_observed"] is None else f"{r['expected_over_observed']:.3f}",
-                     f"{r['iterations_median']:g}", f"{1e3 * r['seconds_median']:.3g}"])
+                     f"{r['iterations_median']:g}"])
     out.append(markdown_table(["poses", "N", "solver", "converged", "before median / p95 (µm)",
                                "after median / p95 (µm)", "predicted RMS (µm)", "floor (µm)", "observed RMS (µm)",
-                               "predicted / observed", "√(pred² + floor²) / observed", "iterations", "ms per fit"],
+                               "predicted / observed", "√(pred² + floor²) / observed", "iterations"],
                               rows))
     out += ["", "Converged: the solver's own test, and the cost within 1e-6 of a fit started at the true "
             "values. Observed RMS: root-mean-square over the converged trials of each trial's validation RMS; "
