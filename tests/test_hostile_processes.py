@@ -129,3 +129,19 @@ def test_a_full_stderr_does_not_turn_an_error_into_a_crash(tmp_path):
     assert code == 2
     code, err = run_shell(f"{sys.executable} -W error {CLI} robots 2> /dev/full", tmp_path)
     assert code == 0
+
+
+def test_the_python_api_commit_defers_a_ctrl_c(tmp_path):
+    """Without the command's handlers (Python's own Ctrl-C), a SIGINT during the commit's renames
+    is raised after them: both files are replaced, not one (signalled from inside the block)."""
+    code = ("import os, signal\nfrom kinident.io import check_output\nfrom kinident.io.output import Staged\n"
+            "s = Staged()\nfor n in ('a.md', 'b.md'):\n    s.add('new\\n', check_output(n))\n"
+            "real = os.replace\n"
+            "def slow(a, b):\n    real(a, b)\n    os.kill(os.getpid(), signal.SIGINT)\n"
+            "os.replace = slow\ntry:\n    s.commit()\nexcept KeyboardInterrupt:\n    print('deferred')\n")
+    for name in ("a.md", "b.md"):
+        (tmp_path / name).write_text("old\n")
+    p = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True)
+    assert p.stdout.strip() == "deferred", p.stderr
+    assert [(tmp_path / n).read_text() for n in ("a.md", "b.md")] == ["new\n", "new\n"]
+    assert temporaries(tmp_path) == []

@@ -103,17 +103,33 @@ def ignore() -> None:
         pass
 
 
+def _defer(signum, frame) -> None:
+    STATE.pending = STATE.pending or signum
+
+
 @contextmanager
 def held():
-    """Defer a signal until the block is done, then raise it (if it is the run's first)."""
+    """Defer a signal until the block is done, then raise it (if it is the run's first). Used
+    from Python, without our handlers, a Ctrl-C is deferred too (Python's own handler is
+    swapped for the block) and raised as the KeyboardInterrupt it would have been."""
     s = STATE
+    swapped = None
+    if not s.held and signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+        try:
+            swapped = signal.signal(signal.SIGINT, _defer)
+        except ValueError:  # not the main thread: signals go elsewhere
+            pass
     s.held += 1
     try:
         yield
     finally:
         s.held -= 1
+        if swapped is not None:
+            signal.signal(signal.SIGINT, swapped)
         if not s.held and s.pending is not None:
             signum, s.pending = s.pending, None
+            if swapped is not None:
+                raise KeyboardInterrupt
             if s.raised is None and not s.over:
                 s.raised = signum
                 raise Interrupted(signum)
