@@ -18,7 +18,7 @@ from ..report import formats, render
 from ..report.plots import monte_carlo_figures
 from .arguments import (add_experiment_arguments, add_output_arguments, add_plots_argument, checked_output,
                         experiment_kwargs, plot_outputs, plots_folder)
-from .progress import Progress, warn
+from .progress import Progress, say, warn
 
 NOISE = "20um"
 
@@ -39,6 +39,8 @@ def add_simulate(sub) -> None:
     p.add_argument("--chosen", action="store_true", help="also measure poses chosen by identify poses (same count) "
                    "on the same trials")
     p.add_argument("--candidates", type=int, metavar="N", help="candidates for --chosen (default 1000)")
+    p.add_argument("--timings", action="store_true", help="with --monte-carlo: print the wall times on stderr (the "
+                   "report has none, so that the same seed gives the same bytes)")
     add_output_arguments(p, formats(MonteCarlo), output_help="write the data (or the Monte Carlo report) to this file")
     add_plots_argument(p)
     p.set_defaults(run=run_simulate)
@@ -51,7 +53,7 @@ def run_simulate(args) -> int:
                              f"--truth {args.truth}")
         if not is_urdf(args.truth):
             check_robot_output(args.truth, "--truth")
-    target = checked_output(args, "output", others=("truth",))
+    target = checked_output(args, "output", others=("truth",), fmt=None if args.monte_carlo is not None else "csv")
     truth_target = checked_output(args, "truth", others=("output",))
     folder = plots_folder(args)
     exp = experiment(args.robot, poses=args.poses, poses_file=args.poses_file, **experiment_kwargs(args))
@@ -61,7 +63,8 @@ def run_simulate(args) -> int:
     if folder is not None:
         raise InputError("only with --monte-carlo", "--plots")
     shared = getattr(args, "config_keys", {})  # an experiment file's solver or candidates serve its other commands
-    for flag, name in ((args.solver, "--solver"), (args.chosen, "--chosen"), (args.candidates, "--candidates")):
+    for flag, name in ((args.solver, "--solver"), (args.chosen, "--chosen"), (args.candidates, "--candidates"),
+                       (args.timings, "--timings")):
         if flag and name not in shared:
             raise InputError("only with --monte-carlo", name)
     rng = np.random.default_rng(np.random.SeedSequence([exp.seed, 6]))
@@ -112,4 +115,7 @@ def _monte_carlo(args, exp, target, folder) -> int:
     emit([*plots, (render(mc, args.format), target, args.format == "json")], args.ascii)
     for w in mc.warnings[:5]:
         warn("simulate", w)
+    if args.timings:
+        fits = ", ".join(f"{r['poses']} {r['solver']} {1e3 * r['seconds_median']:.3g} ms" for r in mc.summary())
+        say("simulate", "timings", f"{mc.seconds:.3g} s in all; median per fit: {fits}")
     return 0

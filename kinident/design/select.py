@@ -50,6 +50,7 @@ from .exchange import (MAX_PASSES, Candidates, MinRank, d_gains, detmax, exact_s
                        greedy_continue, greedy_rank, is_full_rank, lower_bound, min_full_rank, prepare_candidates,
                        value_tolerance)
 from ..io.text import plain
+from ..io.poses_file import check_candidates_differ
 from .accuracy import predicted_accuracy
 from .fedorov import fedorov, steepest_fedorov
 from .indices import NAMES, criterion_from_eigenvalues, observability, observability_batch
@@ -191,6 +192,7 @@ def select_poses(exp, method=None, options=None, *, count: int | None = None, mi
             pose_kw["poses"] = n
         cands = attach_poses(base, **pose_kw)
     _check_memory(cands, cands.n_poses, setup.get("poses_file") or "--candidates")
+    check_candidates_differ(cands.Q, setup.get("poses_file") or "candidates")
     with single_thread_blas():
         if minimum:
             count = min_full_rank(cands, progress=progress).count
@@ -282,7 +284,7 @@ def _best_of_starts(cand: Candidates, prefix: list[int], count: int, criterion: 
     if des is not None and criterion == "O1" and cand.N > count:
         rng = np.random.default_rng(RESTART_SEED)
         p = _spread(des.weights / des.weights.sum())
-        kick = min(max(2, count // 6), cand.N - count)
+        kick = min(max(2, count // 6), cand.N - count, count)  # no more than the set holds (--min may give 1)
         for r in range(RESTARTS):
             if progress:
                 progress(f"exchange from kick {r + 1} of {RESTARTS}")

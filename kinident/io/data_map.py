@@ -23,6 +23,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 
 from ..errors import InputError
+from .bounds import MAX_POSES
 from .poses_file import read_header, read_poses
 from .robot_file import LENGTH_UNITS
 
@@ -154,7 +155,7 @@ def parse_expression(text, where: str) -> tuple[tuple[int, str], ...]:
 
 
 def read_mapped(spec: DataSpec, n: int, labels=(), measured=(), optional=(), revolute=(), angles: str = "rad",
-                allowed=()):
+                allowed=(), max_rows: int = MAX_POSES):
     """(Q (N, n) in SI, {target column: values} in SI, [columns skipped]) of a mapped data file:
     the same result `read_data` gives for a file with the standard columns."""
     path = os.fspath(spec)
@@ -182,7 +183,7 @@ def read_mapped(spec: DataSpec, n: int, labels=(), measured=(), optional=(), rev
     extra = tuple(dict.fromkeys(c for t in reads for _, c in sources[t]))
     maybe = tuple(dict.fromkeys(c for t in allowed if t in sources for _, c in sources[t]))
     skipped: list[str] = []
-    Q, raw = read_poses(path, n, extra, optional, allowed=maybe, ignored=skipped, joints=names)
+    Q, raw = read_poses(path, n, extra, optional, allowed=maybe, ignored=skipped, joints=names, max_rows=max_rows)
     unit = spec.units.get("joints", angles)
     if unit not in ANGLE_UNITS:
         raise InputError(f"expected rad or deg, got {unit!r}", "--angles")

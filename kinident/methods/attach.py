@@ -9,12 +9,12 @@ import numpy as np
 
 from ..errors import InputError
 from ..io import read_poses
+from ..io.bounds import MAX_POSES  # beyond it a count is a typo: the analysis streams, but the poses are held
 
 if TYPE_CHECKING:
     from .base import Method
     from .experiment import Experiment
 
-MAX_POSES = 10_000_000  # beyond this a count is a typo; the analysis streams, but the poses are held
 LIMIT_SLACK = 1e-9  # rad or m: readings this far outside a limit are rounding, not a mistake
 
 

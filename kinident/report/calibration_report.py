@@ -198,7 +198,7 @@ def monte_carlo_json(mc: MonteCarlo) -> str:
 
 _MC_COLS = ["poses", "count", "solver", "trials", "not_worse", "converged", "before_median", "before_p95",
             "after_median", "after_p95", "after_rms", "predicted_rms", "predicted_noise_rms", "predicted_floor_rms",
-            "predicted_over_observed", "floor_rms", "iterations_median", "seconds_median"]
+            "predicted_over_observed", "floor_rms", "iterations_median"]  # no wall times: the same seed, the same bytes
 
 
 def monte_carlo_csv(mc: MonteCarlo) -> str:
@@ -218,8 +218,7 @@ def monte_carlo_markdown(mc: MonteCarlo) -> str:
            "configurations" + (", up to a rigid motion (joint readings cannot see where the arm stands)"
                                if d["up_to_rigid_motion"] else ""),
            f"- Estimated: {len(d['estimated'])} parameters" + (f"; {'; '.join(d['regroupings'])}" if d["regroupings"]
-                                                               else ""),
-           f"- Time: {d['seconds']:.3g} s", ""]
+                                                               else ""), ""]
     rows = []
     for r in d["summary"]:
         rows.append([r["poses"], r["count"], r["solver"], f"{100 * r['not_worse']:.1f}%", f"{100 * r['converged']:.1f}%",
