@@ -169,8 +169,9 @@ def test_robot_urdf_keeps_fk(tmp_path, name, convention):
     path = tmp_path / f"{name}.urdf"
     path.write_text(robot_urdf(robot))
     Q = random_q(robot)
-    np.testing.assert_allclose(urdf_fk(path, Q, "tool0"), fk(robot, Q), rtol=0, atol=FK_ATOL)
-    back = load_urdf(path, "tool0")
+    base = robot.urdf_names.get("base")  # the base frame's link (the URDF's root unless a root turns it)
+    np.testing.assert_allclose(urdf_fk(path, Q, "tool0", base), fk(robot, Q), rtol=0, atol=FK_ATOL)
+    back = load_urdf(path, "tool0", base)
     assert [j.limits for j in back.joints] == [j.limits if j.limits is not None or j.type == "P" else None
                                               for j in back.joints]
     np.testing.assert_allclose(fk(back, Q), fk(robot, Q), rtol=0, atol=FK_ATOL)
@@ -200,9 +201,14 @@ def test_convert_yaml_to_urdf_and_back(tmp_path, capsys):
     assert main(["convert", "ur5", "--to", "urdf", "--output", str(out)]) == 0
     robot = kinident.load_robot("ur5")
     Q = random_q(robot)
-    np.testing.assert_allclose(urdf_fk(out, Q, "tool0"), fk(robot, Q), rtol=0, atol=FK_ATOL)
+    # ur_description's frames: the REP-103 base_link is UR's base frame (base_link_inertia) turned
+    # by 180° about z, so the FK from the root is Rz(π)·fk and from base_link_inertia fk itself.
+    turn = np.diag([-1.0, -1.0, 1.0, 1.0])
+    np.testing.assert_allclose(urdf_fk(out, Q, "tool0"), turn @ fk(robot, Q), rtol=0, atol=FK_ATOL)
+    np.testing.assert_allclose(urdf_fk(out, Q, "tool0", "base_link_inertia"), fk(robot, Q), rtol=0, atol=FK_ATOL)
     again = tmp_path / "again.yaml"
-    assert main(["convert", str(out), "--tip", "tool0", "--to", "dh", "--output", str(again)]) == 0
+    assert main(["convert", str(out), "--tip", "tool0", "--root", "base_link_inertia", "--to", "dh",
+                 "--output", str(again)]) == 0
     np.testing.assert_allclose(fk(kinident.load_robot(str(again)), Q), fk(robot, Q), rtol=0, atol=FK_ATOL)
     doc = yaml.safe_load(again.read_text())
     assert doc["convention"] == "dh" and len(doc["joints"]) == 6

@@ -5,13 +5,13 @@ import sys
 
 from ..estimation import LOSSES, SOLVERS, Calibration, calibrate
 from ..estimation.calibrate import K_SIGMA
-from ..errors import InputError
-from ..io import calibrated_urdf, check_robot_output, emit, is_urdf, robot_urdf, robot_yaml
+from ..io import emit
 from ..report import formats, render
 from ..report.plots import calibration_figures
 from .arguments import (add_experiment_arguments, add_output_arguments, add_plots_argument, checked_output,
                         experiment_kwargs, plot_outputs, plots_folder)
 from .progress import Progress, warn_unless_shown
+from .robot_output import check_robot_target, robot_text
 
 
 def add_calibrate(sub) -> None:
@@ -38,6 +38,9 @@ def add_calibrate(sub) -> None:
                    "against position rows and sets the robust loss's scale")
     p.add_argument("--output-robot", metavar="FILE", help="write the calibrated robot: a robot YAML file (same schema "
                    "and units) or a URDF (.urdf; a URDF input is written back with corrected joint origins)")
+    p.add_argument("--marker", action="store_true", help="also write the fitted measurement frames into the URDF "
+                   "of --output-robot: the base frame as a link 'tracker', the measured point at the tip (a URDF "
+                   "input) or as a link 'marker' on the tool link")
     add_output_arguments(p, formats(Calibration), output_help="write the report to this file instead of stdout")
     add_plots_argument(p)
     p.add_argument("-v", "--verbose", action="store_true", help="print the solver's iteration log on stderr")
@@ -45,12 +48,7 @@ def add_calibrate(sub) -> None:
 
 
 def run_calibrate(args) -> int:
-    urdf_in = is_urdf(args.robot)
-    if args.output_robot is not None:
-        if urdf_in and not is_urdf(args.output_robot):
-            raise InputError("a URDF robot is written back as a URDF (.urdf)", f"--output-robot {args.output_robot}")
-        if not is_urdf(args.output_robot):
-            check_robot_output(args.output_robot)
+    check_robot_target(args.robot, args.output_robot, "--output-robot", args.marker)
     target = checked_output(args, "output", others=("output_robot",))
     robot_target = checked_output(args, "output_robot", others=("output",))
     folder = plots_folder(args)
@@ -62,19 +60,12 @@ def run_calibrate(args) -> int:
                         noise=args.noise, log=log, progress=progress, **experiment_kwargs(args))
         outputs = plot_outputs(folder, calibration_figures(cal) if folder else {})
     if robot_target is not None:
-        outputs.append((_robot_text(args, cal, urdf_in), robot_target, False))
+        text = robot_text(cal.experiment, cal.values, args.robot, args.output_robot, tip=args.tip, root=args.root,
+                          frames=args.marker, comment=f"calibrated by identify calibrate from {args.data} "
+                          f"({cal.experiment.method.name}, {cal.result.solver})")
+        outputs.append((text, robot_target, False))
     outputs.append((render(cal, args.format), target, args.format == "json"))
     emit(outputs, args.ascii)
     warn_unless_shown("calibrate", cal.warnings, args.format, target)
     return 0
 
-
-def _robot_text(args, cal, urdf_in: bool) -> str:
-    """The calibrated robot as its file: the input URDF with corrected joint origins and offsets,
-    a new URDF from a YAML robot, or a robot YAML file in the input's schema and units."""
-    if urdf_in:
-        return calibrated_urdf(args.robot, cal.robot, args.tip, args.root, where="--output-robot")
-    if is_urdf(args.output_robot):
-        return robot_urdf(cal.robot, "--output-robot")
-    return robot_yaml(cal.robot, comment=f"calibrated by identify calibrate from {args.data} "
-                      f"({cal.experiment.method.name}, {cal.result.solver})")

@@ -12,7 +12,7 @@ from ..estimation.data import data_text
 from ..io.quantities import noise_sizes, sizes
 from ..estimation.simulate import perturb, simulate
 from ..errors import InputError
-from ..io import calibrated_urdf, check_robot_output, emit, is_urdf, robot_yaml
+from ..io import emit
 from ..methods import experiment, prepare_robot
 from ..model import Family
 from ..report import formats, render
@@ -20,6 +20,7 @@ from ..report.plots import monte_carlo_figures
 from .arguments import (add_experiment_arguments, add_output_arguments, add_plots_argument, checked_output,
                         experiment_kwargs, plot_outputs, plots_folder)
 from .progress import Progress, warn
+from .robot_output import check_robot_target, robot_text
 
 ERRORS = "1mm,0.1deg"
 NOISE = "20um"
@@ -57,11 +58,7 @@ def _robot(args):
 
 def run_simulate(args) -> int:
     if args.truth:
-        if is_urdf(args.robot) != is_urdf(args.truth):
-            raise InputError("the true robot is written in the input's format (.urdf for a URDF, else YAML)",
-                             f"--truth {args.truth}")
-        if not is_urdf(args.truth):
-            check_robot_output(args.truth, "--truth")
+        check_robot_target(args.robot, args.truth, "--truth")
     target = checked_output(args, "output", others=("truth",))
     truth_target = checked_output(args, "truth", others=("output",))
     folder = plots_folder(args)
@@ -83,13 +80,10 @@ def run_simulate(args) -> int:
     if args.angles == "deg":
         data_exp = _degrees(data_exp)
     outputs = [(data_text(data_exp, obs), target, False)]
-    if truth_target is not None and is_urdf(args.truth):  # the input URDF with the true joint origins
-        outputs.append((calibrated_urdf(args.robot, exp.method.user_robot(exp, truth), args.tip, args.root,
-                                        where="--truth"), truth_target, False))
-    elif truth_target is not None:
-        outputs.append((robot_yaml(exp.method.user_robot(exp, truth),
-                                   comment=f"true robot of identify simulate (errors {args.errors}, seed {exp.seed})"),
-                        truth_target, False))
+    if truth_target is not None:  # the robot that made the data, with its tracker frame and marker
+        outputs.append((robot_text(exp, truth, args.robot, args.truth, tip=args.tip, root=args.root, frames=True,
+                                   comment=f"true robot of identify simulate (errors {args.errors}, seed {exp.seed})",
+                                   option="--truth"), truth_target, False))
     emit(outputs, args.ascii)
     return 0
 

@@ -19,8 +19,12 @@ from .urdf import is_urdf, load_urdf
 MODELS_DIR = Path(__file__).resolve().parent.parent / "models"
 LENGTH_UNITS = {"m": 1.0, "mm": 1e-3}
 ANGLE_UNITS = {"deg": math.pi / 180.0, "rad": 1.0}
-TOP_KEYS = {"name", "convention", "units", "joints", "base", "tool", "source", "configurations", "loop", "defaults"}
-JOINT_KEYS = {"type", "alpha", "a", "theta", "d", "beta", "limits", "passive", "gain", "compliance"}
+TOP_KEYS = {"name", "convention", "units", "joints", "base", "tool", "source", "configurations", "loop", "defaults",
+            "urdf"}
+JOINT_KEYS = {"type", "alpha", "a", "theta", "d", "beta", "limits", "passive", "gain", "compliance", "name", "link",
+              "effort", "velocity"}
+URDF_KEYS = {"root", "root_rpy", "base", "tool"}
+MAX_RATING = 1e9  # N·m, N, rad/s or m/s: beyond this an effort or velocity rating is a typo
 DEFAULT_KEYS = {"point", "points", "plane", "rod", "rods", "placement", "handle"}
 
 
@@ -221,8 +225,48 @@ def robot_from_dict(doc, label: str = "<robot>") -> Robot:
     if loop not in (None, "closed"):
         raise InputError("the only loop kind is 'closed' (the tool frame closes on the base frame)", at("loop"))
     defaults = _defaults(doc.get("defaults"), u, at)
+    names = _urdf_names(doc.get("urdf"), joints, u, at)
     return Robot(name=name, convention=conv, joints=tuple(joints), source=source, configurations=configs,
-                 closed=loop == "closed", defaults=defaults, units={"length": lu, "angle": au}, **kw)
+                 closed=loop == "closed", defaults=defaults, units={"length": lu, "angle": au}, urdf_names=names, **kw)
+
+
+def _label(value, where: str) -> str:
+    """A URDF name: a non-empty string without spaces (a link or joint name)."""
+    if not isinstance(value, str) or not value or any(c.isspace() for c in value) or any(c in value for c in "<>&\"'"):
+        raise InputError(f"expected a name without spaces or <>&\"' (a URDF joint or link name), got {_short(value)}",
+                         where)
+    return value
+
+
+def _urdf_names(raw, joints: list, u: "_Units", at) -> dict:
+    """`urdf:` (the frame names of a URDF written from the robot), checked together with the
+    joints' names and links: every joint name and every link name once."""
+    out: dict = {}
+    if raw is not None:
+        _check_keys(raw, URDF_KEYS, at("urdf"))
+        for key in ("root", "base", "tool"):
+            if key in raw:
+                out[key] = _label(raw[key], at(f"urdf.{key}"))
+        if "root_rpy" in raw:
+            if "root" not in out:
+                raise InputError("needs urdf.root (the link it turns the base link from)", at("urdf.root_rpy"))
+            rpy = _vector(raw["root_rpy"], at("urdf.root_rpy"))
+            out["root_rpy"] = tuple(u.angle(v, at(f"urdf.root_rpy[{k}]")) for k, v in enumerate(rpy))
+    links = [(out.get("root"), "urdf.root"), (out.get("base", "base_link"), "urdf.base")]
+    links += [(j.link or f"link{i}", f"joints[{i - 1}].link") for i, j in enumerate(joints, start=1)]
+    links += [(out.get("tool", "tool0"), "urdf.tool")]
+    _once([(v, w) for v, w in links if v], at, "link")
+    _once([(j.name, f"joints[{i}].name") for i, j in enumerate(joints) if j.name], at, "joint")
+    return out
+
+
+def _once(names: list, at, what: str) -> None:
+    """Each (name, field) name once; the second use is the error."""
+    seen: dict = {}
+    for v, where in names:
+        if v in seen:
+            raise InputError(f"the {what} name {v!r} is also {seen[v]}'s", at(where))
+        seen[v] = where
 
 
 def _joint(row, i: int, conv: str, u: _Units, at) -> Joint:
@@ -267,8 +311,16 @@ def _joint(row, i: int, conv: str, u: _Units, at) -> Joint:
             raise InputError("only a revolute joint has a compliance", at(f"{w}.compliance"))
         # Bounded (MAX_COMPLIANCE, 1 rad per metre of gravity lever): a real joint deflects ~1e-4 rad/m.
         compliance = _scaled(row["compliance"], u.A / u.L, MAX_COMPLIANCE, f"{u.au}/{u.lu}", at(f"{w}.compliance"))
+    labels = {key: _label(row[key], at(f"{w}.{key}")) for key in ("name", "link") if key in row}
+    for key in ("effort", "velocity"):  # ratings for a URDF: N·m or N; velocity in file units per second
+        if key in row:
+            unit = 1.0 if key == "effort" else (u.A if jtype == "R" else u.L)
+            v = _number(row[key], at(f"{w}.{key}"))
+            if v < 0 or v * unit > MAX_RATING:
+                raise InputError(f"must be between 0 and {MAX_RATING / unit:g}, got {v:g}", at(f"{w}.{key}"))
+            labels[key] = v * unit + 0.0
     return Joint(jtype, vals["a"], vals.get("d", 0.0), vals["alpha"], vals["theta"], beta, limits, passive, gain,
-                 compliance)
+                 compliance, **labels)
 
 
 def _defaults(raw, u: _Units, at) -> dict:

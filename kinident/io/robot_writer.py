@@ -88,6 +88,10 @@ def robot_yaml(robot: Robot, comment: str = "", tidy: bool = False) -> str:
             row["gain"] = j.gain
         if j.compliance != 0.0:
             row["compliance"] = j.compliance * L / A  # file units: angle per length
+        row.update({k: v for k, v in (("name", j.name), ("link", j.link)) if v})
+        for key, value in (("effort", j.effort), ("velocity", j.velocity)):
+            if value is not None:
+                row[key] = value / (1.0 if key == "effort" else A if j.type == "R" else L)
         out.append(f"  - {_fl(row)}")
     if any(robot.base_xyz) or any(robot.base_rpy):
         out.append(f"base: {_fl({'xyz': [v / L for v in robot.base_xyz], 'rpy': [v / A for v in robot.base_rpy]})}")
@@ -98,6 +102,11 @@ def robot_yaml(robot: Robot, comment: str = "", tidy: bool = False) -> str:
         tool["rpy"] = [v / A for v in robot.tool_rpy]
     if tool:
         out.append(f"tool: {_fl(tool)}")
+    if robot.urdf_names:
+        given = robot.urdf_names
+        names = {k: ([v / A for v in given[k]] if k == "root_rpy" else given[k])
+                 for k in ("root", "root_rpy", "base", "tool") if k in given}
+        out.append(f"urdf: {_fl(names)}")
     if robot.configurations:
         out.append("configurations:")
         for name, q in robot.configurations.items():

@@ -214,6 +214,17 @@ def _limits(j, where: str, kind: str):
     return (lo, hi)
 
 
+def _ratings(j) -> dict:
+    """The joint's effort and velocity limits, where the file gives finite ones."""
+    lim = j.limit
+    out = {}
+    for key in ("effort", "velocity"):
+        v = getattr(lim, key, None) if lim is not None else None
+        if v is not None and math.isfinite(float(v)):
+            out[key] = float(v)
+    return out
+
+
 def robot_from_chain(chain: Chain) -> Robot:
     """The chain as a "urdf" robot: fixed joints folded into the next moving joint's placement
     (or into the tool after the last one); the origin's rotation as the constant `frame_rpy`,
@@ -230,10 +241,12 @@ def robot_from_chain(chain: Chain) -> Robot:
         fixed = np.eye(4)
         x, y, z = (float(v) + 0.0 for v in O[:3, 3])
         joints.append(Joint(kind, limits=_limits(j, where, "revolute" if kind == "R" else "prismatic"),
-                            x=x, y=y, z=z, frame_rpy=rpy_from_rotation(O[:3, :3]), axis=_axis(j, where), name=j.name))
+                            x=x, y=y, z=z, frame_rpy=rpy_from_rotation(O[:3, :3]), axis=_axis(j, where), name=j.name,
+                            link=j.child, **_ratings(j)))
     return Robot(name=chain.name, convention="urdf", joints=tuple(joints),
                  tool_xyz=tuple(float(v) + 0.0 for v in fixed[:3, 3]), tool_rpy=rpy_from_rotation(fixed[:3, :3]),
-                 source=f"URDF {Path(chain.path).name}, {chain.root} to {chain.tip}")
+                 source=f"URDF {Path(chain.path).name}, {chain.root} to {chain.tip}",
+                 urdf_names={"base": chain.root, "tool": chain.tip})
 
 
 def load_urdf(path, tip: str | None = None, root: str | None = None) -> Robot:

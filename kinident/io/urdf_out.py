@@ -49,39 +49,76 @@ def _offset_motion(j: Joint) -> np.ndarray:
     return motion_matrix(j, j.theta if j.type == "R" else j.d)
 
 
-def robot_urdf(robot: Robot, where: str = "--to urdf") -> str:
-    """A new URDF for `robot` (any convention): links base_link, link1..linkn and tool0; joint
-    i's origin is its placement with the offset folded in; a base frame other than the identity
-    becomes a fixed joint from a root link `world`. Its FK from the root to tool0 is the
-    robot's. Joints without limits are continuous (revolute) or limited to ±reach (prismatic,
-    since a URDF prismatic joint needs limits); effort and velocity are written as 0."""
+def robot_urdf(robot: Robot, where: str = "--to urdf", *, tracker: np.ndarray | None = None,
+               marker: np.ndarray | None = None) -> str:
+    """A new URDF for `robot` (any convention). Its frames: the base link (`urdf_names["base"]`,
+    default base_link) at the base frame, under an optional root link (`urdf_names["root"]`,
+    turned by "root_rpy" from it); joint i (its `name`, default joint{i}) into its `link`
+    (default link{i}), its origin the placement with the offset folded in; the tool link
+    (default tool0) at the tool frame. A base frame other than the identity becomes a fixed joint
+    from a link `world` into the top link. Its FK from the base link to the tool link is the
+    robot's without its base. Joints without limits are continuous (revolute) or limited to
+    ±reach (prismatic, since a URDF prismatic joint needs limits); effort and velocity are the
+    joints' ratings, 0 where not given.
+
+    The measurement frames, when given as 4×4 transforms: `tracker`, the base frame of a
+    calibration (tracker coordinates of a point p0 of the base link: tracker·p0), as a link
+    `tracker` fixed to the base link; `marker`, the measured point or frame in the tool link's
+    frame, as a link `marker` fixed to the tool link. The FK from `tracker` to `marker` is then
+    what the instrument measures."""
     _check_writable(robot, where)
     r = convert(robot, "urdf")
     L = r.reach
+    names = robot.urdf_names
+    base_link, tool_link, top = names.get("base", "base_link"), names.get("tool", "tool0"), names.get("root")
     root = ET.Element("robot", {"name": r.name})
     root.append(ET.Comment(f" written by identify from {robot.convention.upper()} robot {robot.name!r}"
                            + (f" ({robot.source})" if robot.source else "") + " "))
+    turn = frame_matrix((0.0, 0.0, 0.0), names.get("root_rpy", (0.0, 0.0, 0.0)))
     base = frame_matrix(r.base_xyz, r.base_rpy)
-    parent = "base_link"
     if not np.array_equal(base, np.eye(4)):
         ET.SubElement(root, "link", {"name": "world"})
-        _joint(root, "base_joint", "fixed", "world", "base_link", _origin_attrs(base, L))
-    ET.SubElement(root, "link", {"name": "base_link"})
+        _joint(root, "base_joint", "fixed", "world", top or base_link, _origin_attrs(base @ np.linalg.inv(turn), L))
+    if top:
+        ET.SubElement(root, "link", {"name": top})
+        _joint(root, f"{top}-{base_link}", "fixed", top, base_link, _origin_attrs(turn, L))
+    ET.SubElement(root, "link", {"name": base_link})
+    parent = base_link
     for i, (j, lim) in enumerate(zip(r.joints, r.limits), start=1):
-        child = f"link{i}"
+        child = j.link or f"link{i}"
         ET.SubElement(root, "link", {"name": child})
         kind = "prismatic" if j.type == "P" else ("revolute" if j.limits is not None else "continuous")
         el = _joint(root, j.name or f"joint{i}", kind, parent, child,
                     _origin_attrs(placement_matrix(j) @ _offset_motion(j), L))
         ET.SubElement(el, "axis", {"xyz": " ".join(_num(v, 1e-15) for v in j.axis)})
+        ratings = {"effort": _num(j.effort or 0.0, 0.0), "velocity": _num(j.velocity or 0.0, 0.0)}
         if kind != "continuous":
-            ET.SubElement(el, "limit", {"lower": _num(lim[0], 0.0), "upper": _num(lim[1], 0.0), "effort": "0",
-                                        "velocity": "0"})
+            ET.SubElement(el, "limit", {"lower": _num(lim[0], 0.0), "upper": _num(lim[1], 0.0), **ratings})
+        elif j.effort is not None or j.velocity is not None:
+            ET.SubElement(el, "limit", ratings)
         parent = child
-    ET.SubElement(root, "link", {"name": "tool0"})
-    _joint(root, "tool_joint", "fixed", parent, "tool0", _origin_attrs(frame_matrix(r.tool_xyz, r.tool_rpy), L))
+    ET.SubElement(root, "link", {"name": tool_link})
+    _joint(root, "tool_joint", "fixed", parent, tool_link, _origin_attrs(frame_matrix(r.tool_xyz, r.tool_rpy), L))
+    if tracker is not None:
+        ET.SubElement(root, "link", {"name": "tracker"})
+        _joint(root, "tracker_joint", "fixed", base_link, "tracker", _origin_attrs(np.linalg.inv(tracker), L))
+    if marker is not None:
+        ET.SubElement(root, "link", {"name": "marker"})
+        _joint(root, "marker_joint", "fixed", tool_link, "marker", _origin_attrs(marker, L))
+    _unique(root, where)
     ET.indent(root, space="  ")
     return '<?xml version="1.0"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
+
+
+def _unique(root, where: str) -> None:
+    """Every link and every joint named once (a URDF's names are its frames)."""
+    for tag in ("link", "joint"):
+        seen: set = set()
+        for el in root.iter(tag):
+            name = el.get("name")
+            if name in seen:
+                raise InputError(f"the URDF would have two {tag}s named {name!r}; rename one in the robot file", where)
+            seen.add(name)
 
 
 def _joint(root, name: str, kind: str, parent: str, child: str, origin: dict):
@@ -93,7 +130,7 @@ def _joint(root, name: str, kind: str, parent: str, child: str, origin: dict):
 
 
 def calibrated_urdf(source, robot: Robot, tip: str | None = None, root: str | None = None, *, tool: bool = False,
-                    base: bool = False, where: str = "--output-robot") -> str:
+                    base: bool = False, tracker: bool = False, where: str = "--output-robot") -> str:
     """The URDF at `source` with the chain from `root` to `tip` set to `robot`'s parameter
     values: `robot` is that chain as `urdf.load_urdf` reads it ("urdf" convention, same moving
     joints), with changed placements and offsets (a calibration's result).
@@ -105,7 +142,10 @@ def calibrated_urdf(source, robot: Robot, tip: str | None = None, root: str | No
     first moving joint. The tool (a measured target, if the calibration estimated it) is not
     written unless `tool=True`, which sets the last fixed joint before the tip. The written
     file's FK from root to tip is then `kinident.fk(robot)` with the base (unless `base`) and
-    the tool (unless `tool`) as the file had them.
+    the tool (unless `tool`) as the file had them. `tracker=True` writes the base frame as a new
+    link `tracker` fixed to the chain's root instead (the root and its joints stay as they
+    are): the FK from `tracker` to the tip is then `kinident.fk(robot)` with the tool as the
+    file had it (or the robot's, with `tool`).
 
     `robot` may also be the chain in DH, MDH or Hayati rows (as `--convention` makes it): each
     URDF link then stays rigid with the frame right after its joint's motion
@@ -160,7 +200,33 @@ def calibrated_urdf(source, robot: Robot, tip: str | None = None, root: str | No
             for j in trailing[:-1]:
                 pre = pre @ _matrix(j)
             _set(elements[trailing[-1].name], np.linalg.solve(pre, want), _matrix(trailing[-1]), L)
+    frame = frame_matrix(robot.base_xyz, robot.base_rpy)
+    if tracker:
+        if base:
+            raise ValueError("calibrated_urdf: base=True folds the base frame into the chain; tracker=True writes "
+                             "it as a frame of its own: not both")
+        _add_frame(tree.getroot(), "tracker", chain.root, np.linalg.inv(frame), L, where)
     return _print(tree)
+
+
+def _add_frame(top, name: str, parent: str, origin: np.ndarray, L: float, where: str) -> None:
+    """A link `name` fixed to `parent` by joint `name`_joint at `origin`, appended to the robot
+    element in the file's own indentation."""
+    if top.find(f"link[@name='{name}']") is not None or top.find(f"joint[@name='{name}_joint']") is not None:
+        raise InputError(f"the URDF already has a link {name!r} (or a joint {name + '_joint'!r}); the calibrated "
+                         f"frame would need that name", where)
+    link = top.makeelement("link", {"name": name})
+    joint = top.makeelement("joint", {"name": f"{name}_joint", "type": "fixed"})
+    for tag, attrs in (("parent", {"link": parent}), ("child", {"link": name}), ("origin", _origin_attrs(origin, L))):
+        joint.append(joint.makeelement(tag, attrs))
+    indent = top.text if top.text and top.text.strip() == "" else "\n  "
+    for el in (link, joint):
+        last = top[-1] if len(top) else None
+        if last is not None:
+            el.tail, last.tail = last.tail, indent
+        else:
+            top.text, el.tail = indent, "\n"
+        top.append(el)
 
 
 def _print(tree) -> str:
@@ -211,9 +277,11 @@ def _read_tree(path: str):
 
 
 def write_calibrated_urdf(source, robot: Robot, output, tip: str | None = None, root: str | None = None, *,
-                          tool: bool = False, base: bool = False, option: str = "--output-robot") -> None:
+                          tool: bool = False, base: bool = False, tracker: bool = False,
+                          option: str = "--output-robot") -> None:
     """`calibrated_urdf` written atomically to `output` (InputErrors name `option`)."""
-    write_text(calibrated_urdf(source, robot, tip, root, tool=tool, base=base, where=option), str(output), option)
+    write_text(calibrated_urdf(source, robot, tip, root, tool=tool, base=base, tracker=tracker, where=option),
+               str(output), option)
 
 
 __all__ = ["calibrated_urdf", "robot_urdf", "write_calibrated_urdf"]

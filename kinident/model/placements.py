@@ -275,7 +275,7 @@ def _mdh_row(rel: np.ndarray, j: Joint) -> Joint:
     th = math.atan2(-R[0, 1], R[0, 0])
     d = float(-math.sin(al) * t[1] + math.cos(al) * t[2])
     return Joint(j.type, float(t[0]) + 0.0, d + 0.0, al + 0.0, th + 0.0, None, j.limits, j.passive, j.gain,
-                 j.compliance, name=j.name)
+                 j.compliance, **j.labels())
 
 
 def _hayati_row(rel: np.ndarray, j: Joint) -> Joint:
@@ -287,7 +287,7 @@ def _hayati_row(rel: np.ndarray, j: Joint) -> Joint:
     K = M.T @ R
     th = math.atan2(K[1, 0], K[0, 0])
     return Joint("R", float(t @ M[:, 0]) + 0.0, 0.0, al + 0.0, th + 0.0, be + 0.0, j.limits, j.passive, j.gain,
-                 j.compliance, name=j.name)
+                 j.compliance, **j.labels())
 
 
 def hayati_candidates(robot: Robot, tol: float = NEAR_PARALLEL) -> list[int]:
@@ -348,7 +348,8 @@ def rows_to_urdf(robot: Robot) -> Robot:
         xyz = tuple(float(v) + 0.0 for v in M[:3, 3])
         rpy = rpy_from_rotation(M[:3, :3])
         joints.append(Joint(j.type, 0.0, offset["d"], 0.0, offset["theta"], None, j.limits, j.passive, j.gain,
-                            j.compliance, *xyz, 0.0, 0.0, 0.0, rpy, (0.0, 0.0, 1.0), j.name or f"joint{i}"))
+                            j.compliance, *xyz, 0.0, 0.0, 0.0, rpy, (0.0, 0.0, 1.0),
+                            **{**j.labels(), "name": j.name or f"joint{i}"}))
     return replace(robot, convention="urdf", joints=tuple(joints))
 
 

@@ -33,7 +33,11 @@ class Joint:
     axes (Rz(yaw)·Ry(pitch)·Rx(roll), 0 as read: the rotation a calibration corrects, free of
     the gimbal lock a URDF origin with pitch ±90° would put into its own rpy); it turns (R) or
     slides (P) along the unit vector `axis` of that frame by q + `theta` (or q + `d`); `a`,
-    `alpha` stay 0. `name` is the joint's name in its source (the URDF joint), if any.
+    `alpha` stay 0.
+
+    Names and ratings for a URDF written from the robot, none of them kinematics (so not compared):
+    `name` is the joint's name (the URDF joint's, or a robot file's), `link` its child link's,
+    `effort` (N·m or N) and `velocity` (rad/s or m/s) its ratings; empty or None: not given.
     """
 
     type: str = "R"
@@ -55,6 +59,14 @@ class Joint:
     frame_rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)
     axis: tuple[float, float, float] = (0.0, 0.0, 1.0)
     name: str = ""
+    link: str = field(default="", compare=False)
+    effort: float | None = field(default=None, compare=False)
+    velocity: float | None = field(default=None, compare=False)
+
+    def labels(self) -> dict:
+        """The joint's names and ratings (`name`, `link`, `effort`, `velocity`), for a conversion
+        that builds a new row of the same joint."""
+        return {"name": self.name, "link": self.link, "effort": self.effort, "velocity": self.velocity}
 
     @property
     def placement(self) -> tuple[float, ...]:
@@ -68,7 +80,10 @@ class Robot:
     any of Family.GAIN (θ = k·q + offset), Family.BASE (6) and Family.TOOL (3 for a point, 6
     for a frame) and Family.COMPLIANCE (joint compliance under gravity, c_i per revolute joint).
     `units` remembers the file's units ({"length": "mm", "angle": "deg"}), so that a robot
-    written back (kinident.io.robot_writer) keeps them."""
+    written back (kinident.io.robot_writer) keeps them. `urdf_names` names the frames of a URDF
+    written from the robot (io/urdf_out.py): "base" (the link at the base frame, default
+    base_link), "tool" (default tool0) and, optionally, "root", a link above "base" turned by
+    "root_rpy" (rad) from it, as ur_description's REP-103 base_link is from UR's base frame."""
 
     name: str
     convention: str
@@ -83,6 +98,7 @@ class Robot:
     configurations: dict = field(default_factory=dict, compare=False, hash=False)
     defaults: dict = field(default_factory=dict, compare=False, hash=False)  # method option defaults
     units: dict = field(default_factory=dict, compare=False, hash=False)  # the file's units (writing back)
+    urdf_names: dict = field(default_factory=dict, compare=False, hash=False)  # URDF frame names (writing)
 
     def __post_init__(self) -> None:
         if self.convention not in CONVENTIONS:
