@@ -48,6 +48,8 @@ SAMPLES = {
     # temporary folder), and a Monte Carlo run of simulate → calibrate
     "puma560-position-calibration.md": ["calibrate", "puma560", "--method", "position", "--data", "data.csv",
                                         "--holdout", "0.3", "--plots", "plots"],
+    "puma560-position-calibration.html": ["calibrate", "puma560", "--method", "position", "--data", "data.csv",
+                                          "--holdout", "0.3", "--format", "html"],
     "puma560-position-monte-carlo.md": ["simulate", "puma560", "--method", "position", "--monte-carlo", "50",
                                         "--plots", "plots"],
 }
@@ -94,22 +96,22 @@ def generate_samples(folder: Path) -> list[Path]:
     out = []
     for name, args in SAMPLES.items():
         args = [str(plots) if a == "plots" else a for a in args]
-        option = "--summary" if args[0] == "poses" else "--output"
         before = set(plots.glob("*.png")) if plots.is_dir() else set()
         with tempfile.TemporaryDirectory() as tmp:  # "data.csv" is relative: the report names it so
             cwd = os.getcwd()
             os.chdir(tmp)
             try:
                 code = (main(["simulate", *SIMULATED, "--output", "data.csv"]) if "data.csv" in args else 0) \
-                    or main([*args, option, str((folder / name).resolve())])
+                    or main([*args, "--output", str((folder / name).resolve())])
             finally:
                 os.chdir(cwd)
         if code != 0:
             raise SystemExit(f"identify {' '.join(args)} failed")
         out.append(folder / name)
+        stem = name.split(".")[0]
         for png in sorted(plots.glob("*.png")):  # name each plot after its sample
-            if png not in before and not png.name.startswith(name.split(".")[0]):
-                target = plots / f"{name.split('.')[0]}-{png.name}"
+            if png not in before and not png.name.startswith(stem):
+                target = plots / (f"{stem}.png" if stem.endswith(png.stem) else f"{stem}-{png.name}")
                 png.replace(target)
                 out.append(target)
     return out

@@ -16,7 +16,7 @@ def run(argv, capsys):
 
 def markdown_rows(md: str) -> dict[str, list[str]]:
     """The table rows of a Markdown text by their first cell, each row's cells stripped
-    (tabulate pads the cells, so rows are compared by content, not as strings)."""
+    (the cells are padded, so rows are compared by content, not as strings)."""
     rows = {}
     for line in md.splitlines():
         if line.startswith("|") and not set(line) <= set("|-: "):

@@ -109,20 +109,20 @@ def test_the_selection_summary_lists_the_chosen_poses_and_settings(tmp_path, cap
         np.testing.assert_allclose([float(v) for v in row[2:8]], np.degrees(cands.Q[k]), atol=5e-5)
         assert float(row[8]) == pytest.approx(cands.rod[k] + 0.1)
     code, js, _ = run(["poses", "puma560", "--method", "multi-rod", "--candidates", "120", "--count", "10",
-                       "--format", "json", "--output", str(tmp_path / "p.csv")], capsys)
+                       "--format", "json", "--poses-out", str(tmp_path / "p.csv")], capsys)
     doc = json.loads(js)
     assert doc["version"] and doc["settings"]["rods"] == [0.1, 0.07] and doc["joint_units"] == ["rad"] * 6
     assert [p["candidate"] for p in doc["poses"]] == doc["chosen"]
     np.testing.assert_allclose([p["q"] for p in doc["poses"]], cands.Q[doc["chosen"]], rtol=0, atol=0)
     code, md, _ = run(["poses", "puma560", "--method", "multi-rod", "--candidates", "120", "--count", "10",
-                       "--output", str(tmp_path / "q.csv")], capsys)
+                       "--poses-out", str(tmp_path / "q.csv")], capsys)
     assert "## The chosen poses" not in md and str(tmp_path / "q.csv") in md
 
 
 def test_the_closed_loop_poses_file_leaves_the_passive_hinge_out(tmp_path):
     out = tmp_path / "loop.csv"
-    assert main(["poses", "puma560", "--method", "closed-loop", "--candidates", "80", "--count", "8", "--output",
-                 str(out), "--summary", str(tmp_path / "s.md")]) == 0
+    assert main(["poses", "puma560", "--method", "closed-loop", "--candidates", "80", "--count", "8", "--poses-out",
+                 str(out), "--output", str(tmp_path / "s.md")]) == 0
     assert out.read_text().splitlines()[0] == "q1,q2,q3,q4,q5,q6"
     exp = experiment("puma560", "closed-loop", poses_file=str(out))
     assert exp.n_poses == 8 and not exp.warnings

@@ -1,5 +1,6 @@
-"""The HTML report (`--format html`, kinident/report/html.py): one self-contained page with the
-table, the causes and remedies, the warnings and the plots inlined as data URIs.
+"""The HTML reports (`--format html`, kinident/report/html.py, calibration_html.py): one
+self-contained page per result (analysis, pose selection, calibration) with its tables, the
+causes and remedies, the warnings and the plots inlined as data URIs.
 
 The page is checked as HTML (every parameter a table row, every image a PNG data URI, nothing
 fetched from anywhere), and rendered in headless Chromium (Debian's `chromium`), which must
@@ -77,6 +78,7 @@ def analysis():
 
 def test_html_is_a_registered_format():
     assert "html" in formats(kinident.Analysis) and "html" in formats(kinident.Selection)
+    assert "html" in formats(kinident.Calibration)
 
 
 def test_page_is_self_contained(analysis):
@@ -105,10 +107,44 @@ def test_text_is_escaped(tmp_path):
     assert "<script>" not in text and "&lt;script&gt;" in text
 
 
-def test_selection_page(tmp_path):
-    sel = kinident.select_poses("puma560", "fixed-point", count=10, candidates=150)
-    page = Page(render(sel, "html"))
-    assert len(page.images) == 2 and page.rows == 5  # coverage and criterion; O1..O5
+@pytest.fixture(scope="module")
+def selection():
+    return kinident.select_poses("puma560", "position", count=10, candidates=150, noise="20um")
+
+
+def test_selection_page(selection):
+    text = render(selection, "html")
+    page = Page(text)
+    assert len(page.images) == 3 and page.rows == 5  # coverage, criterion and tips; O1..O5
+    assert {"Settings", "Observability indices", "The bound", "Predicted accuracy after calibration",
+            "The chosen poses", "Plots"} <= set(page.h2)
+    assert page.tables == 3 and "D-efficiency" in text and "the identifiable set" in text
+    for pose in selection.poses():  # every chosen pose, by its candidate number
+        assert f"<td class=\"num\">{pose['candidate']}</td>" in text
+
+
+@pytest.fixture(scope="module")
+def calibration(tmp_path_factory):
+    data = tmp_path_factory.mktemp("cal") / "data.csv"
+    assert main(["simulate", "puma560", "--method", "position", "--poses", "40", "--seed", "3",
+                 "--output", str(data)]) == 0
+    return kinident.calibrate("puma560", "position", data=str(data))
+
+
+def test_calibration_page(calibration, tmp_path, capsys):
+    text = render(calibration, "html")
+    page = Page(text)
+    assert page.rows == len(calibration.parameters)  # the parameter table first
+    assert {"Parameters", "Per-pose residuals", "Plots"} <= set(page.h2)
+    assert len(page.images) == 2  # residuals, corrections in multiples of σ
+    assert all(r.startswith("data:") for r in page.refs)
+    assert "the 10 largest after the fit of 40" in text
+    assert "all 40 poses" in render(calibration, "html", per_pose=True)
+    out = tmp_path / "cal.html"
+    data = calibration.experiment.source
+    assert main(["calibrate", "puma560", "--method", "position", "--data", data, "--format", "html",
+                 "--output", str(out)]) == 0
+    assert out.read_text().startswith("<!DOCTYPE html>")
 
 
 def test_cli_writes_html(tmp_path, capsys):
@@ -151,25 +187,37 @@ def _run(browser, tmp_path, *args) -> str:
     return proc.stdout
 
 
-def test_chromium_shows_the_table_and_every_image(tmp_path, analysis):
+def _rendered(tmp_path, text: str, rows: int, images: int, name: str) -> None:
+    """Chromium shows the page's first table with its rows and every image; a screenshot is kept."""
     browser = _browser()
-    text = render(analysis, "html")
     probe = tmp_path / "probe.html"  # the page plus a script that measures it (the page has none)
     probe.write_text(text.replace("</body>", CHECK + "</body>"))
     dom = _run(browser, tmp_path, "--window-size=1280,2000", "--dump-dom", probe.as_uri())
     found = re.search(r'<pre id="check">(.*?)</pre>', dom, re.S)
     assert found, dom[-2000:]
     check = json.loads(found.group(1).replace("&quot;", '"'))
-    assert check["table"]["rows"] == len(analysis.parameters) + 1  # and the header
+    assert check["table"]["rows"] == rows + 1  # and the header
     assert min(check["table"]["shown"]) > 100
-    assert len(check["images"]) == 3
+    assert len(check["images"]) == images
     for img in check["images"]:
         assert img["complete"] and img["natural"][0] >= 600 and img["natural"][1] >= 400
         assert img["shown"][0] > 300 and img["shown"][1] > 150  # displayed, not a broken-image icon
     page = tmp_path / "report.html"
     page.write_text(text)
     shots = Path(os.environ.get("IDENTIFY_SCREENSHOTS", tmp_path))
-    shot = shots / "html-report.png"
+    shot = shots / f"{name}.png"
     _run(browser, tmp_path, "--window-size=1280,5200", f"--screenshot={shot}", page.as_uri())
     assert shot.read_bytes().startswith(b"\x89PNG")
     print(f"screenshot: {shot}")
+
+
+def test_chromium_shows_the_analysis_table_and_every_image(tmp_path, analysis):
+    _rendered(tmp_path, render(analysis, "html"), len(analysis.parameters), 3, "html-report")
+
+
+def test_chromium_shows_the_selection_page(tmp_path, selection):
+    _rendered(tmp_path, render(selection, "html"), 5, 3, "html-poses")
+
+
+def test_chromium_shows_the_calibration_page(tmp_path, calibration):
+    _rendered(tmp_path, render(calibration, "html"), len(calibration.parameters), 2, "html-calibration")

@@ -1,4 +1,4 @@
-"""Plots (kinident/report/plots.py): every figure has a title, labelled axes with units, shows
+"""Plots (kinident/report/plots*.py): every figure has a title, labelled axes with units, shows
 the data it is given (in the units it says), and saves to the same PNG bytes for the same
 data; `--plots DIR` writes them for analyze and poses and fails cleanly without a folder or
 without matplotlib.
@@ -47,14 +47,19 @@ def test_singular_values_figure_draws_the_tolerance_and_hides_rounding():
     assert png_size(plots.png_bytes(fig)) == (800, 450)
 
 
-def test_status_figure_bars_are_the_ranks_in_table_order():
-    fig = plots.status_figure(["A0", "D1", "α0"], ["identifiable", "combination", "unidentifiable"], [1, 1, 1], "t")
+def test_status_figure_shows_each_status_in_table_order():
+    statuses = ["identifiable", "combination", "unidentifiable", "identifiable"]
+    fig = plots.status_figure(["A0", "D1", "α0", "θ1"], statuses, "t")
     (ax,) = labelled(fig)
-    bars = ax.patches
-    assert [b.get_width() for b in bars] == [1, 1, 1]
-    assert [t.get_text() for t in ax.get_yticklabels()] == ["A0", "D1", "α0"]
-    colours = {tuple(np.round(b.get_facecolor(), 3)) for b in bars}
-    assert len(colours) == 3  # one colour per status
+    assert [t.get_text() for t in ax.get_yticklabels()] == ["A0", "D1", "α0", "θ1"]
+    columns = [t.get_text() for t in ax.get_xticklabels()]
+    assert columns == ["○ identifiable", "◎ combination", "× unidentifiable"]  # the statuses present, in order
+    (points,) = ax.collections
+    xy = points.get_offsets()
+    np.testing.assert_array_equal(xy[:, 1], [0, 1, 2, 3])  # one square per parameter, top to bottom
+    np.testing.assert_array_equal(xy[:, 0], [0, 1, 2, 0])  # in its status's column: not a rank
+    colours = [tuple(np.round(c, 3)) for c in points.get_facecolors()]
+    assert colours[0] == colours[3] and len(set(colours)) == 3  # one colour per status
 
 
 def test_rank_sweep_and_criterion_figures():
@@ -71,7 +76,7 @@ def test_rank_sweep_and_criterion_figures():
     assert any("0.31" in k for k in lines)
 
 
-def test_coverage_figure_in_degrees_and_mm():
+def test_coverage_figure_counts_poses_in_degrees_and_mm():
     rng = np.random.default_rng(0)
     cands = np.column_stack([rng.uniform(-np.pi, np.pi, 500), rng.uniform(0, 0.4, 500)])
     chosen = cands[:20]
@@ -80,50 +85,72 @@ def test_coverage_figure_in_degrees_and_mm():
     axes = labelled(fig)
     assert "°" in axes[0].get_xlabel() and "mm" in axes[1].get_xlabel()
     assert axes[1].get_xlim()[1] == pytest.approx(400, rel=0.1)  # metres shown in mm
+    for ax in axes:
+        assert ax.get_ylabel() == "poses"
+        bars = [p for p in ax.patches if type(p).__name__ == "Rectangle"]
+        assert sum(p.get_height() for p in bars) == pytest.approx(20)  # counts of the 20 chosen poses
+        (expected,) = [a for a in ax.patches if type(a).__name__ == "StepPatch"]
+        assert expected.get_data().values.sum() == pytest.approx(20)  # the candidates scaled to 20 poses
 
 
-def test_residuals_figure_from_synthetic_residuals():
+def test_tips_figure_is_a_3d_view_with_equal_axes():
+    rng = np.random.default_rng(3)
+    cands = rng.uniform([-1, -0.5, 0], [1, 0.5, 0.4], (200, 3))
+    fig = plots.tips_figure(cands[:10], cands, "tips")
+    (ax,) = fig.axes
+    assert ax.name == "3d" and ax.get_title() == "tips"
+    assert (ax.get_xlabel(), ax.get_ylabel(), ax.get_zlabel()) == ("x (m)", "y (m)", "z (m)")
+    spans = [np.diff(lim)[0] for lim in (ax.get_xlim(), ax.get_ylim(), ax.get_zlim())]
+    assert spans == pytest.approx([spans[0]] * 3)  # the same scale on the three axes
+    assert len(ax.texts) == 10  # the chosen poses numbered
+
+
+def test_residuals_figure_on_log_scales_shows_the_after_fit_values():
     rng = np.random.default_rng(1)
     before = rng.normal(0, 1e-3, (50, 3))  # metres
-    after = before * 0.1
+    after = before * 1e-3  # µm-level: invisible on a linear axis beside the mm-level ones
     fig = plots.residuals_figure(before, after, "calibration")
     hist, per_pose = labelled(fig)
+    assert hist.get_xscale() == "log" and per_pose.get_yscale() == "log"
     assert "mm" in hist.get_xlabel() and "mm" in per_pose.get_ylabel()
     counts = [p.get_height() for p in hist.patches]
     assert sum(counts) == pytest.approx(100)  # 50 poses before + 50 after
     b, a = per_pose.get_lines()
     np.testing.assert_allclose(b.get_ydata(), np.linalg.norm(before, axis=1) * 1e3)
     np.testing.assert_allclose(a.get_ydata(), np.linalg.norm(after, axis=1) * 1e3)
+    lo, hi = per_pose.get_ylim()
+    assert lo <= a.get_ydata().min() and hi >= b.get_ydata().max()  # both in view
     assert "RMS" in hist.get_legend().get_texts()[0].get_text()
 
 
-def test_parameters_figure_keeps_units_apart():
-    fig = plots.parameters_figure(["a1", "alpha1", "d2", "k3"], [1e-4, 2e-4, -3e-4, 1e-3], [1e-5, 2e-5, 3e-5, 1e-4],
-                                  ["m", "rad", "m", ""], "Δ ± σ")
-    axes = labelled(fig)
-    assert len(axes) == 3  # metres, radians and gains never share an axis
-    assert "mm" in axes[0].get_xlabel() and "mrad" in axes[1].get_xlabel()
-    lengths = axes[0].get_lines()[0].get_xdata()
-    np.testing.assert_allclose(lengths, [0.1, -0.3])  # mm
+def test_parameters_figure_in_multiples_of_sigma():
+    delta, sigma = [1e-3, 2e-4, -3e-6, 1e-3], [1e-6, 2e-5, 3e-6, 1e-4]  # 1000σ, 10σ, -1σ, 10σ
+    fig = plots.parameters_figure(["a1", "alpha1", "d2", "k3"], delta, sigma, ["m", "rad", "m", ""], "Δ/σ")
+    (ax,) = labelled(fig)  # one axis: Δ/σ has no unit, so metres and radians can share it
+    assert "σ" in ax.get_xlabel() and ax.get_xscale() == "symlog"
+    np.testing.assert_allclose(ax.get_lines()[0].get_xdata(), [1000.0, 10.0, -1.0, 10.0])
+    texts = [t.get_text() for t in ax.texts]
+    assert texts[0] == "+1 ± 0.001 mm" and texts[1].endswith("mrad")  # Δ ± σ in display units
+    lo, hi = ax.get_xlim()
+    assert lo <= -1000 and hi >= 1000  # the big correction is in view, and so is the small one
     with pytest.raises(ValueError):
         plots.residuals_figure([1.0], [1.0], "bad", unit="inch")
 
 
-def test_monte_carlo_figures():
+def test_monte_carlo_figure_shares_the_accuracy_axis():
     rng = np.random.default_rng(2)
-    rms = {"lm": rng.uniform(1e-4, 2e-4, 30), "sr-inverse": rng.uniform(1e-4, 3e-4, 30)}
-    (ax,) = labelled(plots.validation_rms_figure(rms, "validation"))
-    # accuracies below 1 mm are shown in µm (0.1-0.3 mm -> 100-300 µm)
-    assert [t.get_text() for t in ax.get_xticklabels()] == ["lm", "sr-inverse"] and "µm" in ax.get_ylabel()
-    (ax,) = labelled(plots.predicted_observed_figure([1e-4, 2e-4], [1.1e-4, 2.5e-4], "accuracy", labels=["lm", "sr"]))
-    np.testing.assert_allclose(ax.get_lines()[0].get_xdata(), [100.0, 200.0])
-    assert "predicted" in ax.get_xlabel() and "observed" in ax.get_ylabel()
-    (ax,) = labelled(plots.predicted_observed_figure([2e-3], [3e-3], "accuracy", labels=[("random", "lm")]))
-    assert "mm" in ax.get_xlabel()
-    # solvers that reach the same minimum share one label, not four labels drawn over each other
-    (ax,) = labelled(plots.predicted_observed_figure([1e-5] * 3, [1.2e-5] * 3, "same",
-                                                     labels=[("random", "lm"), ("random", "gn"), ("chosen", "lm")]))
-    assert [t.get_text() for t in ax.texts] == ["random: lm, gn; chosen: lm"]
+    rms = {("random", "lm"): rng.uniform(1e-4, 2e-4, 30), ("random", "gn"): rng.uniform(1e-4, 3e-4, 30),
+           ("chosen", "lm"): rng.uniform(0.8e-4, 1.5e-4, 30)}
+    fig = plots.monte_carlo_figure(rms, [1.5e-4, 1.5e-4, 1.1e-4], [1.6e-4, 1.6e-4, 1.2e-4],
+                                   [("random", "lm"), ("random", "gn"), ("chosen", "lm")], "Monte Carlo: x")
+    box, acc = labelled(fig)
+    assert box.get_shared_y_axes().joined(box, acc)  # one accuracy axis
+    assert "µm" in box.get_ylabel() and "predicted" in acc.get_xlabel() and "observed" in acc.get_ylabel()
+    assert [t.get_text() for t in box.get_xticklabels()] == ["random: lm", "random: gn", "chosen: lm"]
+    # solvers that reach the same minimum are one point with one legend entry
+    labels = [t.get_text() for t in acc.get_legend().get_texts()]
+    assert labels == ["random: lm, gn", "chosen: lm", "observed = predicted"]
+    assert fig._suptitle.get_text() == "Monte Carlo: x"
 
 
 def test_png_is_deterministic():
@@ -145,7 +172,7 @@ def test_analyze_and_poses_write_plots(tmp_path, capsys):
     assert (out / "status.png").read_bytes() == first  # same seed, same bytes
     assert main(["poses", "puma560", "--method", "fixed-point", "--count", "12", "--candidates", "200",
                  "--plots", str(out)]) == 0
-    assert {"coverage.png", "criterion.png"} <= {p.name for p in out.iterdir()}
+    assert {"coverage.png", "criterion.png", "tips.png"} <= {p.name for p in out.iterdir()}
     for p in out.iterdir():
         w, h = png_size(p.read_bytes())
         assert w >= 600 and h >= 400

@@ -149,7 +149,7 @@ def test_three_or_more_points_select_without_an_internal_error(tmp_path, capsys)
     pts = "0.6,-0.4,0.3;0.5,0.3,-0.2;0.4,0.4,0.4"
     out = tmp_path / "p.csv"
     code, text, err = run(["poses", "puma560", "--method", "multi-point", "--points", pts, "--candidates", "300",
-                           "--count", "24", "--output", str(out)], capsys)
+                           "--count", "24", "--poses-out", str(out)], capsys)
     assert code == 0, err
     exp_points = [line for line in text.splitlines() if line.startswith("- settings")]
     assert exp_points
@@ -210,15 +210,15 @@ def test_progress_on_a_terminal_only(monkeypatch, capsys):
     monkeypatch.setattr("sys.stderr", term)
     monkeypatch.setattr(progress_module, "INTERVAL", 0.0)
     code = main(["poses", "puma560", "--method", "fixed-point", "--candidates", "9000", "--count", "20",
-                 "--output", "/dev/null", "--summary", "/dev/null"])
+                 "--poses-out", "/dev/null", "--output", "/dev/null"])
     assert code == 0
     shown = [s for s in term.text.split("\r") if s.strip("\x1b[K")]
     assert any("making poses" in s for s in shown)  # the IK of the candidates, in batches
     assert any("continuous design" in s for s in shown) and any("exchange" in s for s in shown)
     assert term.text.endswith("\r\x1b[K")  # the status line is cleared at the end
     monkeypatch.undo()
-    code, _, err = run(["poses", "puma560", "--candidates", "200", "--count", "10", "--output", "/dev/null",
-                        "--summary", "/dev/null"], capsys)
+    code, _, err = run(["poses", "puma560", "--candidates", "200", "--count", "10", "--poses-out", "/dev/null",
+                        "--output", "/dev/null"], capsys)
     assert code == 0 and "\r" not in err  # not a terminal: no progress
 
 

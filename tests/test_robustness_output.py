@@ -41,8 +41,8 @@ def one_error_line(err: str, *needles: str) -> None:
 def made(tmp_path_factory):
     """A poses file written by `identify poses`, made once."""
     folder = tmp_path_factory.mktemp("made")
-    code, _, err = run(["poses", "puma560", "--candidates", "60", "--count", "12", "--output", "p.csv",
-                        "--summary", "s.md"], folder)
+    code, _, err = run(["poses", "puma560", "--candidates", "60", "--count", "12", "--poses-out", "p.csv",
+                        "--output", "s.md"], folder)
     assert code == 0, err
     return folder
 
@@ -59,14 +59,14 @@ def work(tmp_path, made):
 @pytest.mark.parametrize("args, option, what", [
     (["show", "rob.yaml", "--output", "rob.yaml"], "--output", "ROBOT"),
     (["analyze", "puma560", "--poses-file", "p.csv", "--output", "p.csv", *FAST], "--output", "--poses-file"),
+    (["poses", "puma560", "--candidates-file", "p.csv", "--count", "6", "--poses-out", "p.csv"], "--poses-out",
+     "--candidates-file"),
     (["poses", "puma560", "--candidates-file", "p.csv", "--count", "6", "--output", "p.csv"], "--output",
      "--candidates-file"),
-    (["poses", "puma560", "--candidates-file", "p.csv", "--count", "6", "--summary", "p.csv"], "--summary",
-     "--candidates-file"),
-    (["poses", "puma560", "--candidates", "40", "--count", "6", "--output", "x.csv", "--summary", "x.csv"],
-     "--summary", "--output"),
-    (["poses", "puma560", "--candidates", "40", "--count", "6", "--output", "./x.csv", "--summary", "x.csv"],
-     "--summary", "--output"),
+    (["poses", "puma560", "--candidates", "40", "--count", "6", "--poses-out", "x.csv", "--output", "x.csv"],
+     "--output", "--poses-out"),
+    (["poses", "puma560", "--candidates", "40", "--count", "6", "--poses-out", "./x.csv", "--output", "x.csv"],
+     "--output", "--poses-out"),
 ])
 def test_an_output_equal_to_an_input_or_another_output_is_refused(work, args, option, what):
     before = {p.name: p.read_bytes() for p in work.iterdir()}
@@ -101,9 +101,9 @@ def test_a_folder_is_refused_naming_the_option(work):
     code, _, err = run(["robots", "--output", "d"], work)
     assert code == 2
     one_error_line(err, "--output d", "folder")
-    code, _, err = run(["poses", "puma560", "--candidates", "40", "--count", "6", "--summary", "d"], work)
+    code, _, err = run(["poses", "puma560", "--candidates", "40", "--count", "6", "--output", "d"], work)
     assert code == 2
-    one_error_line(err, "--summary d", "folder")
+    one_error_line(err, "--output d", "folder")
 
 
 @pytest.mark.parametrize("target, reason", [("nope/x.md", "does not exist"), ("/proc/identify-test.md", "cannot write"),
@@ -119,9 +119,9 @@ def test_an_output_that_cannot_be_written_is_found_before_the_work(work, target,
     monkeypatch.setattr(poses_cmd, "select_poses", no_work)
     monkeypatch.chdir(work)
     code, _, err = run_in_process(["poses", "puma560", "--method", "fixed-point", "--candidates", "200000",
-                                   "--count", "30", "--output", target], capsys)
+                                   "--count", "30", "--poses-out", target], capsys)
     assert code == 2
-    one_error_line(err, "--output", reason)
+    one_error_line(err, "--poses-out", reason)
 
 
 def test_character_devices_are_written_through_never_replaced(work):
@@ -140,8 +140,8 @@ def test_character_devices_are_written_through_never_replaced(work):
 def test_a_failing_special_output_leaves_the_other_output_unwritten(work):
     if not os.path.exists("/dev/full"):
         pytest.skip("no /dev/full")
-    code, _, err = run(["poses", "puma560", "--candidates", "40", "--count", "6", "--output", "new.csv",
-                        "--summary", "/dev/full"], work)
+    code, _, err = run(["poses", "puma560", "--candidates", "40", "--count", "6", "--poses-out", "new.csv",
+                        "--output", "/dev/full"], work)
     assert code == 2
     assert not (work / "new.csv").exists()
     assert not [p for p in work.iterdir() if p.name.startswith(".new.csv")]
@@ -228,7 +228,7 @@ def test_a_closed_stdout_and_a_reader_that_stops_are_quiet(work):
 
 def test_ctrl_c_exits_130_with_one_line_and_writes_nothing(work):
     proc = subprocess.Popen([sys.executable, "-W", "error", CLI, "poses", "puma560", "--method", "fixed-point",
-                             "--candidates", "200000", "--count", "30", "--output", "int.csv", "--summary", "int.md"],
+                             "--candidates", "200000", "--count", "30", "--poses-out", "int.csv", "--output", "int.md"],
                             cwd=work, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     time.sleep(4)  # past the imports, into the work
     proc.send_signal(signal.SIGINT)

@@ -189,7 +189,7 @@ def test_count_errors(position300):
 
 def test_cli_fixed_point_poses_reach_the_same_point(cli, tmp_path, capsys):
     out = tmp_path / "poses.csv"
-    assert cli(["poses", "puma560", "--method", "fixed-point", "--count", "32", "--output", str(out)]) == 0
+    assert cli(["poses", "puma560", "--method", "fixed-point", "--count", "32", "--poses-out", str(out)]) == 0
     exp = experiment("puma560", "fixed-point", poses_file=str(out))
     assert exp.n_poses == 32
     p, *_ = tool_points(exp.model, exp.Q, exp.model.values, exp.rod)
@@ -203,8 +203,8 @@ def test_cli_output_is_byte_identical_for_a_seed_and_rod_column_absolute(cli, tm
     outs = []
     for k in range(2):
         assert cli(["poses", "puma560", "--method", "multi-rod", "--candidates", "200", "--count", "16",
-                    "--seed", "4", "--format", "json", "--output", str(tmp_path / f"p{k}.csv"),
-                    "--summary", str(tmp_path / f"s{k}.json")]) == 0
+                    "--seed", "4", "--format", "json", "--poses-out", str(tmp_path / f"p{k}.csv"),
+                    "--output", str(tmp_path / f"s{k}.json")]) == 0
         outs.append(((tmp_path / f"p{k}.csv").read_bytes(), (tmp_path / f"s{k}.json").read_bytes()))
     assert outs[0] == outs[1]
     data = json.loads(outs[0][1])
@@ -243,8 +243,8 @@ def test_selected_fixed_point_poses_give_the_notes_table(tmp_path):
 
     poses = tmp_path / "poses.csv"
     report = tmp_path / "report.json"
-    assert main(["poses", "puma560", "--method", "fixed-point", "--count", "32", "--output", str(poses),
-                 "--summary", str(tmp_path / "summary.md")]) == 0
+    assert main(["poses", "puma560", "--method", "fixed-point", "--count", "32", "--poses-out", str(poses),
+                 "--output", str(tmp_path / "summary.md")]) == 0
     assert main(["analyze", "puma560", "--method", "fixed-point", "--poses-file", str(poses), "--no-profile",
                  "--format", "json", "--output", str(report)]) == 0
     marks = {p["name"]: p["mark"] for p in json.loads(report.read_text())["parameters"]}

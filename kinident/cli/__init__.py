@@ -24,8 +24,38 @@ from .progress import say
 _NEGATIVE = re.compile(r"^-\.?\d")
 
 
+def _shell_lines(line: str, width: int) -> list[str]:
+    """An example command broken at spaces into lines of at most `width`, continued with " \\"
+    (a shell reads them as one command)."""
+    if len(line) <= width:
+        return [line]
+    lead = line[: len(line) - len(line.lstrip())]
+    out, cur = [], ""
+    for word in line.split():
+        if cur and len(lead) + len(cur) + len(word) + 3 > width:
+            out.append(lead + cur + " \\")
+            cur = "    " + word
+        else:
+            cur = f"{cur} {word}" if cur else word
+    return out + [lead + cur]
+
+
+class _Formatter(argparse.HelpFormatter):
+    """Descriptions reflowed as usual; an epilog's indented lines (the examples) kept as written."""
+
+    def _fill_text(self, text, width, indent):
+        parts = []
+        for para in text.split("\n\n"):
+            if any(line.startswith("  ") for line in para.splitlines()):
+                parts.append("\n".join(indent + ln for line in para.splitlines() for ln in _shell_lines(line, width)))
+            else:
+                parts.append(super()._fill_text(para, width, indent))
+        return "\n\n".join(parts)
+
+
 class _Parser(argparse.ArgumentParser):
     def __init__(self, *args, **kwargs) -> None:
+        kwargs.setdefault("formatter_class", _Formatter)
         super().__init__(*args, **kwargs)
         self._negative_number_matcher = _NEGATIVE
 
@@ -41,8 +71,10 @@ class _Parser(argparse.ArgumentParser):
 
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="identify", description="Which kinematic parameters can your measurement "
-                     "method identify? Jacobians, rank analysis, pose selection. The reference cases "
-                     "it reproduces are in docs/reference-tables.md.")
+                     "method identify? Jacobians, rank analysis, pose selection, calibration. The reference "
+                     "cases it reproduces are in docs/reference-tables.md.",
+                     epilog="examples:\n  identify analyze puma560 --method fixed-point\n"
+                     "  identify COMMAND --help      (each command's options and examples)")
     parser.add_argument("--version", action="version", version=f"identify {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser, metavar="COMMAND")
     for register in REGISTRY:

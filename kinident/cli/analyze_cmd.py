@@ -16,7 +16,10 @@ def add_analyze(sub) -> None:
     p = sub.add_parser("analyze", help="which parameters can a method identify?",
                        description="Identifiability analysis: rank, SVD, relations, higher-order test, the "
                        "finite-move checks of the estimated set, completeness, causes. Prints the ○ ● ◎ × table of "
-                       "the reference tables (docs/reference-tables.md; docs/analysis.md says how it decides).")
+                       "the reference tables (docs/reference-tables.md; docs/analysis.md says how it decides).",
+                       epilog="examples:\n  identify analyze puma560 --method fixed-point\n"
+                       "  identify analyze robot.urdf --tip marker --method position --base free --tool free "
+                       "--format html --output report.html")
     add_experiment_arguments(p)
     p.add_argument("--order", help="incremental order: comma-separated parameter names (default table order)")
     p.add_argument("--no-profile", action="store_true",

@@ -19,7 +19,11 @@ def add_calibrate(sub) -> None:
                        description="Estimate the parameters the analysis finds identifiable at the data's poses "
                        "(◎ regrouped onto their kept partner, × nominal, ● with --include-weak, --fix known) and "
                        "the method's unknowns, from a data CSV (q1..qn, the method's group/rod, and x,y,z[,qx,qy,qz,"
-                       "qw] for position/pose), SI units. See docs/calibration.md.")
+                       "qw] for position/pose), SI units. See docs/calibration.md.",
+                       epilog="examples:\n  identify calibrate puma560 --method position --data data.csv --holdout 0.3 "
+                       "--output-robot cal.yaml\n"
+                       "  identify calibrate ur5 --method position --base free --tool free --data data.csv "
+                       "--output-robot ur5-cal.urdf --marker")
     add_experiment_arguments(p, poses=False)
     p.add_argument("--compliance", action="store_true",
                    help="add joint compliance under gravity c_i (rad per metre of gravity lever; docs/calibration.md)")
@@ -41,6 +45,8 @@ def add_calibrate(sub) -> None:
     p.add_argument("--marker", action="store_true", help="also write the fitted measurement frames into the URDF "
                    "of --output-robot: the base frame as a link 'tracker', the measured point at the tip (a URDF "
                    "input) or as a link 'marker' on the tool link")
+    p.add_argument("--per-pose", action="store_true", help="list every pose's residuals in the report (md, html); "
+                   "by default the 10 largest and a histogram (csv and json always have every pose)")
     add_output_arguments(p, formats(Calibration), output_help="write the report to this file instead of stdout")
     add_plots_argument(p)
     p.add_argument("-v", "--verbose", action="store_true", help="print the solver's iteration log on stderr")
@@ -64,7 +70,7 @@ def run_calibrate(args) -> int:
                           frames=args.marker, comment=f"calibrated by identify calibrate from {args.data} "
                           f"({cal.experiment.method.name}, {cal.result.solver})")
         outputs.append((text, robot_target, False))
-    outputs.append((render(cal, args.format), target, args.format == "json"))
+    outputs.append((render(cal, args.format, per_pose=args.per_pose), target, args.format == "json"))
     emit(outputs, args.ascii)
     warn_unless_shown("calibrate", cal.warnings, args.format, target)
     return 0

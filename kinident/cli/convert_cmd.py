@@ -28,7 +28,9 @@ CHECK_RTOL = 1e-12  # of the reach: rounding of an exact conversion is ~1e-15
 def add_convert(sub) -> None:
     p = sub.add_parser("convert", help="write a robot in another convention (YAML) or as a URDF",
                        description="Convert ROBOT (a built-in name, a robot YAML file or a URDF chain) to DH, "
-                       "MDH or Hayati rows (a robot YAML file) or to a URDF, with the same forward kinematics.")
+                       "MDH or Hayati rows (a robot YAML file) or to a URDF, with the same forward kinematics.",
+                       epilog="examples:\n  identify convert robot.urdf --tip marker --to hayati --output robot.yaml\n"
+                       "  identify convert ur5 --to urdf --output ur5.urdf")
     p.add_argument("robot", metavar="ROBOT", help="a built-in robot name, a robot YAML file or a URDF file")
     p.add_argument("--tip", metavar="LINK", help="URDF: the link at the end of the chain (default: the only leaf)")
     p.add_argument("--root", metavar="LINK", help="URDF: the link at the start of the chain (default: the root)")

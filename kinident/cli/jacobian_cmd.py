@@ -19,7 +19,9 @@ MAX_JOINT_VALUE = MAX_LENGTH  # rad or m: beyond this a joint value is a typo (â
 def add_jacobian(sub) -> None:
     p = sub.add_parser("jacobian", help="print the identification Jacobian",
                        description="Print the identification Jacobian of ROBOT: numerically at --q (md, csv, "
-                       "json), or symbolically (--symbolic: the position-Jacobian columns; md with LaTeX, or json).")
+                       "json), or symbolically (--symbolic: the position-Jacobian columns; md with LaTeX, or json).",
+                       epilog="examples:\n  identify jacobian puma560 --q 0,0.5,-0.3,0,0.2,0 --measure pose\n"
+                       "  identify jacobian planar3r --symbolic")
     add_robot_arguments(p)
     p.add_argument("--symbolic", action="store_true", help="symbolic position-Jacobian columns (sympy)")
     p.add_argument("--q", help="comma-separated joint values (rad or m) for the numeric Jacobian; default 0")

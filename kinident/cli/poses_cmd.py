@@ -2,10 +2,10 @@
 
 Candidates are random valid poses (`--candidates N`, made by the method: on the constraint
 manifold for contact and closed-loop methods) or a poses file (`--candidates-file`, used as
-given). The chosen poses (`--output`) are a poses file for `identify analyze --poses-file`;
-without it the summary lists their joint values. The summary (stdout or `--summary`)
-compares them with random sets and the continuous bound. Both files are written together at
-the end, or not at all.
+given). The chosen poses (`--poses-out`) are a poses file for `identify analyze --poses-file`;
+without it the report lists their joint values. The report (stdout or `--output`, as for every
+command) compares them with random sets and the continuous bound. Both files are written
+together at the end, or not at all.
 """
 from __future__ import annotations
 
@@ -22,7 +22,10 @@ def add_poses(sub) -> None:
     p = sub.add_parser("poses", help="choose an optimal set of poses (observability indices O1-O5)",
                        description="Choose --count poses of ROBOT for a measurement method from candidate "
                        "poses, maximising an observability index on the identifiable parameters; compare "
-                       "with random sets and the continuous D-optimal bound (docs/observability.md).")
+                       "with random sets and the continuous D-optimal bound (docs/observability.md).",
+                       epilog="examples:\n  identify poses puma560 --method fixed-point --count 32 --poses-out poses.csv\n"
+                       "  identify poses ur5 --method position --base free --tool free --count 60 --noise 20um "
+                       "--format html --output poses.html")
     add_experiment_arguments(p, poses=False)
     g = p.add_mutually_exclusive_group()
     g.add_argument("--candidates", type=int, metavar="N",
@@ -34,8 +37,9 @@ def add_poses(sub) -> None:
     c.add_argument("--min", action="store_true",
                    help="choose the smallest number of poses that gives the identifiable parameters full rank")
     p.add_argument("--criterion", choices=CRITERIA, default="O1", help="index to maximise (default O1)")
-    add_output_arguments(p, formats(Selection), output_help="write the chosen poses to this poses file (CSV, SI)")
-    p.add_argument("--summary", metavar="FILE", help="write the summary to this file instead of stdout")
+    add_output_arguments(p, formats(Selection), output_help="write the report to this file instead of stdout")
+    p.add_argument("--poses-out", metavar="CSV", help="write the chosen poses to this poses file (CSV, SI: rad or m), "
+                   "for identify analyze --poses-file or the robot")
     add_plots_argument(p)
     p.add_argument("--noise", metavar="SIZE", help="also predict the accuracy after calibration at this measurement "
                    "noise (e.g. 20um, or 20um,0.005deg), for the chosen and for random poses")
@@ -43,8 +47,8 @@ def add_poses(sub) -> None:
 
 
 def run_poses(args) -> int:
-    summary = checked_output(args, "summary", others=("output",))
-    output = checked_output(args, "output", others=("summary",))
+    report = checked_output(args, "output", others=("poses_out",))
+    poses_out = checked_output(args, "poses_out", others=("output",))
     folder = plots_folder(args)
     with Progress("identify poses") as progress:
         sel = select_poses(args.robot, count=args.count, minimum=args.min, candidates=args.candidates,
@@ -53,9 +57,9 @@ def run_poses(args) -> int:
     for w in sel.warnings:
         warn("poses", w)
     outputs = plot_outputs(folder, selection_figures(sel, criterion_curve(sel, seed=sel.seed)) if folder else {})
-    if output is not None:
-        sel.poses_file = args.output
-        outputs.append((poses_csv(sel.experiment.file_columns()), output, False))
-    outputs.append((render(sel, args.format), summary, args.format == "json"))
+    if poses_out is not None:
+        sel.poses_file = args.poses_out
+        outputs.append((poses_csv(sel.experiment.file_columns()), poses_out, False))
+    outputs.append((render(sel, args.format), report, args.format == "json"))
     emit(outputs, args.ascii)
     return 0

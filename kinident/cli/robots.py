@@ -11,7 +11,8 @@ from .arguments import add_output_arguments, add_robot_arguments, checked_output
 
 def add_robots(sub) -> None:
     p = sub.add_parser("robots", help="list the built-in robots", description="List the built-in robots "
-                       "(name, DOF, convention, open or closed loop, source).")
+                       "(name, DOF, convention, open or closed loop, source).",
+                       epilog="examples:\n  identify robots\n  identify robots --format json")
     add_output_arguments(p, formats(RobotList))
     p.set_defaults(run=run_robots)
 
@@ -26,7 +27,8 @@ def run_robots(args) -> int:
 def add_show(sub) -> None:
     p = sub.add_parser("show", help="print a robot's parameter table", description="Print a robot's link "
                        "table: Markdown (table symbols, degrees and metres), CSV or JSON (code names, SI). "
-                       "ROBOT is a built-in name or a YAML file.")
+                       "ROBOT is a built-in name or a YAML file.",
+                       epilog="examples:\n  identify show ur5\n  identify show robot.urdf --tip tool0 --convention mdh")
     add_robot_arguments(p)
     add_output_arguments(p, formats(Robot))
     p.set_defaults(run=run_show)

@@ -31,7 +31,10 @@ def add_simulate(sub) -> None:
                        description="Perturb ROBOT (each free parameter off by N(0, e²), e from --errors) and write "
                        "the data its method would measure, with --noise, in the format identify calibrate reads; "
                        "or, with --monte-carlo K, run K trials of simulate → calibrate and report accuracy, "
-                       "convergence per solver and the predicted accuracy. See docs/calibration.md.")
+                       "convergence per solver and the predicted accuracy. See docs/calibration.md.",
+                       epilog="examples:\n  identify simulate puma560 --method position --poses 100 --output data.csv "
+                       "--truth truth.yaml\n"
+                       "  identify simulate puma560 --method fixed-point --poses 32 --monte-carlo 200 --chosen")
     add_experiment_arguments(p)
     p.add_argument("--compliance", action="store_true", help="add joint compliance under gravity c_i")
     p.add_argument("--errors", default=ERRORS, metavar="SIZES",

@@ -41,7 +41,7 @@ class Pose(Method):
         notes = ()
         if options.base == "free":
             robot = robot.with_families(Family.BASE)
-            notes = ("The base frame is free: 6 base parameters join the unknowns.",)
+            notes = ("The base frame is free: its 6 parameters (base_x .. base_yaw) join the unknowns.",)
         return MethodModel(robot, settings={"base": options.base or "known"}, notes=notes)
 
     def row_units(self, exp):

@@ -53,7 +53,7 @@ class Position(Method):
         notes = []
         if options.base == "free":
             robot = robot.with_families(Family.BASE)
-            notes.append("The base frame is free: 6 base parameters join the unknowns.")
+            notes.append("The base frame is free: its 6 parameters (base_x .. base_yaw) join the unknowns.")
         if options.rod:
             robot = with_rod(robot, options.rod)
         if options.tool == "free":

@@ -1,5 +1,5 @@
 """Layer 7, reports: the analysis table, the pose-selection summary, the robot table and the
-symbolic Jacobian, as Markdown (tabulate), CSV (csv), JSON or one self-contained HTML page
+symbolic Jacobian, as Markdown, CSV (csv), JSON or one self-contained HTML page
 (html.py), through one registry of formats; the plots (plots.py, matplotlib imported lazily)."""
 from .formats import REGISTRY, formats, render
 

@@ -1,11 +1,12 @@
 """The analysis report in Markdown (the reference tables' layout), CSV or JSON."""
 from __future__ import annotations
 
+import re
 
 from ..analysis import Analysis, Status
 from ..analysis.rank import RTOL
 from ..analysis.wording import estimated_text
-from .tables import csv_text, json_text, markdown_table
+from .tables import csv_text, fitted_table, json_text
 
 
 def status_text(p) -> str:
@@ -21,6 +22,13 @@ def note_text(p) -> str:
     if p.rounding_note:
         note = (note + "; " if note else "") + p.rounding_note
     return note
+
+
+def _verdict(col: int, text: str) -> str:
+    """What an "Estimated" cell keeps in the table when its reasons move under it ("no",
+    "not even alone"); a note keeps nothing."""
+    head = re.split(r"[:(,]", text)[0].strip()
+    return head if col == 3 and len(head) <= 16 else ""
 
 
 def to_json(a: Analysis) -> str:
@@ -48,12 +56,13 @@ def to_markdown(a: Analysis) -> str:
         if names:  # a URDF chain: which joint each index is
             lines += ["Joints: " + ", ".join(f"{i} = {nm}" for i, nm in enumerate(names, start=1)) + ".", ""]
     if a.estimated is not None and e is not None:
-        lines.append(markdown_table(["Parameter", "Status", "Rank", "Estimated", "Note"],
-                                    [[p.symbol, status_text(p), p.rank, estimated_text(e, p), note_text(p)]
-                                     for p in a.parameters]))
+        lines.append(fitted_table(["Parameter", "Status", "Rank", "Estimated", "Note"],
+                                  [[p.symbol, status_text(p), p.rank, estimated_text(e, p), note_text(p)]
+                                   for p in a.parameters], movable=(4, 3), keep=_verdict))
     else:
-        lines.append(markdown_table(["Parameter", "Status", "Rank", "Note"],
-                                    [[p.symbol, status_text(p), p.rank, note_text(p)] for p in a.parameters]))
+        lines.append(fitted_table(["Parameter", "Status", "Rank", "Note"],
+                                  [[p.symbol, status_text(p), p.rank, note_text(p)] for p in a.parameters],
+                                  movable=(3,)))
     # Below the rank tolerance a singular value is rounding noise; print it as ≈0 so that the
     # report does not depend on the BLAS build.
     smax = a.singular_values[0] if len(a.singular_values) else 0.0

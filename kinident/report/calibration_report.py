@@ -11,7 +11,7 @@ import math
 
 from ..estimation.calibrate import Calibration
 from ..estimation.montecarlo import MonteCarlo
-from .tables import csv_text, json_text, markdown_table
+from .tables import csv_text, fitted_table, json_text, markdown_table
 
 _LEN = {"m": 1.0, "mm": 1e-3}
 _ANG = {"deg": math.pi / 180.0, "rad": 1.0}
@@ -53,16 +53,15 @@ class _Units:
             return f"{x / _ANG['deg'] * 1e3:.4g}" if self.au == "deg" else f"{x * 1e6:.4g}"
         return f"{x * 1e6:.4g}"  # gain: ppm; compliance: µrad/m
 
-    def heads(self) -> tuple[str, str]:
-        return (f"{self.lu}, {self.au}", f"µm, {'mdeg' if self.au == 'deg' else 'µrad'}; ppm; µrad/m")
 
-
-def calibration_json(cal: Calibration) -> str:
+def calibration_json(cal: Calibration, per_pose: bool = True) -> str:
+    """The JSON report; it keeps every pose (it is for programs), whatever `per_pose` says."""
     return json_text(cal.to_dict())
 
 
-def calibration_csv(cal: Calibration) -> str:
-    """Long format: section, item, field, value (every number of the JSON report, SI)."""
+def calibration_csv(cal: Calibration, per_pose: bool = True) -> str:
+    """Long format: section, item, field, value (every number of the JSON report, SI; every pose,
+    whatever `per_pose` says)."""
     d = cal.to_dict()
     rows = []
 
@@ -103,88 +102,146 @@ def calibration_csv(cal: Calibration) -> str:
     return csv_text(["section", "item", "field", "value"], rows)
 
 
-def calibration_markdown(cal: Calibration) -> str:
-    d = cal.to_dict()
-    e = cal.experiment
-    u = _Units(e.robot)
+SHOWN_POSES = 10  # the per-pose table of a summarised report: the poses with the largest residual after
+HISTOGRAM_BINS = 8
+BAR = 40  # characters of the longest histogram bar
+
+
+def per_pose_rows(d: dict, per_pose: bool) -> tuple[str, list, list]:
+    """(what is shown, table head, rows) of the per-pose residuals: every pose in data order
+    with `per_pose` (or when there are at most SHOWN_POSES), else the SHOWN_POSES largest after
+    the fit, largest first."""
+    poses = d["per_pose"]
+    angle = bool(poses) and "before_angle" in poses[0]
+    if per_pose or len(poses) <= SHOWN_POSES:
+        shown, what = poses, f"all {len(poses)} poses, in data order"
+    else:
+        shown = sorted(poses, key=lambda p: (-p["after"], p["row"]))[:SHOWN_POSES]
+        what = f"the {SHOWN_POSES} largest after the fit of {len(poses)} (all of them with --per-pose)"
+    head = ["row", "before", "after"] + (["rot. before", "rot. after"] if angle else []) + [""]
+    rows = []
+    for p in shown:
+        item = [p["row"], _um(p["before"]), _um(p["after"])]
+        if angle:
+            item += [f"{p['before_angle'] * 1e6:.3g}", f"{p['after_angle'] * 1e6:.3g}"]
+        rows.append(item + ["outlier" if p["outlier"] else ""])
+    return what, head, rows
+
+
+def histogram(values, bins: int = HISTOGRAM_BINS) -> list[tuple[float, float, int]]:
+    """(low, high, count) of equal bins from 0 to the largest value (the last bin closed)."""
+    top = max(values, default=0.0) or 1.0
+    edges = [top * k / bins for k in range(bins + 1)]
+    counts = [0] * bins
+    for v in values:
+        counts[min(int(v / top * bins), bins - 1)] += 1
+    return [(edges[k], edges[k + 1], counts[k]) for k in range(bins)]
+
+
+def per_pose_markdown(d: dict, per_pose: bool) -> list[str]:
+    what, head, rows = per_pose_rows(d, per_pose)
+    angle = "rot. before" in head
+    out = [f"Length rows, per pose (µm)" + (" and rotation (µrad)" if angle else "") + f": {what}; rows as in the "
+           "data file.", "", markdown_table(head, rows)]
+    if len(rows) < len(d["per_pose"]):
+        hist = histogram([p["after"] * 1e6 for p in d["per_pose"]])
+        most = max(c for _, _, c in hist) or 1
+        out += ["", "Residual per pose after the fit, all poses:", "",
+                markdown_table(["after (µm)", "poses", ""],
+                               [[f"{lo:.3g} – {hi:.3g}", c, "#" * math.ceil(BAR * c / most)] for lo, hi, c in hist])]
+    return out
+
+
+def summary_items(d: dict) -> list[str]:
+    """The calibration's summary, one item each (Markdown emphasis: **...**)."""
     r = d["solver"]
-    out = [f"# Calibration of {d['robot']}: {d['method']}", ""]
-    out.append(f"Data: {d['data']} — {d['poses']} poses used in the fit, {d['rows_per_pose']} rows each. "
-               f"Estimated: {sum(p['estimated'] for p in d['parameters'])} robot parameters"
-               + (f" + {len(d['unknowns'])} of the method" if d["unknowns"] else "") + ".")
-    out.append("")
-    out.append(f"- Solver: {r['name']} (loss {r['loss']}): {r['message']}; {r['iterations']} iterations, "
-               f"{r['evaluations']} evaluations, cost {r['cost']:.6g}, optimality {r['optimality']:.3g}"
-               + ("" if r["converged"] else " — **not converged**"))
+    out = [f"Solver: {r['name']} (loss {r['loss']}): {r['message']}; {r['iterations']} iterations, "
+           f"{r['evaluations']} evaluations, cost {r['cost']:.6g}, optimality {r['optimality']:.3g}"
+           + ("" if r["converged"] else " — **not converged**")]
     noise = f"{_len(d['noise_estimate']['length'])} per length row"
     if d["noise_estimate"]["angle"] is not None:
         noise += f", {d['noise_estimate']['angle'] * 1e6:.3g} µrad per angle row"
-    out.append(f"- Noise estimated from the residual: {noise} (σ below come from the covariance with it)")
+    out.append(f"Noise estimated from the residual: {noise} (σ below come from the covariance with it)")
     res = d["residuals"]
-    out.append(f"- Residual per pose (length rows): RMS {_len(res['before']['rms'])} → {_len(res['after']['rms'])}, "
+    out.append(f"Residual per pose (length rows): RMS {_len(res['before']['rms'])} → {_len(res['after']['rms'])}, "
                f"max {_len(res['before']['max'])} → {_len(res['after']['max'])}")
     if "before_angle" in res:
-        out.append(f"- Rotation residual per pose: RMS {res['before_angle']['rms'] * 1e6:.3g} → "
+        out.append(f"Rotation residual per pose: RMS {res['before_angle']['rms'] * 1e6:.3g} → "
                    f"{res['after_angle']['rms'] * 1e6:.3g} µrad")
     v = d["validation"]
     if v:
-        out.append(f"- **Held out** ({v['source']}, {v['poses']} poses), {v['kind']}: RMS {_len(v['rms_before'])} → "
+        out.append(f"**Held out** ({v['source']}, {v['poses']} poses), {v['kind']}: RMS {_len(v['rms_before'])} → "
                    f"**{_len(v['rms_after'])}**, max {_len(v['max_before'])} → {_len(v['max_after'])}")
     o = d["outliers"]
     if o["rows"]:
         what = "dropped and the fit rerun" if o["dropped"] else "kept (--drop-outliers removes them)"
-        out.append(f"- Outliers above {o['k_sigma']:g}σ: rows {', '.join(map(str, o['rows']))}: {what}")
+        out.append(f"Outliers above {o['k_sigma']:g}σ: rows {', '.join(map(str, o['rows']))}: {what}")
     else:
-        out.append(f"- Outliers above {o['k_sigma']:g}σ: none")
-    out.append(f"- Scaling: columns with lengths in units of the reach L = {d['scaling']['reach_m']:.4g} m; rows "
+        out.append(f"Outliers above {o['k_sigma']:g}σ: none")
+    out.append(f"Scaling: columns with lengths in units of the reach L = {d['scaling']['reach_m']:.4g} m; rows "
                "divided by their noise (docs/calibration.md)")
-    for g in d["regroupings"]:
-        out.append(f"- Regrouped: {g}")
-    out += ["", "## Parameters", ""]
-    head_v, head_s = u.heads()
+    return out + [f"Regrouped: {g}" for g in d["regroupings"]]
+
+
+def headline(d: dict) -> str:
+    return (f"Data: {d['data']} — {d['poses']} poses used in the fit, {d['rows_per_pose']} rows each. "
+            f"Estimated: {sum(p['estimated'] for p in d['parameters'])} robot parameters"
+            + (f" + {len(d['unknowns'])} of the method" if d["unknowns"] else "") + ".")
+
+
+def parameter_table(cal: Calibration, d: dict) -> tuple[str, list, list]:
+    """(units sentence, head, rows) of the parameter table."""
+    u = _Units(cal.experiment.robot)
+    units = (f"Nominal and estimate in {u.lu} and {u.au}; Δ ± σ in µm for lengths, "
+             f"{'mdeg' if u.au == 'deg' else 'µrad'} for angles, ppm for gains, µrad/m for compliances.")
     rows = []
     for p in d["parameters"] + d["unknowns"]:
-        mark = f"{_mark(p['status'])} {p['status']}" if p["status"] != "method unknown" else "+ method unknown"
         delta = (f"{u.small(p['delta'], p['unit'])} ± {u.small(p['sigma'], p['unit'])}" if p["estimated"]
                  else "")
-        rows.append([p["symbol"], mark, u.value(p["nominal"], p["unit"]), u.value(p["estimate"], p["unit"]), delta,
-                     p["note"]])
-    out.append(markdown_table(["Parameter", "Status", f"Nominal ({head_v})", "Estimate", f"Δ ± σ ({head_s})",
-                               "Note"], rows))
+        rows.append([p["symbol"], _mark(p["status"]), u.value(p["nominal"], p["unit"]),
+                     u.value(p["estimate"], p["unit"]), delta, p["note"]])
+    return units, ["Parameter", "", "Nominal", "Estimate", "Δ ± σ", "Note"], rows
+
+
+def correlations_text(d: dict) -> str:
+    c = d["correlations"]
+    return ("Correlations above 0.95: " + ", ".join(f"{x['a']}–{x['b']} {x['rho']:+.3f}" for x in c[:20])
+            + (f" (and {len(c) - 20} more)" if len(c) > 20 else ""))
+
+
+STRUCTURE_TEXT = ("RMS of the per-pose residual in five quantile bins of each quantity; correlation of the x, y, z "
+                  "residuals with it. A trend is what a model term would have to explain.")
+STRUCTURE_HEAD = ["quantity", "range", "RMS per bin (µm)", "corr x y z"]
+LEGEND = "○ identifiable · ● weak · ◎ combination · × unidentifiable · # computed · = known · + method unknown"
+
+
+def structure_rows(d: dict) -> list:
+    rows = []
+    for s in d["structure"]:
+        unit = f" ({s['unit']})" if s["unit"] else ""
+        rows.append([s["quantity"] + unit, f"{s['edges'][0]:.3g} … {s['edges'][-1]:.3g}",
+                     " · ".join(_um(x) for x in s["rms"]), " ".join(f"{c:+.2f}" for c in s["correlation_xyz"])])
+    return rows
+
+
+def calibration_markdown(cal: Calibration, per_pose: bool = False) -> str:
+    """The report; the per-pose residuals summarised (the largest, then a histogram) unless
+    `per_pose`."""
+    d = cal.to_dict()
+    out = [f"# Calibration of {d['robot']}: {d['method']}", "", headline(d), ""]
+    out += [f"- {item}" for item in summary_items(d)]
+    units, head, rows = parameter_table(cal, d)
+    out += ["", "## Parameters", "", units, "", fitted_table(head, rows, movable=(5,))]
     if d["correlations"]:
-        out += ["", "Correlations above 0.95: " + ", ".join(f"{c['a']}–{c['b']} {c['rho']:+.3f}"
-                                                          for c in d["correlations"][:20])
-                + (f" (and {len(d['correlations']) - 20} more)" if len(d["correlations"]) > 20 else "")]
+        out += ["", correlations_text(d)]
     if d["structure"]:
-        out += ["", "## Residual structure after the fit", "",
-                "RMS of the per-pose residual in five quantile bins of each quantity; correlation of the x, y, z "
-                "residuals with it. A trend is what a model term would have to explain.", ""]
-        srows = []
-        for s in d["structure"]:
-            bins = " · ".join(_um(x) for x in s["rms"])
-            unit = f" ({s['unit']})" if s["unit"] else ""
-            srows.append([s["quantity"] + unit, f"{s['edges'][0]:.3g} … {s['edges'][-1]:.3g}", bins,
-                          " ".join(f"{c:+.2f}" for c in s["correlation_xyz"])])
-        out.append(markdown_table(["quantity", "range", "RMS per bin (µm)", "corr x y z"], srows))
+        out += ["", "## Residual structure after the fit", "", STRUCTURE_TEXT, "",
+                markdown_table(STRUCTURE_HEAD, structure_rows(d))]
     if d["notes"] or d["warnings"]:
         out.append("")
-    for n in d["notes"]:
-        out.append(f"- {n}")
-    for w in d["warnings"]:
-        out.append(f"- **Warning:** {w}")
-    out += ["", "## Per-pose residuals", "", "Length rows, per pose (µm)" +
-            (" and rotation (µrad)" if "before_angle" in res else "") + "; rows as in the data file.", ""]
-    prow = []
-    for p in d["per_pose"]:
-        item = [p["row"], _um(p["before"]), _um(p["after"])]
-        if "before_angle" in p:
-            item += [f"{p['before_angle'] * 1e6:.3g}", f"{p['after_angle'] * 1e6:.3g}"]
-        prow.append(item + ["outlier" if p["outlier"] else ""])
-    heads = ["row", "before", "after"] + (["rot. before", "rot. after"] if "before_angle" in res else []) + [""]
-    out.append(markdown_table(heads, prow))
-    out += ["", "○ identifiable · ● weak · ◎ combination · × unidentifiable · # computed · = known · "
-            "+ method unknown", ""]
-    return "\n".join(out)
+    out += [f"- {n}" for n in d["notes"]] + [f"- **Warning:** {w}" for w in d["warnings"]]
+    out += ["", "## Per-pose residuals", ""] + per_pose_markdown(d, per_pose)
+    return "\n".join(out + ["", LEGEND, ""])
 
 
 def _mark(status: str) -> str:
@@ -220,24 +277,26 @@ def monte_carlo_markdown(mc: MonteCarlo) -> str:
            f"- Estimated: {len(d['estimated'])} parameters" + (f"; {'; '.join(d['regroupings'])}" if d["regroupings"]
                                                                else ""),
            f"- Time: {d['seconds']:.3g} s", ""]
-    rows = []
+    acc, pred = [], []
     for r in d["summary"]:
-        rows.append([r["poses"], r["count"], r["solver"], f"{100 * r['converged']:.1f}%",
-                     f"{_um(r['before_median'])} / {_um(r['before_p95'])}",
-                     f"{_um(r['after_median'])} / {_um(r['after_p95'])}", _um(r["predicted_rms"]), _um(r["floor_rms"]),
-                     _um(r["after_rms"]),
+        acc.append([r["poses"], r["count"], r["solver"], f"{100 * r['converged']:.1f}%",
+                    f"{_um(r['before_median'])} / {_um(r['before_p95'])}",
+                    f"{_um(r['after_median'])} / {_um(r['after_p95'])}", _um(r["after_rms"])])
+        pred.append([r["poses"], r["solver"], _um(r["predicted_rms"]), _um(r["floor_rms"]), _um(r["after_rms"]),
                      "-" if r["predicted_over_observed"] is None else f"{r['predicted_over_observed']:.3f}",
                      "-" if r["expected_over_observed"] is None else f"{r['expected_over_observed']:.3f}",
                      f"{r['iterations_median']:g}", f"{1e3 * r['seconds_median']:.3g}"])
-    out.append(markdown_table(["poses", "N", "solver", "converged", "before median / p95 (µm)",
-                               "after median / p95 (µm)", "predicted RMS (µm)", "floor (µm)", "observed RMS (µm)",
-                               "predicted / observed", "√(pred² + floor²) / observed", "iterations", "ms per fit"],
-                              rows))
+    out += ["## Accuracy (µm: median / 95th percentile over the trials)", "",
+            markdown_table(["poses", "N", "solver", "converged", "before", "after", "observed RMS"], acc),
+            "", "## Predicted against observed (µm)", "",
+            markdown_table(["poses", "solver", "predicted", "floor", "observed", "ratio", "with floor",
+                            "iterations", "ms/fit"], pred)]
     out += ["", "Converged: the solver's own test, and the cost within 1e-6 of a fit started at the true "
             "values. Observed RMS: root-mean-square over the converged trials of each trial's validation RMS; "
             "predicted: the covariance prediction (docs/calibration.md) at each trial's poses, likewise "
             "combined; floor: a calibration on the same poses measured without noise, what the held "
-            "parameters leave."]
+            "parameters leave; ratio: predicted / observed; with floor: √(predicted² + floor²) / observed; "
+            "ms/fit: the median time of one fit."]
     for w in d["warnings"][:5]:
         out.append(f"- **Warning:** {w}")
     return "\n".join(out) + "\n"

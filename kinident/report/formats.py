@@ -5,12 +5,13 @@ from ..analysis import Analysis
 from ..design import Selection
 from ..estimation import Calibration, MonteCarlo
 from ..model import Robot
-from . import analysis_report, calibration_report, html, jacobian_table, robot_table, selection_report
+from .tables import wrap_markdown
+from . import analysis_report, calibration_html, calibration_report, html, jacobian_table, robot_table, selection_report
 
 REGISTRY: dict[type, dict] = {
     Analysis: {**analysis_report.FORMATS, "html": html.analysis_html},
     Selection: {**selection_report.FORMATS, "html": html.selection_html},
-    Calibration: calibration_report.CALIBRATION_FORMATS,
+    Calibration: {**calibration_report.CALIBRATION_FORMATS, "html": calibration_html.calibration_html},
     MonteCarlo: calibration_report.MONTE_CARLO_FORMATS,
     Robot: robot_table.FORMATS,
     robot_table.RobotList: robot_table.LIST_FORMATS,
@@ -24,12 +25,14 @@ def formats(kind: type) -> tuple[str, ...]:
     return tuple(REGISTRY[kind])
 
 
-def render(result, fmt: str) -> str:
-    """`result` as text in format `fmt`."""
+def render(result, fmt: str, **options) -> str:
+    """`result` as text in format `fmt`; Markdown wrapped to tables.WIDTH columns. `options` go
+    to the formats that take them (`per_pose` for a calibration's md and html)."""
     table = REGISTRY[type(result)]
     if fmt not in table:
         raise ValueError(f"{type(result).__name__} has no format {fmt!r}; choose from {', '.join(table)}")
-    return table[fmt](result)
+    text = table[fmt](result, **options)
+    return wrap_markdown(text) if fmt == "md" else text
 
 
 __all__ = ["REGISTRY", "formats", "render"]

@@ -14,6 +14,7 @@ from ..analysis.rank import RTOL
 from ..analysis.wording import estimated_text
 from ..design import CRITERIA, SOURCES, Selection, criterion_curve
 from .analysis_report import note_text, status_text
+from .selection_report import pose_rows
 from .plots import analysis_figures, png_bytes, selection_figures
 
 STYLE = """
@@ -39,14 +40,14 @@ def _e(text) -> str:
     return html.escape("" if text is None else str(text), quote=True)
 
 
-def _page(title: str, body: list[str]) -> str:
+def page(title: str, body: list[str]) -> str:
     return "\n".join(["<!DOCTYPE html>", '<html lang="en">', "<head>", '<meta charset="utf-8">',
                       '<meta name="viewport" content="width=device-width, initial-scale=1">',
                       f"<title>{_e(title)}</title>", f"<style>{STYLE}</style>", "</head>", "<body>", *body,
                       "</body>", "</html>"]) + "\n"
 
 
-def _table(headers, rows, classes=None, numeric=()) -> str:
+def table_html(headers, rows, classes=None, numeric=()) -> str:
     out = ["<table>", "<thead><tr>" + "".join(f"<th>{_e(h)}</th>" for h in headers) + "</tr></thead>", "<tbody>"]
     for k, row in enumerate(rows):
         cls = f' class="{_e(classes[k])}"' if classes else ""
@@ -56,7 +57,7 @@ def _table(headers, rows, classes=None, numeric=()) -> str:
     return "\n".join(out + ["</tbody>", "</table>"])
 
 
-def _figures(make) -> list[str]:
+def figures_html(make) -> list[str]:
     """<figure> elements for {stem: (Figure, caption)} from `make()`, or a note without matplotlib."""
     try:
         import matplotlib  # noqa: F401
@@ -70,7 +71,7 @@ def _figures(make) -> list[str]:
     return out
 
 
-def _messages(warnings, notes) -> list[str]:
+def messages_html(warnings, notes) -> list[str]:
     out = []
     if warnings:
         out += ["<h2>Warnings</h2>"] + [f'<p class="warning">{_e(w)}</p>' for w in warnings]
@@ -83,7 +84,7 @@ def _messages(warnings, notes) -> list[str]:
 CAPTIONS = {
     "singular-values": "Singular values of the scaled identification Jacobian; those below the dashed rank "
                        "tolerance are dependent directions.",
-    "status": "Status per parameter in table order; the bar is the rank after adding the parameter.",
+    "status": "Status per parameter in table order: a square in the column of its status.",
     "rank-vs-poses": "First-order rank of the first k poses, against k.",
 }
 
@@ -116,18 +117,18 @@ def analysis_html(a: Analysis) -> str:
         headers.insert(3, "Estimated")
         for row, p in zip(rows, a.parameters):
             row.insert(3, estimated_text(e, p))
-    body.append(_table(headers, rows, [p.status.value for p in a.parameters], numeric={2}))
+    body.append(table_html(headers, rows, [p.status.value for p in a.parameters], numeric={2}))
     body.append('<p class="legend">○ identifiable · ● weak (first-order dependent, not exactly) · '
                 "◎ combination · × unidentifiable · # computed · = known. Estimated: in the set a calibration "
                 "estimates, checked for finite moves (docs/analysis.md).</p>")
     body += _causes(a)
-    body += _messages(a.warnings, a.notes)
+    body += messages_html(a.warnings, a.notes)
     body.append("<h2>Plots</h2>")
-    body += _figures(lambda: _analysis_plots(a))
+    body += figures_html(lambda: _analysis_plots(a))
     if e is not None:
         body.append(f'<p class="legend">Scaling: lengths in units of the reach L = {e.model.reach:.4g} m, angles in '
                     "radians (docs/analysis.md).</p>")
-    return _page(title, body)
+    return page(title, body)
 
 
 def _analysis_plots(a: Analysis) -> dict:
@@ -164,31 +165,67 @@ def _causes(a: Analysis) -> list[str]:
 
 # -- pose selection ---------------------------------------------------------------------------
 def selection_html(sel: Selection) -> str:
+    """The selection report as a page: the settings, the identifiable set, the observability
+    indices against random sets, the continuous bound, the predicted accuracy (with --noise),
+    the chosen poses and the plots."""
     d = sel.to_dict()
     title = f"Poses for {d['model']}, method {d['method']}"
     symbols = {p.name: p.symbol for p in sel.setup.model.parameters}
     base = ", ".join(symbols.get(n, n) for n in d["base_parameters"])
-    body = [f"<h1>{_e(title)}</h1>", "<ul>",
-            f"<li>candidates: {_e(d['candidates'])}</li>",
-            f"<li>chosen: {d['count']} poses maximising {_e(d['criterion'])}</li>",
-            f"<li>identifiable (base) parameters: {len(d['base_parameters'])} ({_e(base)})</li>",
-            f"<li>rank of the chosen poses on them: {d['rank']} of {len(d['base_parameters'])}</li>",
-            f"<li>smallest number of poses for full rank: {d['min_poses']} (no fewer than "
-            f"{d['min_poses_lower_bound']} can)</li>",
-            f"<li>D-efficiency: {_fmt(d['d_efficiency'])} (at least {_fmt(d['d_efficiency_certified'])})</li>", "</ul>",
-            "<h2>Observability indices</h2>",
-            _table(["Index", "Chosen", f"Median of {d['random_sets']} random sets", "Best random", "What it measures"],
-                   [[k, _fmt(d["indices"][k]), _fmt(d["random_median"][k]), _fmt(d["random_best"][k]), SOURCES[k]]
-                    for k in CRITERIA], numeric={1, 2, 3})]
-    body += _messages(d["warnings"], [])
+    proved = " (the minimum)" if d["min_poses"] == d["min_poses_lower_bound"] else \
+        f" (greedy; no fewer than {d['min_poses_lower_bound']} can)"
+    body = [f"<h1>{_e(title)}</h1>", "<h2>Settings</h2>", "<ul>",
+            f"<li>candidates: {_e(d['candidates'])}</li>"]
+    if d["settings"]:
+        body.append("<li>method settings: " + _e("; ".join(f"{k} {_setting(v)}" for k, v in d["settings"].items()))
+                    + " (SI: m, rad)</li>")
+    body += [f"<li>chosen: {d['count']} poses maximising {_e(d['criterion'])}</li>",
+             f"<li>the identifiable set: {len(d['base_parameters'])} parameters ({_e(base)})</li>",
+             f"<li>rank of the chosen poses on it: {d['rank']} of {len(d['base_parameters'])}</li>",
+             f"<li>smallest number of poses for full rank: {d['min_poses']}{_e(proved)}</li>", "</ul>",
+             "<h2>Observability indices</h2>",
+             table_html(["Index", "Chosen", f"Median of {d['random_sets']} random sets", "Best random", "What it measures"],
+                    [[k, _fmt(d["indices"][k]), _fmt(d["random_median"][k]), _fmt(d["random_best"][k]), SOURCES[k]]
+                     for k in CRITERIA], numeric={1, 2, 3}),
+             "<h2>The bound</h2>",
+             f"<p>Continuous bound (D-optimal weights on the candidates, Titterington's multiplicative algorithm): "
+             f"log det M* = {_fmt(d['continuous_logdet'])}, O1 ≤ {_fmt(d['continuous_O1'])} for any number of "
+             f"poses. D-efficiency of the chosen poses: <strong>{_fmt(d['d_efficiency'])}</strong> (at least "
+             f"{_fmt(d['d_efficiency_certified'])} with the bound's remaining gap).</p>"]
+    acc = d.get("predicted_accuracy")
+    if acc is not None:
+        frame = " up to a rigid motion (joint readings cannot see where the arm stands)" \
+            if acc["up_to_rigid_motion"] else ""
+        body += ["<h2>Predicted accuracy after calibration</h2>",
+                 f"<p>Noise {_fmt(acc['noise_length'] * 1e6)} µm per length row; tool-position error at "
+                 f"{acc['validation_poses']} random configurations{_e(frame)} (docs/calibration.md).</p>",
+                 table_html(["Poses", "RMS (µm)", "95th percentile (µm)"],
+                        [["chosen", _fmt(acc["chosen_rms"] * 1e6), _fmt(acc["chosen_p95"] * 1e6)],
+                         [f"random (median of {acc['random_sets']} sets)", _fmt(acc["random_rms"] * 1e6),
+                          _fmt(acc["random_p95"] * 1e6)]], numeric={1, 2})]
+    body += messages_html(d["warnings"], d["notes"])
+    head, rows = pose_rows(sel)
+    body += ["<h2>The chosen poses</h2>",
+             "<p>" + (f"Written as a poses file: {_e(sel.poses_file)}. " if sel.poses_file else "")
+             + "Joint values in degrees (metres for prismatic joints); the poses file is SI.</p>",
+             table_html(head, rows, numeric=set(range(len(head))))]
     body.append("<h2>Plots</h2>")
-    body += _figures(lambda: _selection_plots(sel))
-    return _page(title, body)
+    body += figures_html(lambda: _selection_plots(sel))
+    return page(title, body)
+
+
+def _setting(v) -> str:
+    if isinstance(v, (list, tuple)):
+        return "(" + ", ".join(_setting(x) for x in v) + ")"
+    return _fmt(v) if isinstance(v, float) else str(v)
 
 
 def _selection_plots(sel: Selection) -> dict:
-    captions = {"coverage": "Joint values of the chosen poses against the candidates.",
-                "criterion": "The criterion against the number of poses: greedy selection against random sets."}
+    captions = {"coverage": "How many chosen poses fall in each range of every joint, against what a random set of "
+                            "as many candidates would give.",
+                "criterion": "The criterion against the number of poses: greedy selection against random sets.",
+                "tips": "The measured points of the chosen poses (numbered as in the poses file) and of the "
+                        "candidates, in the robot's base frame."}
     curve = criterion_curve(sel, seed=sel.seed) if sel.candidates is not None else None
     figs = selection_figures(sel, curve) if sel.candidates is not None else {}
     return {k: (f, captions[k]) for k, f in figs.items()}
@@ -198,4 +235,4 @@ def _fmt(v) -> str:
     return "-" if v is None or (isinstance(v, float) and not math.isfinite(v)) else f"{v:.6g}"
 
 
-__all__ = ["analysis_html", "selection_html"]
+__all__ = ["analysis_html", "figures_html", "messages_html", "page", "selection_html", "table_html"]

@@ -61,13 +61,14 @@ def to_markdown(t: JacobianTable) -> str:
     J = t.cleaned
     qs = ", ".join(_num(v, 6) for v in t.q)
     head = [f"# Identification Jacobian: {t.robot.name} ({t.robot.convention}), {t.measure}", "",
-            f"At q = ({qs}) (rad, or m for prismatic joints). Rows: the tool point x, y, z (m)"
-            + (" and the tool frame's small rotation rx, ry, rz (rad)" if t.measure == "pose" else "")
-            + f"; columns: ∂/∂(parameter), SI. Entries below {ZERO_TOL:g} of their unit's scale "
+            f"At q = ({qs}) (rad, or m for prismatic joints). One row per parameter, its column of the "
+            "Jacobian (so that a table of many parameters fits the page): the change of the tool point x, "
+            "y, z (m)" + (" and of the tool frame's small rotation rx, ry, rz (rad)" if t.measure == "pose" else "")
+            + f" per unit of the parameter, SI. Entries below {ZERO_TOL:g} of their unit's scale "
             "(L = the robot's reach for metres) are printed as 0.", ""]
-    table = markdown_table(["row", *(p.symbol for p in params)],
-                           [[r, *(_num(v, 6) for v in J[k])] for k, r in enumerate(t.rows)])
-    return "\n".join(head) + table + "\n"
+    table = markdown_table(["parameter", *(f"∂{r}" for r in t.rows)],
+                           [[p.symbol, *(_num(v, 6) for v in J[:, c])] for c, p in enumerate(params)])
+    return "\n".join(head) + "\n" + table + "\n"
 
 
 def to_csv(t: JacobianTable) -> str:

@@ -86,6 +86,10 @@ def to_markdown(robot: Robot) -> str:
             if robot.convention == "hayati":
                 row.insert(4, "—" if j.beta is None else _fmt(j.beta, True))
         rows.append(row)
+    if any(j.name for j in robot.joints):  # named joints (a UR's shoulder_pan_joint ..): which row is which
+        head.insert(1, "joint")
+        for row, j in zip(rows, robot.joints):
+            row.insert(1, j.name or "—")
     return _markdown(robot, head, rows)
 
 
@@ -126,9 +130,10 @@ def robot_dict(robot: Robot) -> dict:
         if robot.convention == "hayati":
             row["beta"] = j.beta
         if robot.convention == "urdf":
-            row.update(placement=list(j.placement), frame_rpy=list(j.frame_rpy), axis=list(j.axis), name=j.name)
+            row.update(placement=list(j.placement), frame_rpy=list(j.frame_rpy), axis=list(j.axis))
         row.update(limits=list(j.limits) if j.limits is not None else None, passive=j.passive, gain=j.gain,
-                   compliance=j.compliance)
+                   compliance=j.compliance, name=j.name or None, link=j.link or None, effort=j.effort,
+                   velocity=j.velocity)
         joints.append(row)
     return {  # "tool" is the robot's tool frame here, as in robot files: the program is named by "version"
         "version": __version__,
@@ -164,9 +169,10 @@ def to_csv(robot: Robot) -> str:
 
 
 def list_markdown(lst: RobotList) -> str:
-    return markdown_table(["name", "DOF", "convention", "loop", "source"],
-                          [[r.name, r.n, r.convention, "closed" if r.closed else "open", r.source]
-                           for r in lst.robots]) + "\n"
+    """The robots as a table, their sources listed under it (a citation is too long for a cell)."""
+    table = markdown_table(["name", "DOF", "convention", "loop"],
+                           [[r.name, r.n, r.convention, "closed" if r.closed else "open"] for r in lst.robots])
+    return table + "\n\nSources:\n\n" + "\n".join(f"- {r.name}: {r.source}" for r in lst.robots) + "\n"
 
 
 def list_csv(lst: RobotList) -> str:

@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 
 from ..design import CRITERIA, SOURCES, Selection
-from .tables import csv_text, json_text, markdown_table
+from .tables import csv_text, fitted_table, json_text, markdown_table
 
 
 def _fmt(v) -> str:
@@ -54,6 +54,11 @@ def _cell(v) -> str:
 
 def poses_table(sel: Selection) -> str:
     """The chosen joint values: degrees for revolute joints, metres for prismatic ones."""
+    return markdown_table(*pose_rows(sel))
+
+
+def pose_rows(sel: Selection) -> tuple[list, list]:
+    """(head, rows) of the chosen joint values: degrees for revolute joints, metres for prismatic."""
     e = sel.setup
     joints = [(i, j) for i, j in enumerate(e.model.joints) if not j.passive]
     head = ["#", "candidate"] + [f"q{i + 1} ({'°' if j.type == 'R' else 'm'})" for i, j in joints]
@@ -65,7 +70,7 @@ def poses_table(sel: Selection) -> str:
         q = [f"{math.degrees(v):.4f}" if j.type == "R" else f"{v:.6f}" for v, (_, j) in zip(pose["q"], joints)]
         labels = [str(pose[c] + 1) if c == "group" else f"{pose[c]:.6g}" for c in extra]
         rows.append([str(n), str(pose["candidate"]), *q, *labels])
-    return markdown_table(head, rows)
+    return head, rows
 
 
 def to_markdown(sel: Selection) -> str:
@@ -79,18 +84,18 @@ def to_markdown(sel: Selection) -> str:
     how = "greedy, DETMAX and Fedorov exchange from several starts" if d["criterion"] == "O1" else "greedy and exchange"
     out.append(f"- chosen: {d['count']} poses maximising {d['criterion']} ({how})")
     base = ", ".join(symbols.get(n, n) for n in d["base_parameters"])
-    out.append(f"- identifiable (base) parameters: {len(d['base_parameters'])} ({base})")
-    out.append(f"- rank of the chosen poses on them: {d['rank']} of {len(d['base_parameters'])}")
+    out.append(f"- the identifiable set: {len(d['base_parameters'])} parameters ({base})")
+    out.append(f"- rank of the chosen poses on it: {d['rank']} of {len(d['base_parameters'])}")
     proved = " (the minimum)" if d["min_poses"] == d["min_poses_lower_bound"] else \
         f" (greedy; no fewer than {d['min_poses_lower_bound']} can)"
     out.append(f"- smallest number of poses for full rank: {d['min_poses']}{proved}")
     out.append(f"- chosen candidates (0-based): {' '.join(str(i) for i in d['chosen'])}")
     if sel.poses_file:
         out.append(f"- the chosen poses (a poses file for `identify analyze --poses-file`): {sel.poses_file}")
-    out += ["", markdown_table(["index", "chosen", f"median of {d['random_sets']} random sets", "best random",
-                                "what it measures"],
-                               [[k, _fmt(d["indices"][k]), _fmt(d["random_median"][k]), _fmt(d["random_best"][k]),
-                                 SOURCES[k]] for k in CRITERIA])]
+    out += ["", fitted_table(["index", "chosen", f"median of {d['random_sets']} random sets", "best random",
+                              "what it measures"],
+                             [[k, _fmt(d["indices"][k]), _fmt(d["random_median"][k]), _fmt(d["random_best"][k]),
+                               SOURCES[k]] for k in CRITERIA], movable=(4,))]
     out += ["", f"Random sets: {d['random_sets']} sets of {d['count']} poses from the same candidates; "
             "best is each index's best value over them.", ""]
     out.append(f"Continuous bound (D-optimal weights on the candidates, Titterington's multiplicative "
@@ -115,10 +120,10 @@ def to_markdown(sel: Selection) -> str:
         out += ["", f"Warning: {w}"]
     if not sel.poses_file:
         out += ["", "## The chosen poses", "", poses_table(sel), "",
-                "Write them as a poses file with `--output FILE` (SI: radians or metres, 17 digits)."]
+                "Write them as a poses file with `--poses-out FILE` (SI: radians or metres, 17 digits)."]
     return "\n".join(out) + "\n"
 
 
 FORMATS = {"md": to_markdown, "csv": to_csv, "json": to_json}
 
-__all__ = ["FORMATS", "poses_table", "to_csv", "to_json", "to_markdown"]
+__all__ = ["FORMATS", "pose_rows", "poses_table", "to_csv", "to_json", "to_markdown"]

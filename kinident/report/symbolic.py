@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from ..kinematics.symbolic import exact_value, is_angle, latex_names, symbolic_jacobian
 from ..model import Robot
+from .tables import WIDTH
 
 
 def symbolic_report(robot: Robot, fmt: str = "md", names=None) -> str:
@@ -37,11 +38,11 @@ def symbolic_report(robot: Robot, fmt: str = "md", names=None) -> str:
                   "prismatic joints). Each column is ∂p/∂(parameter) at the nominal geometry, "
                   f"p the tool point in the base frame ({robot.convention}, SI units).", ""]
         for c, nm in enumerate(names):
-            col = J[:, c]
-            body = r" \\ ".join(sympy.latex(e, symbol_names=ln) for e in col)
-            lines += [f"## {robot.parameter(nm).symbol}", "",
-                      f"$$ \\frac{{\\partial p}}{{\\partial {robot.parameter(nm).latex}}} = "
-                      f"\\begin{{bmatrix}} {body} \\end{{bmatrix}} $$", ""]
+            col = [sympy.latex(e, symbol_names=ln) for e in J[:, c]]
+            rows = [_broken(e + (r" \\" if k < len(col) - 1 else ""), WIDTH) for k, e in enumerate(col)]
+            lines += [f"## {robot.parameter(nm).symbol}", "", "$$",
+                      f"\\frac{{\\partial p}}{{\\partial {robot.parameter(nm).latex}}} = \\begin{{bmatrix}}",
+                      *rows, "\\end{bmatrix}", "$$", ""]
     else:
         lines += [f"Symbolic position Jacobian: {robot.name}",
                   f"Substitution: nominal parameter values substituted ({how}); joint variables "
@@ -53,4 +54,26 @@ def symbolic_report(robot: Robot, fmt: str = "md", names=None) -> str:
             lines += [f"  {axis}: {sympy.sstr(e)}" for axis, e in zip("xyz", col)]
             lines.append("")
     return "\n".join(lines).rstrip() + "\n"
+
+
+def _broken(latex: str, width: int) -> str:
+    """A LaTeX expression on lines of at most `width` characters, broken at spaces (TeX reads a
+    line end as a space); a "+", "-" or "=" stays at the end of its line, so that no line of the
+    display starts like a Markdown list (nor does a leading minus, which joins its term)."""
+    units: list[str] = []
+    for word in latex.split(" "):
+        if units and word in ("+", "-", "="):
+            units[-1] += " " + word
+        elif word:
+            units.append(word)
+    if len(units) > 1 and units[0] == "-":  # a leading minus joins its term: "-\sin", not a list's "- "
+        units[:2] = ["-" + units[1]]
+    out, cur = [], ""
+    for u in units:
+        if cur and len(cur) + 1 + len(u) > width:
+            out.append(cur)
+            cur = u
+        else:
+            cur = f"{cur} {u}" if cur else u
+    return "\n".join(out + [cur])
 
