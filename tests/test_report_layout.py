@@ -3,8 +3,9 @@ calibration report that summarises its poses, `--output` as every command's repo
 file of `identify poses` goes to `--poses-out`), and a `--help` that ends with examples.
 
 The width is checked on every committed report in reports/ and on the Markdown output of every
-command. A line may be longer only where nothing can break it: a single word (a URL, a path)
-longer than the width; none of the reports has one today.
+command, in Unicode and in the ASCII spelling of `--ascii`. A line may be longer only where
+nothing can break it: a single word (a URL, a path) longer than the width; none of the reports
+has one today.
 """
 from __future__ import annotations
 
@@ -16,6 +17,7 @@ import pytest
 
 import kinident
 from kinident.cli import build_parser, main
+from kinident.io import to_ascii
 from kinident.report import render
 from kinident.report.tables import WIDTH, fitted_table, wrap_markdown
 
@@ -24,8 +26,10 @@ FIXTURES = ROOT / "tests" / "fixtures"
 
 
 def too_wide(text: str) -> list[str]:
-    """The lines longer than WIDTH that could have been broken (more than one word)."""
-    return [line for line in text.splitlines() if len(line) > WIDTH and len(line.split()) > 1]
+    """The lines longer than WIDTH that could have been broken (more than one word), in the
+    text as written or in its ASCII spelling (`--ascii`: α0 -> alpha0, tables realigned)."""
+    return [line for t in (text, to_ascii(text)) for line in t.splitlines()
+            if len(line) > WIDTH and len(line.split()) > 1]
 
 
 def table_widths(text: str) -> set[int]:
@@ -132,7 +136,7 @@ def test_every_help_ends_with_examples():
 
 def test_fitted_table_moves_long_notes_under_the_table():
     rows = [["A0", "○", "x" * 30], ["A1", "◎", "a long note " * 12], ["A2", "◎", "a long note " * 12]]
-    text = fitted_table(["Parameter", "Status", "Note"], rows, movable=(2,), width=60)
+    text = fitted_table(["Parameter", "Status", "Note"], rows, movable=(2,), limit=60)
     table = [ln for ln in text.splitlines() if ln.startswith("|")]
     notes = [ln for ln in text.splitlines() if ln.startswith("- [")]
     assert len(table_widths(text)) == 1 and max(map(len, table)) <= 60

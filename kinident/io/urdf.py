@@ -246,7 +246,15 @@ def robot_from_chain(chain: Chain) -> Robot:
     return Robot(name=chain.name, convention="urdf", joints=tuple(joints),
                  tool_xyz=tuple(float(v) + 0.0 for v in fixed[:3, 3]), tool_rpy=rpy_from_rotation(fixed[:3, :3]),
                  source=f"URDF {Path(chain.path).name}, {chain.root} to {chain.tip}",
-                 urdf_names={"base": chain.root, "tool": chain.tip})
+                 urdf_names=_names(chain, joints))
+
+
+def _names(chain: Chain, joints: list) -> dict:
+    """The chain's root and tip as the base and tool links of a URDF written from it; a tip that
+    is the last moving joint's own link is not a tool link of its own."""
+    if joints and joints[-1].link == chain.tip:
+        return {"base": chain.root}
+    return {"base": chain.root, "tool": chain.tip}
 
 
 def load_urdf(path, tip: str | None = None, root: str | None = None) -> Robot:

@@ -86,10 +86,6 @@ def to_markdown(robot: Robot) -> str:
             if robot.convention == "hayati":
                 row.insert(4, "—" if j.beta is None else _fmt(j.beta, True))
         rows.append(row)
-    if any(j.name for j in robot.joints):  # named joints (a UR's shoulder_pan_joint ..): which row is which
-        head.insert(1, "joint")
-        for row, j in zip(rows, robot.joints):
-            row.insert(1, j.name or "—")
     return _markdown(robot, head, rows)
 
 
@@ -99,6 +95,9 @@ def _markdown(robot: Robot, head, rows) -> str:
     if robot.source:
         lines += [f"Source: {robot.source}", ""]
     lines += [markdown_table(head, rows), ""]
+    if robot.convention != "urdf" and any(j.name for j in robot.joints):  # which row is which joint
+        lines += ["Joints: " + ", ".join(f"{i} = {j.name or '—'}" for i, j in enumerate(robot.joints, start=1))
+                  + ".", ""]
     if any(robot.base_xyz) or any(robot.base_rpy):
         lines.append(f"Base: xyz ({', '.join(map(_fmt, robot.base_xyz))}) m, rpy "
                      f"({', '.join(_fmt(v, True) for v in robot.base_rpy)})°")

@@ -4,7 +4,8 @@ doubles inner quotes as RFC 4180 asks).
 Markdown is read in a terminal as often as rendered, so it fits WIDTH columns: `fitted_table`
 moves the longest cells of its note columns under the table as numbered notes ([1] in the cell)
 until the table fits, and `wrap_markdown` wraps every other long line (paragraphs, list items)
-at spaces, which Markdown reads as the same paragraph. What cannot break stays long: a table
+at spaces, which Markdown reads as the same paragraph. Widths are counted in the text's ASCII
+spelling (`--ascii`: α0 -> alpha0), so that both fit. What cannot break stays long: a table
 whose fixed columns are wider, a word (a URL) longer than the width.
 """
 from __future__ import annotations
@@ -15,7 +16,13 @@ import json
 import math
 import re
 
+from ..io import to_ascii
 WIDTH = 100  # columns of a terminal; Markdown reports fit it
+
+
+def width(text: str) -> int:
+    """Columns a line takes in the wider of its two spellings (Unicode, or ASCII for --ascii)."""
+    return max(len(text), len(to_ascii(text)))
 
 
 def markdown_table(headers, rows) -> str:
@@ -28,16 +35,16 @@ def markdown_table(headers, rows) -> str:
     return "\n".join([line(head), "|" + "|".join("-" * (k + 2) for k in w) + "|", *map(line, clean)])
 
 
-def fitted_table(headers, rows, movable=(), width: int = WIDTH, keep=None) -> str:
-    """A Markdown table of at most `width` columns where its `movable` columns (indices) allow:
+def fitted_table(headers, rows, movable=(), limit: int = WIDTH, keep=None) -> str:
+    """A Markdown table of at most `limit` columns where its `movable` columns (indices) allow:
     their longest cells, longest first, become references [k] to numbered notes listed under the
     table (the same text once). `keep(col, text)` may give a short text to leave in front of the
-    reference ("not even alone [2]"). The notes are a list, wrapped to `width`."""
+    reference ("not even alone [2]"). The notes are a list, wrapped to `limit`."""
     rows = [["" if c is None else str(c) for c in row] for row in rows]
     moved: dict = {}  # (row, column) -> the cell's text, now a note
     while True:
         table = _numbered(headers, rows, moved, keep)
-        if max(map(len, table.splitlines()), default=0) <= width:
+        if max(len(line) for t in (table, to_ascii(table)) for line in t.splitlines()) <= limit:
             break
         cells = [(len(r[c]), k, c) for k, r in enumerate(rows) for c in movable if (k, c) not in moved and len(r[c]) > 4]
         if not cells:
@@ -47,7 +54,7 @@ def fitted_table(headers, rows, movable=(), width: int = WIDTH, keep=None) -> st
     notes = _order(rows, moved)
     if not notes:
         return table
-    listed = [_wrapped(f"- [{k}] {t}", width, "  ") for k, t in enumerate(notes, start=1)]
+    listed = [_wrapped(f"- [{k}] {t}", limit, "  ") for k, t in enumerate(notes, start=1)]
     return table + "\n\n" + "\n".join(listed)
 
 
@@ -69,8 +76,8 @@ def _numbered(headers, rows, moved: dict, keep) -> str:
     return markdown_table(headers, shown)
 
 
-def _wrapped(line: str, width: int, indent: str) -> str:
-    """`line` broken at spaces into lines of at most `width` (a longer word stays whole), the
+def _wrapped(line: str, limit: int, indent: str) -> str:
+    """`line` broken at spaces into lines of at most `limit` (a longer word stays whole), the
     continuation lines indented by `indent`. No continuation line starts with what Markdown
     would read as the start of a list, a heading or a quote ("- ", "+ ", "1. ", "# ", "> "):
     such a word stays with the word before it."""
@@ -87,7 +94,7 @@ def _wrapped(line: str, width: int, indent: str) -> str:
         return line
     out, cur = [], lead + units[0]
     for u in units[1:]:
-        if len(cur) + 1 + len(u) <= width:
+        if width(f"{cur} {u}") <= limit:
             cur += " " + u
         else:
             out.append(cur)
@@ -98,19 +105,19 @@ def _wrapped(line: str, width: int, indent: str) -> str:
 _LIST = re.compile(r"^(\s*)(- |\* |\d+\. )")
 
 
-def wrap_markdown(text: str, width: int = WIDTH) -> str:
-    """`text` with every line longer than `width` wrapped at spaces, except table rows, headings,
+def wrap_markdown(text: str, limit: int = WIDTH) -> str:
+    """`text` with every line longer than `limit` wrapped at spaces, except table rows, headings,
     code fences and display math (`$$`). List items continue under their text."""
     out, fenced = [], False
     for line in text.split("\n"):
         if line.startswith("```") or line.strip() == "$$":
             fenced = not fenced
-        if fenced or len(line) <= width or line.lstrip().startswith(("|", "#", "$$", "```")):
+        if fenced or width(line) <= limit or line.lstrip().startswith(("|", "#", "$$", "```")):
             out.append(line)
             continue
         m = _LIST.match(line)
         indent = " " * len(m.group(0)) if m else re.match(r"^\s*", line).group(0)
-        out.append(_wrapped(line, width, indent))
+        out.append(_wrapped(line, limit, indent))
     return "\n".join(out)
 
 
@@ -144,4 +151,4 @@ def _finite(value):
     return value
 
 
-__all__ = ["WIDTH", "csv_text", "fitted_table", "json_text", "markdown_table", "wrap_markdown"]
+__all__ = ["WIDTH", "csv_text", "fitted_table", "json_text", "markdown_table", "width", "wrap_markdown"]
