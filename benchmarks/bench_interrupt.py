@@ -25,7 +25,7 @@ CLI = str(Path(__file__).resolve().parent.parent / "cli.py")
 TARGET_S = 1.0
 COMMANDS = {
     "poses, 200,000 candidates": ["poses", "puma560", "--method", "fixed-point", "--candidates", "200000",
-                                  "--count", "30", "--output", "out.csv", "--summary", "out.md"],
+                                  "--count", "30", "--output", "out.md", "--poses-out", "out.csv"],
     "analyze, 10^6 poses": ["analyze", "puma560", "--method", "position", "--poses", "1000000", "--no-profile",
                             "--output", "out.md"],
 }

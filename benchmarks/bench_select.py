@@ -91,7 +91,7 @@ def main(argv=None) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         for method in ("pose", "position", "fixed-point"):
             argv = ["poses", "puma560", "--method", method, "--candidates", "5000", "--count", "30",
-                    "--seed", str(args.seed), "--output", f"{tmp}/p.csv", "--summary", f"{tmp}/s.md"]
+                    "--seed", str(args.seed), "--output", f"{tmp}/s.md", "--poses-out", f"{tmp}/p.csv"]
             times = []
             for _ in range(args.repeat):
                 t = time.perf_counter()
@@ -109,7 +109,7 @@ def main(argv=None) -> None:
 
         print(f"\nfixed-point, 32 poses from 1,000 candidates (target <= {TARGET_POINT:g} m)")
         run_cli(["poses", "puma560", "--method", "fixed-point", "--count", "32", "--seed", str(args.seed),
-                 "--output", f"{tmp}/fp.csv", "--summary", f"{tmp}/fp.md"])
+                 "--output", f"{tmp}/fp.md", "--poses-out", f"{tmp}/fp.csv"])
         setup = experiment("puma560", "fixed-point", poses_file=f"{tmp}/fp.csv")
         p, *_ = tool_points(setup.model, setup.Q, setup.model.values, setup.rod)
         print(f"{setup.n_poses} poses; largest tip distance from their mean {np.abs(p - p.mean(0)).max():.2e} m, "

@@ -107,7 +107,7 @@ def test_one_file_serves_every_command_each_taking_its_keys(tmp_path, capsys):
                 "errors: 1mm,0.1deg\nnoise: 20um\ndata: data.csv\nholdout: 0.3\ncount: 20\ncandidates: 200\n"
                 "no_profile: true\n")
     ok(["analyze", "--config", exp, "--output", str(tmp_path / "a.md")], capsys)
-    ok(["poses", "--config", exp, "--output", str(tmp_path / "chosen.csv")], capsys)
+    ok(["poses", "--config", exp, "--poses-out", str(tmp_path / "chosen.csv")], capsys)
     assert len((tmp_path / "chosen.csv").read_text().splitlines()) == 21
     ok(["simulate", "--config", exp, "--output", str(tmp_path / "data.csv")], capsys)
     cal = json.loads(ok(["calibrate", "--config", exp, "--format", "json"], capsys))

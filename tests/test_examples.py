@@ -44,9 +44,10 @@ def test_what_a_page_quotes_is_in_its_report(stem):
     page = (EXAMPLES / f"{stem}.md").read_text(encoding="utf-8")
     quoted = [line[2:] for line in page.splitlines() if line.startswith("> ") and line[2:].strip()]
     assert len(quoted) >= 3
-    report = (ROOT / "reports" / f"example-{stem}.md").read_text(encoding="utf-8").splitlines()
+    # The report wraps at 100 columns and pads table cells to their column: compare the words.
+    report = " ".join((ROOT / "reports" / f"example-{stem}.md").read_text(encoding="utf-8").split())
     for line in quoted:
-        assert line in report, line
+        assert " ".join(line.split()) in report, line
 
 
 @pytest.mark.parametrize("stem", ["pose", "fixed-point", "closed-loop"])
@@ -103,5 +104,6 @@ def test_the_ur5_tracker_example_calibrates_the_real_files_as_they_come(ur5_data
     code, md, err = run(["calibrate", "--config", str(example), "--data", str(grid), "--validate", str(rand)], capsys)
     page = (EXAMPLES / "ur5-tracker.md").read_text(encoding="utf-8")
     quoted = re.search(r"RMS (\d+) µm → \*\*(\d+) µm\*\*", page).groups()
-    held = next(line for line in md.splitlines() if line.startswith("- **Held out**"))
+    flat = re.sub(r"\n +", " ", md)  # the report wraps list items at 100 columns
+    held = next(line for line in flat.splitlines() if line.startswith("- **Held out**"))
     assert f"RMS {quoted[0]} µm → **{quoted[1]} µm**" in held

@@ -92,7 +92,7 @@ OUTPUT_CASES = {
     # a name that ends in a slash names a folder
     "output-slash-over-a-file": (None, [*CAL, "--output", "report.md/"], ["--output report.md/", "slash"]),
     "output-robot-slash": (None, [*CAL, "--output-robot", "rob.yaml/"], ["--output-robot rob.yaml/", "slash"]),
-    "summary-slash": (None, [*SEL, "--summary", "report.md/"], ["--summary report.md/", "slash"]),
+    "poses-out-slash": (None, [*SEL, "--poses-out", "chosen.csv/"], ["--poses-out chosen.csv/", "slash"]),
     "output-new-folder-slash": (None, [*ANA, "--output", "newdir/"], ["--output newdir/", "slash"]),
     "output-dot": (None, ["robots", "--output", "figs/."], ["--output figs/.", "folder"]),
     "output-dotdot": (None, ["robots", "--output", "figs/.."], ["--output figs/..", "folder"]),
@@ -104,8 +104,8 @@ OUTPUT_CASES = {
                                ["--output x.urdf", "*.yaml"]),
     "convert-no-suffix": (None, ["convert", "rob.yaml", "--to", "mdh", "--output", "robot"], ["--output robot"]),
     "report-json-named-md": (None, [*ANA, "--format", "json", "--output", "r.md"], ["--output r.md", "--format md"]),
-    "summary-md-named-csv": (None, [*SEL, "--summary", "s.csv"], ["--summary s.csv", "csv"]),
-    "poses-file-named-yaml": (None, [*SEL, "--output", "chosen.yaml"], ["--output chosen.yaml", "*.csv"]),
+    "poses-report-md-named-csv": (None, [*SEL, "--output", "s.csv"], ["--output s.csv", "csv"]),
+    "poses-file-named-yaml": (None, [*SEL, "--poses-out", "chosen.yaml"], ["--poses-out chosen.yaml", "*.csv"]),
     "data-named-json": (None, [*SIM, "--output", "data.json"], ["--output data.json", "*.csv"]),
     "monte-carlo-md-named-csv": (None, [*SIM, "--monte-carlo", "2", "--output", "mc.csv"], ["--output mc.csv"]),
 }
@@ -227,7 +227,7 @@ def test_a_robot_name_cannot_drive_the_terminal(work, capsys, fmt):
     if fmt == "json":
         assert json.loads(out)["name"] == name
     if fmt == "md":  # (the CSV link table has no name)
-        assert f"# evil\\u001b[31m\\u0007\\u009b\\u007f\\u202earm (" in out
+        assert "# evil\\u001b[31m\\u0007\\u009b\\u007f\\u202earm (" in out
         code, _, err = run(["show", "evil.yaml", "--output", "r.md"], capsys)
         assert code == 0 and f"# {name} (" in (work / "r.md").read_text(encoding="utf-8")
 

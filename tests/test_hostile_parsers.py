@@ -174,7 +174,7 @@ def test_candidates_that_are_one_pose_are_refused(tmp_path, monkeypatch, capsys,
     """40 copies of one pose leave nothing to choose (--min raised a ValueError from sampling)."""
     monkeypatch.chdir(tmp_path)
     (tmp_path / "same.csv").write_text(H6 + "\n" + (ROW + "\n") * 40)
-    refused(["poses", "puma560", "--method", "position", "--candidates-file", "same.csv", *count, "--output",
+    refused(["poses", "puma560", "--method", "position", "--candidates-file", "same.csv", *count, "--poses-out",
              "chosen.csv"], tmp_path, capsys, "same.csv", "all 40 candidates are the same pose")
 
 

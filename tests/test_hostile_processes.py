@@ -60,11 +60,11 @@ def temporaries(folder: Path) -> list[str]:
 @pytest.mark.parametrize("signals", [[signal.SIGINT], [signal.SIGTERM], [signal.SIGHUP],
                                      [signal.SIGTERM, signal.SIGINT], [signal.SIGINT, signal.SIGINT]])
 def test_a_signal_while_outputs_are_staged_removes_them(tmp_path, signals):
-    """The chosen poses go to a FIFO nobody reads: the run waits there with the summary staged
+    """The report goes to a FIFO nobody reads: the run waits there with the chosen poses staged
     as a temporary file. A signal (or two at once, the second during the clean-up) ends it."""
     os.mkfifo(tmp_path / "fifo")
-    proc = start([*SEL, "--output", "fifo", "--summary", "s.md"], tmp_path)
-    wait_for(tmp_path, lambda names: any(n.startswith(".s.md.") and n.endswith(".tmp") for n in names), proc)
+    proc = start([*SEL, "--output", "fifo", "--poses-out", "s.csv"], tmp_path)
+    wait_for(tmp_path, lambda names: any(n.startswith(".s.csv.") and n.endswith(".tmp") for n in names), proc)
     for s in signals:
         proc.send_signal(s)
     # Two at once: whichever the handler sees first ends the run (Python runs SIGINT's first).
@@ -90,7 +90,7 @@ def test_a_signal_after_the_commit_says_what_was_written(tmp_path):
 def test_a_signal_during_the_work_writes_nothing(tmp_path, signals, code):
     """Into the work (or, on a slow machine, the imports: the outcome is the same); two SIGINTs
     50 ms apart (they exited -2)."""
-    proc = start([*LONG, "--output", "int.csv", "--summary", "int.md"], tmp_path)
+    proc = start([*LONG, "--output", "int.md", "--poses-out", "int.csv"], tmp_path)
     time.sleep(4)
     for s in signals:
         proc.send_signal(s)

@@ -20,7 +20,7 @@ from ..report.plots import FIGURE_STEMS, png_bytes
 
 # Every file a run writes, by option: each is checked against the run's inputs and against the
 # others before the work starts (`checked_output`, `plots_folder`).
-OUTPUT_OPTIONS = ("output", "output_robot", "summary", "truth")
+OUTPUT_OPTIONS = ("output", "output_robot", "poses_out", "truth")
 PLOT_FILES = {"analyze": FIGURE_STEMS["analysis"], "poses": FIGURE_STEMS["selection"],
               "calibrate": FIGURE_STEMS["calibration"], "simulate": FIGURE_STEMS["monte_carlo"]}
 # What a file's suffix says it holds: an output named for another format is refused.
@@ -182,11 +182,11 @@ def checked_output(args, name: str = "output", others: tuple[str, ...] = (), fmt
                    strict: bool = False):
     """`check_output` for the option `--NAME`, with the run's inputs and all its other outputs
     (`others` is kept for the callers that name them; every output option is checked anyway).
-    `fmt`: what the file holds (default --format for --output and --summary); a name whose
+    `fmt`: what the file holds (default --format for --output); a name whose
     suffix says another format is refused, and with `strict` a name without `fmt`'s suffix."""
     option = "--" + name.replace("_", "-")
     target = check_output(getattr(args, name, None), option, inputs=inputs(args), others=_outputs(args, but=name))
-    chosen = fmt is None and name in ("output", "summary")  # the format is --format's
+    chosen = fmt is None and name == "output"  # the format is --format's
     if chosen:
         fmt = getattr(args, "format", None)
     if target is not None and not target.special and fmt is not None:

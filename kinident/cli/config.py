@@ -30,7 +30,7 @@ from ..io.robot_file import load_yaml
 from ..methods import Experiment, experiment, plan
 from .arguments import INPUT_FILES, OPTION_FIELDS
 
-RUN_ONLY = frozenset({"config", "output", "summary", "output_robot", "truth", "plots", "format", "ascii", "verbose"})
+RUN_ONLY = frozenset({"config", "output", "poses_out", "output_robot", "truth", "plots", "format", "ascii", "verbose"})
 GROUPS = {
     "robot": {"name": "robot", "file": "robot", "urdf": "robot", "tip": "tip", "root": "root"},
     "options": {name: name for name in OPTION_FIELDS},

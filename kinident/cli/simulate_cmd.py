@@ -11,7 +11,7 @@ from ..estimation import montecarlo
 from ..estimation.data import data_text
 from ..estimation.simulate import perturb, simulate
 from ..errors import InputError
-from ..io import calibrated_urdf, check_robot_output, emit, is_urdf, robot_yaml
+from ..io import emit
 from ..io.quantities import DEFAULT_PRIOR
 from ..methods import experiment
 from ..report import formats, render
@@ -19,6 +19,7 @@ from ..report.plots import monte_carlo_figures
 from .arguments import (add_experiment_arguments, add_output_arguments, add_plots_argument, checked_output,
                         experiment_kwargs, plot_outputs, plots_folder)
 from .progress import Progress, say, warn
+from .robot_output import check_robot_target, robot_text
 
 NOISE = "20um"
 
@@ -28,7 +29,10 @@ def add_simulate(sub) -> None:
                        description="Perturb ROBOT (each free parameter off by N(0, e²), e from --errors) and write "
                        "the data its method would measure, with --noise, in the format identify calibrate reads; "
                        "or, with --monte-carlo K, run K trials of simulate → calibrate and report accuracy, "
-                       "convergence per solver and the predicted accuracy. See docs/calibration.md.")
+                       "convergence per solver and the predicted accuracy. See docs/calibration.md.",
+                       epilog="examples:\n  identify simulate puma560 --method position --poses 100 --output data.csv "
+                       "--truth truth.yaml\n"
+                       "  identify simulate puma560 --method fixed-point --poses 32 --monte-carlo 200 --chosen")
     add_experiment_arguments(p, noise=NOISE, noise_help="added to the simulated measurements; the true robot's "
                              "errors are drawn from N(0, e²) with e from --errors")
     p.add_argument("--angles", choices=("rad", "deg"), default="rad", help="unit of the revolute joint columns written")
@@ -48,11 +52,7 @@ def add_simulate(sub) -> None:
 
 def run_simulate(args) -> int:
     if args.truth:
-        if is_urdf(args.robot) != is_urdf(args.truth):
-            raise InputError("the true robot is written in the input's format (.urdf for a URDF, else YAML)",
-                             f"--truth {args.truth}")
-        if not is_urdf(args.truth):
-            check_robot_output(args.truth, "--truth")
+        check_robot_target(args.robot, args.truth, "--truth")
     target = checked_output(args, "output", others=("truth",), fmt=None if args.monte_carlo is not None else "csv")
     truth_target = checked_output(args, "truth", others=("output",))
     folder = plots_folder(args)
@@ -73,13 +73,10 @@ def run_simulate(args) -> int:
     if args.angles == "deg":
         data_exp = _degrees(data_exp)
     outputs = [(data_text(data_exp, obs), target, False)]
-    if truth_target is not None and is_urdf(args.truth):  # the input URDF with the true joint origins
-        outputs.append((calibrated_urdf(args.robot, exp.method.user_robot(exp, truth), args.tip, args.root,
-                                        where="--truth"), truth_target, False))
-    elif truth_target is not None:
-        outputs.append((robot_yaml(exp.method.user_robot(exp, truth),
-                                   comment=f"true robot of identify simulate (errors {args.errors or DEFAULT_PRIOR}, seed {exp.seed})"),
-                        truth_target, False))
+    if truth_target is not None:  # the robot that made the data, with its tracker frame and marker
+        outputs.append((robot_text(exp, truth, args.robot, args.truth, tip=args.tip, root=args.root, frames=True,
+                                   comment=f"true robot of identify simulate (errors {args.errors or DEFAULT_PRIOR}, "
+                                   f"seed {exp.seed})", option="--truth"), truth_target, False))
     emit(outputs, args.ascii)
     return 0
 

@@ -39,7 +39,7 @@ class Pose(Method):
         notes = ()
         if options.base is Frame.FREE:
             robot = robot.with_families(Family.BASE)
-            notes = ("The base frame is free: 6 base parameters join the unknowns.",)
+            notes = ("The base frame is free: its 6 parameters (base_x .. base_yaw) join the unknowns.",)
         return MethodModel(robot, settings={"base": (options.base or Frame.KNOWN).value}, notes=notes)
 
     def environment(self, exp):

@@ -1,9 +1,5 @@
-"""One registry of output formats per result type: every `--format` choice comes from here.
-
-The writers are imported when a result is rendered, not with the registry: a command then
-loads only its own report modules (`identify analyze` does not import the pose selection's or
-the calibration's), which keeps the start-up of the main job near the bare numpy import.
-"""
+"""One registry of output formats per result type: every `--format` choice comes from here. The
+writers' modules load when a result is rendered (a command imports only what it prints)."""
 from __future__ import annotations
 
 from importlib import import_module
@@ -11,15 +7,15 @@ from importlib import import_module
 
 def _writers(module: str, table: str, keys: tuple[str, ...]) -> dict:
     def writer(key):
-        def write(result):
-            return getattr(import_module(f".{module}", __package__), table)[key](result)
+        def write(result, **options):
+            return getattr(import_module(f".{module}", __package__), table)[key](result, **options)
         return write
     return {k: writer(k) for k in keys}
 
 
 def _one(module: str, name: str):
-    def write(result):
-        return getattr(import_module(f".{module}", __package__), name)(result)
+    def write(result, **options):
+        return getattr(import_module(f".{module}", __package__), name)(result, **options)
     return write
 
 
@@ -28,7 +24,8 @@ TEXT = ("md", "csv", "json")
 REGISTRY: dict[str, dict] = {
     "Analysis": {**_writers("analysis_report", "FORMATS", TEXT), "html": _one("html", "analysis_html")},
     "Selection": {**_writers("selection_report", "FORMATS", TEXT), "html": _one("html", "selection_html")},
-    "Calibration": _writers("calibration_report", "CALIBRATION_FORMATS", TEXT),
+    "Calibration": {**_writers("calibration_report", "CALIBRATION_FORMATS", TEXT),
+                    "html": _one("calibration_html", "calibration_html")},
     "MonteCarlo": _writers("calibration_report", "MONTE_CARLO_FORMATS", TEXT),
     "Robot": _writers("robot_table", "FORMATS", TEXT),
     "RobotList": _writers("robot_table", "LIST_FORMATS", TEXT),
@@ -42,12 +39,18 @@ def formats(kind: type) -> tuple[str, ...]:
     return tuple(REGISTRY[kind.__name__])
 
 
-def render(result, fmt: str) -> str:
-    """`result` as text in format `fmt`."""
+def render(result, fmt: str, **options) -> str:
+    """`result` as text in format `fmt`; Markdown wrapped to tables.WIDTH columns. `options` go
+    to the formats that take them (`per_pose` for a calibration's md and html)."""
     table = REGISTRY[type(result).__name__]
     if fmt not in table:
         raise ValueError(f"{type(result).__name__} has no format {fmt!r}; choose from {', '.join(table)}")
-    return table[fmt](result)
+    text = table[fmt](result, **options)
+    if fmt == "md":
+        from .tables import wrap_markdown
+
+        text = wrap_markdown(text)
+    return text
 
 
 __all__ = ["REGISTRY", "formats", "render"]

@@ -96,6 +96,9 @@ def _markdown(robot: Robot, head, rows) -> str:
     if robot.source:
         lines += [f"Source: {robot.source}", ""]
     lines += [markdown_table(head, rows), ""]
+    if robot.convention != "urdf" and any(j.name for j in robot.joints):  # which row is which joint
+        lines += ["Joints: " + ", ".join(f"{i} = {j.name or '—'}" for i, j in enumerate(robot.joints, start=1))
+                  + ".", ""]
     if any(robot.base_xyz) or any(robot.base_rpy):
         lines.append(f"Base: xyz ({', '.join(map(_fmt, robot.base_xyz))}) m, rpy "
                      f"({', '.join(_fmt(v, True) for v in robot.base_rpy)})°")
@@ -127,9 +130,10 @@ def robot_dict(robot: Robot) -> dict:
         if robot.convention == "hayati":
             row["beta"] = j.beta
         if robot.convention == "urdf":
-            row.update(placement=list(j.placement), frame_rpy=list(j.frame_rpy), axis=list(j.axis), name=j.name)
+            row.update(placement=list(j.placement), frame_rpy=list(j.frame_rpy), axis=list(j.axis))
         row.update(limits=list(j.limits) if j.limits is not None else None, passive=j.passive, gain=j.gain,
-                   compliance=j.compliance)
+                   compliance=j.compliance, name=j.name or None, link=j.link or None, effort=j.effort,
+                   velocity=j.velocity)
         joints.append(row)
     return {  # "tool" is the robot's tool frame here, as in robot files: the program is named by "version"
         "version": __version__,
@@ -179,9 +183,10 @@ def _placements_csv(robot: Robot) -> str:
 
 
 def list_markdown(lst: RobotList) -> str:
-    return markdown_table(["name", "DOF", "convention", "loop", "source"],
-                          [[r.name, r.n, r.convention, "closed" if r.closed else "open", r.source]
-                           for r in lst.robots]) + "\n"
+    """The robots as a table, their sources listed under it (a citation is too long for a cell)."""
+    table = markdown_table(["name", "DOF", "convention", "loop"],
+                           [[r.name, r.n, r.convention, "closed" if r.closed else "open"] for r in lst.robots])
+    return table + "\n\nSources:\n\n" + "\n".join(f"- {r.name}: {r.source}" for r in lst.robots) + "\n"
 
 
 def list_csv(lst: RobotList) -> str:

@@ -140,8 +140,8 @@ def predict_with_poses(setup: Setup, data: Data, robot_file: Path, folder: Path)
     poses.write_text(poses_csv(data), encoding="utf-8")
     summary = folder / "poses.json"
     argv = ["poses", robot_file, "--method", setup.method, *_options(setup), "--candidates-file", poses,
-            "--count", len(data.Q), "--noise", setup.noise_option(), "--format", "json", "--summary", summary,
-            "--output", folder / "chosen.csv"]
+            "--count", len(data.Q), "--noise", setup.noise_option(), "--format", "json", "--output", summary,
+            "--poses-out", folder / "chosen.csv"]
     code, _, _ = identify(argv)
     if code != 0:
         return None
