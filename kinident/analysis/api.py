@@ -21,7 +21,7 @@ from .status import RelationKind, Status
 from .structure import describe, snapped_experiment
 from .sweep import RankSweep, parse_counts, rank_sweep
 from .table import TABLE_COLUMNS, ParameterStatus, row_dict, table_row
-from .wording import completeness_notes, estimated_notes, finite_warnings
+from .wording import completeness_notes, estimated_notes, finite_warnings, twice_explanation
 
 # Well-spread poses used to tell "excitation" from structural causes: at least 64 (≥ 3 rows
 # per pose against ≤ ~40 columns is generically full rank), at most REFERENCE_MAX.
@@ -96,6 +96,7 @@ class Analysis:
                 "parameters": list(est.names), "unknowns": list(est.unknowns), "left": list(est.left),
                 "weak_alone": est.can_add_alone(), "weak_groups": [list(g) for g in est.weak_groups],
                 "weak_together": list(est.weak_together),
+                "described_twice": {k: list(v) for k, v in est.twice.items()},
                 "refit_poses": est.refit.count if est.refit is not None else None}
         if e is not None:
             out.update({"version": __version__, "seed": e.seed, "reach_L": e.model.reach, "convention": e.robot.convention,
@@ -164,6 +165,7 @@ def _all_rows(exp: Experiment, result, why: dict, est, rounding: dict, reference
               progress=None) -> list[ParameterStatus]:
     """The table: the classified free parameters, the known ones (with the status each would
     have were it unknown) and the computed ones, in the incremental order; each row built once."""
+    why = {**why, **twice_explanation(exp, result, est)}
     by_name = {p.name: table_row(p, why.get(p.name), est, rounding.get(p.name, "")) for p in result.parameters}
     if_free = _if_free(exp, result, reference, F, n_twists, known, progress) if exp.known else {}
     free_rows = [p for p in _order_with(exp, result.order, computed=True)]

@@ -18,6 +18,9 @@ of the set free? And which ● parameters could be added to it, alone or togethe
 4. Groups: every pair of ● parameters that can be added alone is tested together (each fixed in
    turn, the other free); a pair with an absorbed member cannot be added together. If no pair
    conflicts, all of them are tested together.
+5. Described twice (redundant.py): a ● parameter absorbed even alone, by robot and setup
+   parameters only, whose absorbing values give the same tool point at every configuration, is
+   the same motion described twice; the table marks it ◎ (cause: redundant).
 """
 from __future__ import annotations
 
@@ -25,6 +28,7 @@ from dataclasses import dataclass, field
 from itertools import combinations
 
 from .finite import Test, Verdict, run
+from .redundant import described_twice
 from .refit_poses import RefitPoses, refit_poses
 from .status import FiniteMoves, Status
 from .ties import first_order_ties
@@ -42,6 +46,7 @@ class EstimatedSet:
     swaps: list = field(default_factory=list)  # ties.Swap: ◎ parameters kept instead of a partner
     loose: list = field(default_factory=list)  # ◎ parameters whose tie holds to first order only, unmended
     refit: RefitPoses | None = None  # the poses the refits ran on (refit_poses.py)
+    twice: dict[str, str] = field(default_factory=dict)  # ● described twice -> whose absorbed move shows it
 
     def can_add_alone(self) -> list[str]:
         return [w for w, v in self.weak_alone.items() if v.verdict is FiniteMoves.IDENTIFIED]
@@ -54,6 +59,7 @@ class EstimatedSet:
 def estimated_set(exp, result, progress=None) -> EstimatedSet:
     E = [p.name for p in result.parameters if p.status is Status.IDENTIFIABLE]
     W = [p.name for p in result.parameters if p.status is Status.WEAK]
+    W0 = list(W)
     U = [p.name for p in exp.unknowns]
     poses = refit_poses(exp, E)
     tests = [Test(nm, tuple(x for x in E if x != nm)) for nm in E + U] + [Test(w, tuple(E)) for w in W]
@@ -101,6 +107,7 @@ def estimated_set(exp, result, progress=None) -> EstimatedSet:
                 est.weak_groups.append(tuple(alone))
         if not est.weak_groups:
             est.weak_together = tuple(alone)
+    est.twice = described_twice(exp, est, W0)
     return est
 
 

@@ -81,6 +81,7 @@ class Verdict:
     iterations: int = 0
     converged: bool = True
     scale: tuple[str, ...] = ()  # among absorbed_by: lengths moved as one common scale (move ∝ nominal)
+    solution: tuple = ()  # absorbed: (robot values (P,), unknown values (m,)), SI, of the exact refit
 
 
 class _Problems:
@@ -301,8 +302,10 @@ def _verdict(exp, t: Test, P: _Problems, res, rms, runs: dict, partial: bool) ->
         if partial and not _exact_on_all(exp, P, res.x[b:b + 1], np.array([b])):
             return Verdict(t.name, FiniteMoves.UNDECIDED, movers, leftover, int(res.status[b]),
                            "exact on a subset of the poses only", int(res.iterations[b]), True)
+        V, U = P.values(res.x[b:b + 1], np.array([b]))
         return Verdict(t.name, FiniteMoves.ABSORBED, movers, leftover, int(res.status[b]), res.message(b),
-                       int(res.iterations[b]), True, _common_scale(exp, P, res.x[b], movers))
+                       int(res.iterations[b]), True, _common_scale(exp, P, res.x[b], movers),
+                       (tuple(V[0].tolist()), tuple(U[0].tolist())))
     big = max(DELTAS)
     doubtful = []
     for (size, sign), bs in runs.items():

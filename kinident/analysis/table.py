@@ -52,8 +52,10 @@ def table_row(first: FirstOrder, why: Explanation | None = None, est=None, round
             v = est.verdicts[first.name]
         elif first.name in est.weak_alone:
             v = est.weak_alone[first.name]
-    return ParameterStatus(**{f.name: getattr(first, f.name) for f in fields(FirstOrder)},
-                           cause=why.cause if why else None,
+    row = {f.name: getattr(first, f.name) for f in fields(FirstOrder)}
+    if est is not None and first.name in est.twice:  # ● at first order, exactly redundant (redundant.py)
+        row["status"] = Status.COMBINATION  # `why` then says so (wording.twice_explanation)
+    return ParameterStatus(**row, cause=why.cause if why else None,
                            note=why.note if why else "", estimated=estimated,
                            finite_moves=v.verdict if v is not None else None,
                            absorbed_by=v.absorbed_by if v is not None else (), finite_check=v,

@@ -11,8 +11,10 @@ absorbed" in the estimated column, two answers to two named questions.
 from __future__ import annotations
 
 from .finite import DELTAS, STARTS
+from .redundant import CHECK_POSES
 from .refit_poses import MARGIN
-from .status import FiniteMoves, Status
+from .status import Cause, FiniteMoves, Status
+from .table import Explanation
 
 
 def _sym(exp, names) -> list[str]:
@@ -49,6 +51,37 @@ def estimated_text(exp, p) -> str:
             return f"not even alone: absorbed by {absorbers(exp, v)}"
         return f"undecided alone ({v.message})"
     return ""
+
+
+def _shown(exp, est, w: str):
+    """(subject, its verdict): the absorbed move that shows `w` described twice."""
+    by = est.twice[w]
+    if by == w:
+        return w, est.weak_alone[w]
+    return by, next(s.dropped_verdict for s in est.swaps if s.kept == w)
+
+
+def _twice_item(exp, est, w: str) -> str:
+    by, v = _shown(exp, est, w)
+    sym = _sym(exp, [w, by])
+    return f"{sym[0]} (by {absorbers(exp, v)})" if by == w else f"{sym[0]} ({sym[1]} by {absorbers(exp, v)})"
+
+
+def twice_explanation(exp, result, est) -> dict:
+    """{name: Explanation} of the ● parameters described twice (redundant.py): what reproduces
+    each, and why first order said ●."""
+    out = {}
+    rows = {p.name: p for p in result.parameters}
+    for w in est.twice if est is not None else ():
+        rel = rows[w].relation
+        rel_txt = f" ({rel.symbols})" if rel is not None else ""
+        by, v = _shown(exp, est, w)
+        move = "it" if by == w else _sym(exp, [by])[0]
+        out[w] = Explanation(cause=Cause.REDUNDANT, note=(
+            f"the same motion described twice: a finite move of {move} is reproduced exactly, at every "
+            f"configuration, by {absorbers(exp, v)}; the first-order relation{rel_txt} is not exact, the exact one "
+            "is not linear"))
+    return out
 
 
 def finite_warnings(result, est) -> list[str]:
@@ -102,7 +135,7 @@ def estimated_notes(exp, result, est) -> list[str]:
     weak = list(est.weak_alone)
     if weak:
         alone = est.can_add_alone()
-        never = [w for w in weak if est.weak_alone[w].verdict is FiniteMoves.ABSORBED]
+        never = [w for w in weak if est.weak_alone[w].verdict is FiniteMoves.ABSORBED and w not in est.twice]
         sw = {w: _sym(exp, [w])[0] for w in weak}
         if never:
             out.append("Weak parameters that cannot be added even alone: " + "; ".join(
@@ -114,6 +147,10 @@ def estimated_notes(exp, result, est) -> list[str]:
             elif est.weak_together:
                 txt += "; also all together"
             out.append(txt + ".")
+    if est.twice:
+        out.append("Described twice (◎, first-order ● only; a finite move is reproduced exactly at "
+                   f"{CHECK_POSES} random configurations within the limits, so no poses separate them): "
+                   + "; ".join(_twice_item(exp, est, w) for w in est.twice) + ".")
     return out
 
 
