@@ -87,6 +87,12 @@ def test_the_ur5_tracker_example_calibrates_the_real_files_as_they_come(ur5_data
     assert cli["validation"]["poses"] == 20 and cli["poses"] == 1000
     # The data set's reference (README, Real data; NOTES.md): 0.106 mm held out
     assert cli["validation"]["rms_after"] == pytest.approx(0.106e-3, abs=0.002e-3)
+    # Issue 15: with the UR5's repeatability (the robot file's defaults, 0.05 mm RMS from UR's
+    # ±0.1 mm ISO 9283 figure) the prediction says about 0.1 mm, not the 12 µm of noise alone.
+    # The held-out figure is 20 poses: its own spread is ~±16% (1/√40), so 0.7–1.4× is a check.
+    pa = cli["predicted_accuracy"]
+    assert pa["repeatability"] == pytest.approx(50e-6)
+    assert 0.7 < pa["chosen_rms"] / cli["validation"]["rms_after"] < 1.4
     # The same figure as the array API on the files read independently: one computation, so
     # equal to the rounding of the degree and mm conversions (1e-9 relative is far above it).
     Qg, Xg = _columns(grid)

@@ -42,7 +42,7 @@ OPTION_FIELDS = _option_fields()
 
 # The files a run reads besides the robot (no output may name one of them); in an experiment
 # file their paths are relative to the file's folder.
-INPUT_FILES = ("poses_file", "candidates_file", "data", "validate")
+INPUT_FILES = ("poses_file", "candidates_file", "data", "validate", "task_poses")
 
 
 def add_robot_arguments(p: argparse.ArgumentParser, config: bool = False) -> None:
@@ -90,6 +90,9 @@ def add_experiment_arguments(p: argparse.ArgumentParser, poses: bool = True, noi
         p.add_argument("--repeatability", default=None, metavar="SIZE",
                        help="the robot's repeatability (RMS of its return error, e.g. 0.1mm): a floor of the predicted "
                        "accuracy (default: the robot file's defaults: repeatability, else 0)")
+        p.add_argument("--task-poses", default=None, metavar="CSV",
+                       help="a poses file (q1..qn, rad or m; other columns skipped): judge the predicted accuracy "
+                       "at these configurations, the robot's task, instead of random ones within the limits")
     if poses:
         g = p.add_mutually_exclusive_group()
         g.add_argument("--poses", type=int, help="number of random valid poses (default: the method's)")
@@ -214,7 +217,7 @@ def experiment_kwargs(args) -> dict:
     out = dict(method=args.method, options=method_options(args), fix=args.fix, seed=args.seed,
                convention=args.convention, gains=args.gains, compliance=args.compliance, tip=args.tip, root=args.root)
     if hasattr(args, "errors"):
-        out.update(noise=args.noise, prior=args.errors, repeatability=args.repeatability)
+        out.update(noise=args.noise, prior=args.errors, repeatability=args.repeatability, task_poses=args.task_poses)
     return out
 
 

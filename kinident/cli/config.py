@@ -61,6 +61,7 @@ class ExperimentSetup:
     noise: str | None = None
     prior: str | None = None  # the file's `errors:`
     repeatability: str | None = None
+    task_poses: str | None = None
     poses: int | None = None
     poses_file: str | None = None
 

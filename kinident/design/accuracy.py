@@ -58,6 +58,12 @@ class PredictedAccuracy:
                 "poses": self.poses, "validation_poses": self.validation_poses, "up_to_rigid_motion": self.rigid}
 
 
+def workspace_poses(exp, count: int, seed: int) -> np.ndarray:
+    """Where predicted accuracy is judged: the experiment's task poses (`--task-poses`), else
+    `count` random configurations (validation_poses)."""
+    return exp.task_poses if exp.task_poses is not None else validation_poses(exp.model, count, seed)
+
+
 def validation_poses(model, count: int, seed: int) -> np.ndarray:
     """Random configurations within the limits, drawn with np.random.SeedSequence([seed, 4]);
     passive joints (a door's hinge) at 0 (Method.validation_model)."""
@@ -139,7 +145,7 @@ def predict_accuracy(exp, names, noise, QV=None, seed: int = 0, count: int = VAL
     each with the experiment's prior."""
     names = tuple(names)
     held = held_parameters(exp, names) if held is None else tuple(held)
-    QV = validation_poses(exp.model, count, seed) if QV is None else QV
+    QV = workspace_poses(exp, count, seed) if QV is None else QV
     V = len(QV)
     A, col, _, _ = _weighted(exp, names + held, noise)
     k = len(names)
@@ -194,13 +200,14 @@ def predicted_accuracy(exp, names, seed: int, noise) -> dict:
     pose sets of the same count (SeedSequence([seed, 7])); flat, for the summary. The total is
     `chosen_rms`, its parts beside it."""
     names = tuple(names)
-    QV = validation_poses(exp.model, VALIDATION_POSES, seed)
+    QV = workspace_poses(exp, VALIDATION_POSES, seed)
     kw = dict(prior=exp.prior_sd(names), repeatability=exp.repeatability)
     chosen = predict_accuracy(exp, names, noise, QV, seed, **kw)
     rng = np.random.default_rng(np.random.SeedSequence([seed, 7]))
     rand = [predict_accuracy(exp.make_poses(exp.n_poses, rng), names, noise, QV, seed, **kw)
             for _ in range(RANDOM_ACCURACY_SETS)]
     return {"noise_length": noise[0], "noise_angle": noise[1], "validation_poses": len(QV),
+            "task_poses": exp.task_source or None,
             "up_to_rigid_motion": chosen.rigid, "chosen_rms": chosen.rms, "chosen_p95": chosen.p95,
             "chosen_noise_rms": chosen.noise_rms, "chosen_floor_rms": chosen.floor_rms,
             "repeatability": chosen.repeatability, "held": list(chosen.held),
@@ -209,4 +216,4 @@ def predicted_accuracy(exp, names, seed: int, noise) -> dict:
 
 
 __all__ = ["PredictedAccuracy", "RANDOM_ACCURACY_SETS", "held_parameters", "parameter_covariance", "predict_accuracy",
-           "predicted_accuracy", "rigid_basis", "validation_jacobian", "validation_poses"]
+           "predicted_accuracy", "rigid_basis", "validation_jacobian", "validation_poses", "workspace_poses"]

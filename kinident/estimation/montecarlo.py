@@ -33,7 +33,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ..design.accuracy import predict_accuracy, validation_poses
+from ..design.accuracy import predict_accuracy, workspace_poses
 from ..io.quantities import Noise
 from ..kinematics import tool_pose
 from ..methods import JointReadings
@@ -156,7 +156,7 @@ def run(exp, trials: int, errors, noise, solvers, chosen=None, seed: int = 0, pr
     exp = replace(exp, noise=Noise(*noise))  # the trials' noise, stated: every fit weighs with it
     chosen = None if chosen is None else replace(chosen, noise=exp.noise)
     N = exp.n_poses
-    QV = validation_poses(exp.model, validation_count, seed)
+    QV = workspace_poses(exp, validation_count, seed)  # the task poses, if given, for truth and prediction
     rigid = exp.method.observes is JointReadings
     first = decide(exp, exp.simulate())
     pool = exp.make_poses(POOL * N, np.random.default_rng(np.random.SeedSequence([seed, 8])))
@@ -218,7 +218,7 @@ def run(exp, trials: int, errors, noise, solvers, chosen=None, seed: int = 0, pr
                                       floor_rms=field_of("floor")))
     est = first.parameters
     return MonteCarlo(robot=exp.model.name, method=exp.method.name, trials=trials, poses=N, errors=errors,
-                      noise=tuple(noise), seed=seed, validation_poses=validation_count, rigid=rigid,
+                      noise=tuple(noise), seed=seed, validation_poses=len(QV), rigid=rigid,
                       estimated=est.names, regroupings=tuple(g.text for g in est.regroupings), sets=out_sets,
                       seconds=time.perf_counter() - t0, warnings=warnings, angle_rows=Unit.ANGLE in exp.row_units)
 

@@ -31,7 +31,8 @@ def _estimate(p) -> dict:
 def calibration_dict(cal) -> dict:
     e, r = cal.experiment, cal.result
     out = {
-        "robot": cal.robot.name, "model": e.model.name, "method": e.method.name, "data": cal.settings.get("data"),
+        "robot": cal.robot.name, "model": e.model.name, "method": e.method.name, "tip": e.settings.get("tip"),
+        "data": cal.settings.get("data"),
         "poses": int(e.n_poses), "rows_per_pose": int(e.rows_per_pose),
         "settings": {k: v for k, v in cal.settings.items() if k != "data"},
         "solver": {"name": r.solver, "loss": r.loss, "status": int(r.status), "message": r.message,
@@ -61,6 +62,7 @@ def calibration_dict(cal) -> dict:
         out["predicted_accuracy"] = {"chosen_rms": _f(pa.rms), "chosen_p95": _f(pa.p95), "noise_rms": _f(pa.noise_rms),
                                      "floor_rms": _f(pa.floor_rms), "repeatability": _f(pa.repeatability),
                                      "held": list(pa.held), "validation_poses": pa.validation_poses,
+                                     "task_poses": cal.experiment.task_source or None,
                                      "up_to_rigid_motion": bool(pa.rigid)}
     if cal.before_angle is not None:
         out["residuals"].update(before_angle=_stats(cal.before_angle), after_angle=_stats(cal.after_angle))

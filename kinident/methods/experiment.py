@@ -18,7 +18,7 @@ from ..io import load_robot
 from ..io.quantities import DEFAULT_PRIOR, Noise, Sizes, noise_sizes, sizes
 from ..model import Family, Parameter, Robot, Unit, convert, lookup
 from ..model.robot import CONVENTIONS
-from .attach import MAX_POSES, attach_poses, check_count, validated
+from .attach import LIMIT_SLACK, MAX_POSES, attach_poses, check_count, validated
 from .base import Method, MethodJacobian
 from .options import MAX_LENGTH, Options
 from .registry import build_options, get_method
@@ -27,7 +27,8 @@ POSE_CHUNK = 8192  # poses made per IK batch: bounds its memory (~30 MB) and let
 
 # The keyword arguments of `experiment` that say how the model is built (`plan`) and which
 # attach its poses (`attach_poses`): the convenience forms of the algorithms split on them.
-PLAN_KEYS = ("fix", "seed", "convention", "gains", "compliance", "tip", "root", "noise", "prior", "repeatability")
+PLAN_KEYS = ("fix", "seed", "convention", "gains", "compliance", "tip", "root", "noise", "prior", "repeatability",
+             "task_poses")
 POSE_KEYS = ("poses", "poses_file", "group", "rod", "rows_of", "progress")
 
 
@@ -52,6 +53,8 @@ class Experiment:
     noise: Noise | None = None  # the stated measurement noise (None: estimated from the residual)
     prior: Sizes = field(default_factory=lambda: sizes(DEFAULT_PRIOR, "--errors"))  # the robot's errors
     repeatability: float = 0.0  # m, the RMS of the robot's return error (a floor no model removes)
+    task_poses: np.ndarray | None = None  # (V, n) where predicted accuracy is judged (None: random, in the limits)
+    task_source: str = ""  # the task poses' file, if any
     source: str = ""  # where the poses came from
     notes: tuple[str, ...] = ()
     warnings: tuple[str, ...] = field(default=())
@@ -138,7 +141,7 @@ class Experiment:
         """The `plan` arguments that rebuild this experiment's model on `self.robot` (whose
         convention, gains and compliance are already applied)."""
         return dict(fix=self.fixed or None, seed=self.seed, noise=self.noise, prior=self.prior,
-                    repeatability=self.repeatability)
+                    repeatability=self.repeatability, task_poses=self.task_poses)
 
     def prior_sd(self, names) -> np.ndarray:
         """(p,) the tolerance prior's sd (SI) of model parameters `names`: the prior's size for
@@ -168,7 +171,7 @@ class Experiment:
         remap = np.full(len(pts), -1)
         remap[used] = np.arange(len(used))
         return (replace(new, Q=self.Q, group=remap[self.group], rod=self.rod, source=self.source,
-                        warnings=self.warnings), [g + 1 for g in range(len(pts)) if g not in used])
+                        warnings=self.warnings, task_source=self.task_source), [g + 1 for g in range(len(pts)) if g not in used])
 
     def file_columns(self) -> dict[str, np.ndarray]:
         """The poses as a poses file holds them: q1..qn of the sensed joints, plus group/rod."""
@@ -179,7 +182,7 @@ class Experiment:
 
 def plan(robot, method=None, options=None, *, fix=None, seed: int = 0, convention: str | None = None,
          gains: bool = False, compliance: bool = False, tip: str | None = None, root: str | None = None,
-         noise=None, prior=None, repeatability=None) -> Experiment:
+         noise=None, prior=None, repeatability=None, task_poses=None) -> Experiment:
     """The experiment before its poses (N = 0): robot, method, options, known parameters, the
     model, the unknowns and the settings, all validated. `experiment` adds the poses."""
     robot = prepare_robot(robot, convention, gains, compliance, tip, root)
@@ -203,13 +206,15 @@ def plan(robot, method=None, options=None, *, fix=None, seed: int = 0, conventio
                       Q=np.zeros((0, model.n)), group=np.zeros(0, dtype=int), rod=np.zeros(0), seed=seed,
                       noise=None if noise is None else noise_sizes(noise, model.reach),
                       prior=sizes(DEFAULT_PRIOR if prior is None else prior, "--errors"),
-                      repeatability=_repeatability(repeatability, robot), notes=tuple(notes))
+                      repeatability=_repeatability(repeatability, robot), notes=tuple(notes),
+                      **task_configurations(task_poses, model))
 
 
 def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=None, rod=None,
                poses_file=None, seed: int = 0, convention: str | None = None, gains: bool = False,
                compliance: bool = False, tip: str | None = None, root: str | None = None, noise=None,
-               prior=None, repeatability=None, rows_of: str | None = None, progress=None) -> Experiment:
+               prior=None, repeatability=None, task_poses=None, rows_of: str | None = None,
+               progress=None) -> Experiment:
     """Build and validate an experiment.
 
     `robot`: a `Robot`, a built-in name, a YAML path, or a URDF path with the chain from `root` to
@@ -221,7 +226,9 @@ def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=
     noise ("20um" or "20um,0.01deg"; None: estimated from the residual where needed). `prior`:
     how far the real robot may be from nominal ("1mm,0.1deg", the default). `repeatability`: the
     RMS of the robot's return error ("0.1mm"; default the robot file's `defaults: repeatability`,
-    else 0), a floor of the predicted accuracy. `poses`: a count of
+    else 0), a floor of the predicted accuracy. `task_poses`: the configurations where the
+    predicted accuracy is judged, an (V, n) array or a poses file (default: random within the
+    limits). `poses`: a count of
     random valid poses (default: the method's) or an (N, n) array with optional `group`/`rod`;
     or `poses_file`. Poses given are checked against the method (`Method.check_poses`): a gross
     mismatch in a poses file is an error naming the file; anything less, or in an array, a
@@ -229,7 +236,8 @@ def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=
     read. `rows_of`: the file an array of poses was read from, so that errors name its rows.
     """
     exp = plan(robot, method, options, fix=fix, seed=seed, convention=convention, gains=gains,
-               compliance=compliance, tip=tip, root=root, noise=noise, prior=prior, repeatability=repeatability)
+               compliance=compliance, tip=tip, root=root, noise=noise, prior=prior, repeatability=repeatability,
+               task_poses=task_poses)
     return attach_poses(exp, poses, poses_file=poses_file, group=group, rod=rod, rows_of=rows_of, progress=progress)
 
 
@@ -257,6 +265,37 @@ def as_experiment(exp, method, options, setup: dict, **pose_defaults) -> Experim
         if pose_kw.get(k) is None and pose_kw.get("poses_file") is None:
             pose_kw[k] = v
     return attach_poses(plan(exp, method, options, **plan_kw), **pose_kw)
+
+
+def task_configurations(value, model: Robot) -> dict:
+    """The Experiment fields of `task_poses`: None (random configurations), an (V, n) array
+    (SI) or a poses file (q1..qn, rad or m; any other column is skipped, so that a poses file
+    written for another experiment serves). Passive joints (a door's hinge) are taken at 0, as
+    the random configurations take them; every value must lie within the joint limits."""
+    if value is None:
+        return {}
+    passive = [i for i, j in enumerate(model.joints) if j.passive]
+    if isinstance(value, (str, bytes)) or hasattr(value, "__fspath__"):
+        from ..io.poses_file import read_poses
+
+        path = str(value)
+        Q, _ = read_poses(path, model.n, (), tuple(passive), max_rows=MAX_POSES, ignored=[])
+        where, source = (lambda k: f"{path}: row {k + 2}"), path
+    else:
+        Q = np.array(value, dtype=float)
+        where, source = (lambda k: f"task_poses[{k}]"), "task poses"
+        if Q.ndim != 2 or Q.shape[1] != model.n or not len(Q) or not np.all(np.isfinite(Q)):
+            raise InputError(f"expected a non-empty (V, {model.n}) array of finite joint values", "task_poses")
+    if not len(Q):
+        raise InputError("no task poses", source)
+    Q[:, passive] = 0.0
+    lim = model.limits
+    out = (Q < lim[:, 0] - LIMIT_SLACK) | (Q > lim[:, 1] + LIMIT_SLACK)
+    if out.any():
+        k, i = map(int, np.argwhere(out)[0])
+        raise InputError(f"q{i + 1} = {Q[k, i]:.6g} is outside its limits [{lim[i, 0]:.6g}, {lim[i, 1]:.6g}] "
+                         "(SI: rad or m)", where(k))
+    return {"task_poses": Q, "task_source": source}
 
 
 def _repeatability(value, robot: Robot) -> float:

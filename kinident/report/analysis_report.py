@@ -52,6 +52,8 @@ def to_markdown(a: Analysis) -> str:
         known = f"; {len(e.known)} known" if e.known else ""
         lines += [f"Measures: {e.method.measures}. Poses: {a.poses}. Unknowns: {len(e.free)} robot parameters"
                   f"{unknowns}{known}.", ""]
+        if e.settings.get("tip"):  # issue 15: the tip a report used, in its first lines
+            lines += [f"Tip: {e.settings['tip']}.", ""]
         names = [j.name for j in e.model.joints if j.name]
         if names:  # a URDF chain: which joint each index is
             lines += ["Joints: " + ", ".join(f"{i} = {nm}" for i, nm in enumerate(names, start=1)) + ".", ""]

@@ -69,7 +69,7 @@ def calibration_csv(cal: Calibration, per_pose: bool = True) -> str:
         rows.append([section, item, field, "" if value is None else (f"{value:.10g}" if isinstance(value, float)
                                                                      else value)])
 
-    for k in ("robot", "model", "method", "data", "poses"):
+    for k in ("robot", "model", "method", "tip", "data", "poses"):
         put("summary", "", k, d[k])
     for k, v in d["solver"].items():
         put("solver", "", k, v)
@@ -175,7 +175,9 @@ def summary_items(d: dict) -> list[str]:
     pa = d.get("predicted_accuracy")
     if pa:
         rep = f", repeatability {_len(pa['repeatability'])}" if pa["repeatability"] else ""
-        out.append(f"Predicted accuracy at {pa['validation_poses']} random configurations"
+        where = (f"the {pa['validation_poses']} task poses of {pa['task_poses']}" if pa.get("task_poses") else
+                 f"{pa['validation_poses']} random configurations")
+        out.append(f"Predicted accuracy at {where}"
                    + (" (up to a rigid motion)" if pa["up_to_rigid_motion"] else "")
                    + f": RMS {_len(pa['chosen_rms'])} (noise {_len(pa['noise_rms'])}, floor of the held "
                    f"parameters {_len(pa['floor_rms'])}{rep}), p95 {_len(pa['chosen_p95'])}")
@@ -193,7 +195,8 @@ def summary_items(d: dict) -> list[str]:
 def headline(d: dict) -> str:
     return (f"Data: {d['data']} — {d['poses']} poses used in the fit, {d['rows_per_pose']} rows each. "
             f"Estimated: {sum(p['estimated'] for p in d['parameters'])} robot parameters"
-            + (f" + {len(d['unknowns'])} of the method" if d["unknowns"] else "") + ".")
+            + (f" + {len(d['unknowns'])} of the method" if d["unknowns"] else "") + "."
+            + (f" Tip: {d['tip']}." if d.get("tip") else ""))
 
 
 def parameter_table(cal: Calibration, d: dict) -> tuple[str, list, list]:

@@ -14,7 +14,7 @@ from ..analysis.rank import RTOL
 from ..analysis.wording import estimated_text
 from ..design import CRITERIA, SOURCES, Selection, criterion_curve
 from .analysis_report import note_text, status_text
-from .selection_report import pose_rows
+from .selection_report import accuracy_parts, accuracy_rows, accuracy_where, pose_rows
 from .plots import analysis_figures, png_bytes, selection_figures
 
 STYLE = """
@@ -99,6 +99,8 @@ def analysis_html(a: Analysis) -> str:
         known = f"; {len(e.known)} known" if e.known else ""
         body.append(f"<p>Measures: {_e(e.method.measures)}. Poses: {a.poses}. Unknowns: {len(e.free)} robot "
                     f"parameters{_e(unknowns)}{_e(known)}.</p>")
+        if e.settings.get("tip"):
+            body.append(f"<p>Tip: {_e(e.settings['tip'])}.</p>")
         joints = [j.name for j in e.model.joints if j.name]
         if joints:
             body.append("<p>Joints: " + _e(", ".join(f"{i} = {nm}" for i, nm in enumerate(joints, start=1))) + ".</p>")
@@ -194,15 +196,10 @@ def selection_html(sel: Selection) -> str:
              f"{_fmt(d['d_efficiency_certified'])} with the bound's remaining gap).</p>"]
     acc = d.get("predicted_accuracy")
     if acc is not None:
-        frame = " up to a rigid motion (joint readings cannot see where the arm stands)" \
-            if acc["up_to_rigid_motion"] else ""
         body += ["<h2>Predicted accuracy after calibration</h2>",
-                 f"<p>Noise {_fmt(acc['noise_length'] * 1e6)} µm per length row; tool-position error at "
-                 f"{acc['validation_poses']} random configurations{_e(frame)} (docs/calibration.md).</p>",
-                 table_html(["Poses", "RMS (µm)", "95th percentile (µm)"],
-                        [["chosen", _fmt(acc["chosen_rms"] * 1e6), _fmt(acc["chosen_p95"] * 1e6)],
-                         [f"random (median of {acc['random_sets']} sets)", _fmt(acc["random_rms"] * 1e6),
-                          _fmt(acc["random_p95"] * 1e6)]], numeric={1, 2})]
+                 f"<p>{_e(accuracy_where(acc)[0].upper() + accuracy_where(acc)[1:])} (docs/calibration.md).</p>",
+                 table_html(["Poses", "RMS (µm)", "95th percentile (µm)"], accuracy_rows(acc), numeric={1, 2}),
+                 f"<p>{_e(accuracy_parts(acc))}</p>"]
     body += messages_html(d["warnings"], d["notes"])
     head, rows = pose_rows(sel)
     body += ["<h2>The chosen poses</h2>",

@@ -52,6 +52,32 @@ def _cell(v) -> str:
     return str(v)
 
 
+def accuracy_where(acc: dict) -> str:
+    """How the predicted accuracy is judged: the noise, where, and in which frame."""
+    where = (f"at the {acc['validation_poses']} task poses of {acc['task_poses']}" if acc.get("task_poses")
+             else f"at {acc['validation_poses']} random configurations")
+    frame = " up to a rigid motion (joint readings cannot see where the arm stands)" \
+        if acc["up_to_rigid_motion"] else ""
+    return f"noise {_fmt(acc['noise_length'] * 1e6)} µm per length row; tool-position error {where}{frame}"
+
+
+def accuracy_rows(acc: dict) -> list:
+    return [["chosen", _fmt(acc["chosen_rms"] * 1e6), _fmt(acc["chosen_p95"] * 1e6)],
+            [f"random (median of {acc['random_sets']} sets)", _fmt(acc["random_rms"] * 1e6),
+             _fmt(acc["random_p95"] * 1e6)]]
+
+
+def accuracy_parts(acc: dict) -> str:
+    """The chosen poses' total in its parts, which add in quadrature (issue 15: the noise, the
+    floor the held parameters leave under the prior, the robot's repeatability)."""
+    held = acc.get("held") or []
+    rep = acc.get("repeatability") or 0.0
+    return (f"The chosen poses' RMS in its parts: noise {_fmt(acc['chosen_noise_rms'] * 1e6)} µm, floor of the "
+            f"{len(held)} parameters held at nominal {_fmt(acc['chosen_floor_rms'] * 1e6)} µm (their errors as "
+            f"the prior says), repeatability {_fmt(rep * 1e6)} µm"
+            + ("" if rep else " (none stated: --repeatability)") + "; they add in quadrature.")
+
+
 def poses_table(sel: Selection) -> str:
     """The chosen joint values: degrees for revolute joints, metres for prismatic ones."""
     return markdown_table(*pose_rows(sel))
@@ -105,15 +131,9 @@ def to_markdown(sel: Selection) -> str:
                f"{_fmt(d['d_efficiency_certified'])} with the bound's remaining gap).")
     acc = d.get("predicted_accuracy")
     if acc is not None:
-        frame = " up to a rigid motion (joint readings cannot see where the arm stands)" \
-            if acc["up_to_rigid_motion"] else ""
-        out += ["", f"Predicted accuracy after calibration (noise {_fmt(acc['noise_length'] * 1e6)} µm per length "
-                f"row; tool-position error at {acc['validation_poses']} random configurations{frame}; "
-                "docs/calibration.md):", "",
-                markdown_table(["poses", "RMS (µm)", "95th percentile (µm)"],
-                               [["chosen", _fmt(acc["chosen_rms"] * 1e6), _fmt(acc["chosen_p95"] * 1e6)],
-                                [f"random (median of {acc['random_sets']} sets)", _fmt(acc["random_rms"] * 1e6),
-                                 _fmt(acc["random_p95"] * 1e6)]])]
+        out += ["", f"Predicted accuracy after calibration ({accuracy_where(acc)}; docs/calibration.md):", "",
+                markdown_table(["poses", "RMS (µm)", "95th percentile (µm)"], accuracy_rows(acc)), "",
+                accuracy_parts(acc)]
     for n in d["notes"]:
         out += ["", n]
     for w in d["warnings"]:
@@ -126,4 +146,4 @@ def to_markdown(sel: Selection) -> str:
 
 FORMATS = {"md": to_markdown, "csv": to_csv, "json": to_json}
 
-__all__ = ["FORMATS", "pose_rows", "poses_table", "to_csv", "to_json", "to_markdown"]
+__all__ = ["FORMATS", "accuracy_parts", "accuracy_rows", "accuracy_where", "pose_rows", "poses_table", "to_csv", "to_json", "to_markdown"]

@@ -13,3 +13,8 @@ joints:
   - {type: R, a: 0,        d: 0.09465,  alpha: -90, theta: 0, limits: [-360, 360]}
   - {type: R, a: 0,        d: 0.0823,   alpha: 0,   theta: 0, limits: [-360, 360]}
 tool: {xyz: [0, 0, 0.031], rpy: [0, 0, 0]}
+# The UR5's repeatability, a floor of the predicted accuracy that no model removes. UR states
+# ±0.1 mm: ISO 9283's RP = mean + 3 sd of the distance to the mean position. For a return error
+# with sd σ per axis that is 3.6σ, and its RMS (what `repeatability` means here) is √3·σ ≈ 0.48 RP.
+defaults:
+  repeatability: 0.00005
