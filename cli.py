@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Run `identify` from a checkout: `python cli.py analyze puma560 --method fixed-point`.
 
-The installed console script is `identify` (kinident.cli:entry); this file only forwards. From a
+The installed console script is `identify` (kinident.console:main); this file only forwards. From a
 checkout whose dependencies are not installed it says so in one line instead of a traceback.
 A signal while the modules load (SIGINT, SIGTERM) ends with one line, as later.
 """

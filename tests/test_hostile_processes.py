@@ -145,3 +145,15 @@ def test_the_python_api_commit_defers_a_ctrl_c(tmp_path):
     assert p.stdout.strip() == "deferred", p.stderr
     assert [(tmp_path / n).read_text() for n in ("a.md", "b.md")] == ["new\n", "new\n"]
     assert temporaries(tmp_path) == []
+
+
+@pytest.mark.parametrize("name, code, kind", [("SIGTERM", 143, "terminated"), ("SIGINT", 130, "interrupted")])
+def test_a_signal_while_the_console_script_starts_is_one_line(name, code, kind):
+    """The console script (kinident.console:main) installs its handlers before it imports the
+    command line: a signal then ends the run with one line, no traceback."""
+    import subprocess
+    import sys
+    prog = ("import os, signal, time\nfrom kinident import console\nconsole.install_early()\n"
+            f"os.kill(os.getpid(), signal.{name})\ntime.sleep(10)\n")
+    proc = subprocess.run([sys.executable, "-c", prog], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == code and proc.stderr == f"identify: {kind}: nothing written\n"

@@ -16,7 +16,7 @@ from ..io import check_new_folder, check_output, robot_path
 from ..io.quantities import DEFAULT_PRIOR
 from ..methods import METHODS, cli_name
 from ..model import CONVENTIONS
-from ..report.plots import FIGURE_STEMS, png_bytes
+from ..report.plot_base import FIGURE_STEMS, png_bytes
 
 # Every file a run writes, by option: each is checked against the run's inputs and against the
 # others before the work starts (`checked_output`, `plots_folder`).

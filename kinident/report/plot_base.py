@@ -12,6 +12,12 @@ STATUS_COLOURS = {"identifiable": "#2e7d32", "weak": "#ef6c00", "combination": "
                   "unidentifiable": "#c62828", "computed": "#757575", "known": "#6a1b9a"}
 DISPLAY = {"m": (1e3, "mm"), "rad": (1e3, "mrad"), "": (1e3, "×10⁻³")}  # SI unit -> (factor, shown unit)
 BEFORE, AFTER, GREY = "#ef6c00", "#1565c0", "#9e9e9e"
+# The file stems each command writes (`--plots DIR` refuses to write over a folder or a file it
+# was not asked for before drawing anything, so the names are known up front; the command line
+# reads them from here without importing the figures).
+FIGURE_STEMS = {"analysis": ("singular-values", "status", "rank-vs-poses"),
+                "selection": ("coverage", "criterion", "tips"),
+                "calibration": ("residuals", "parameters"), "monte_carlo": ("monte-carlo",)}
 
 
 def figure(width: float, height: float, rows: int = 1, cols: int = 1, **kw):
@@ -61,5 +67,5 @@ def display_for(unit: str, values) -> tuple[float, str]:
     return display(unit)
 
 
-__all__ = ["AFTER", "BEFORE", "DISPLAY", "DPI", "GREY", "STATUS_COLOURS", "display", "display_for", "figure",
+__all__ = ["AFTER", "BEFORE", "DISPLAY", "DPI", "FIGURE_STEMS", "GREY", "STATUS_COLOURS", "display", "display_for", "figure",
            "png_bytes", "save", "write_figures"]

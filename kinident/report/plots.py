@@ -7,17 +7,11 @@ poses) and plots_fit.py (calibrate, Monte Carlo); this module gathers them.
 Lengths are shown in mm or µm and angles in mrad or degrees, as calibration reports usually do;
 the scaled (dimensionless) quantities of the analysis say so in their labels.
 """
-from .plot_base import DPI, STATUS_COLOURS, png_bytes, save, write_figures
+from .plot_base import DPI, FIGURE_STEMS, STATUS_COLOURS, png_bytes, save, write_figures
 from .plots_design import (analysis_figures, coverage_figure, criterion_figure, rank_sweep_figure, selection_figures,
                            singular_values_figure, status_figure, tips_figure)
 from .plots_fit import (calibration_figures, monte_carlo_figure, monte_carlo_figures, parameters_figure,
                         residuals_figure)
-
-# The file stems each command writes (`--plots DIR` refuses to write over a folder or a file it
-# was not asked for before drawing anything, so the names are known up front).
-FIGURE_STEMS = {"analysis": ("singular-values", "status", "rank-vs-poses"),
-                "selection": ("coverage", "criterion", "tips"),
-                "calibration": ("residuals", "parameters"), "monte_carlo": ("monte-carlo",)}
 
 __all__ = ["DPI", "FIGURE_STEMS", "STATUS_COLOURS", "analysis_figures", "calibration_figures", "coverage_figure",
            "criterion_figure", "monte_carlo_figure", "monte_carlo_figures", "parameters_figure", "png_bytes",
