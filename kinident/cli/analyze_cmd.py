@@ -6,8 +6,8 @@ from ..analysis.sweep import parse_counts
 from ..io import emit
 from ..methods import experiment
 from ..report import formats, render
-from .arguments import (add_experiment_arguments, add_output_arguments, add_plots_argument, checked_output,
-                        experiment_kwargs, plot_outputs, plots_folder)
+from .arguments import (add_angles_argument, add_experiment_arguments, add_output_arguments, add_plots_argument,
+                        checked_output, experiment_kwargs, plot_outputs, plots_folder)
 from .progress import Progress, warn_unless_shown
 
 
@@ -19,7 +19,8 @@ def add_analyze(sub) -> None:
                        epilog="examples:\n  identify analyze puma560 --method fixed-point\n"
                        "  identify analyze robot.urdf --tip marker --method position --base free --tool free "
                        "--format html --output report.html")
-    add_experiment_arguments(p)
+    add_experiment_arguments(p, cell=True)
+    add_angles_argument(p, "of --poses-file")
     p.add_argument("--order", help="incremental order: comma-separated parameter names (default table order)")
     p.add_argument("--no-profile", action="store_true",
                    help="skip the finite-move checks of the estimated set (question 2 of docs/analysis.md)")
@@ -36,7 +37,7 @@ def run_analyze(args) -> int:
     counts = parse_counts(args.sweep) if args.sweep is not None else None
     poses = counts[-1] if counts and args.poses is None and args.poses_file is None else args.poses
     with Progress("identify analyze") as progress:
-        exp = experiment(args.robot, poses=poses, poses_file=args.poses_file, progress=progress,
+        exp = experiment(args.robot, poses=poses, poses_file=args.poses_file, angles=args.angles, progress=progress,
                          **experiment_kwargs(args))
         progress(f"analysing {exp.model.name} / {exp.method.name} with {exp.n_poses:,} poses")
         result = analyze(exp, order=args.order, profiles=not args.no_profile, sweep=counts, progress=progress)

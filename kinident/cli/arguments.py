@@ -65,9 +65,10 @@ def required(p: argparse.ArgumentParser, dest: str) -> None:
 
 
 def add_experiment_arguments(p: argparse.ArgumentParser, poses: bool = True, noise: str | None = None,
-                             noise_help: str = "") -> None:
+                             noise_help: str = "", cell: bool = False) -> None:
     """The experiment's options. `noise`: the command takes the measurement noise and the prior
-    (--noise, with `noise` its default text or "" for none, and --errors)."""
+    (--noise, with `noise` its default text or "" for none, and --errors). `cell`: the command
+    draws poses, within --limits and --workspace."""
     p.add_argument("--config", metavar="YAML", help="an experiment file: the robot, method, options, known parameters, "
                    "noise, data... as keys named after these options (docs/experiment-file.md); the command line "
                    "overrides it")
@@ -90,11 +91,13 @@ def add_experiment_arguments(p: argparse.ArgumentParser, poses: bool = True, noi
         p.add_argument("--repeatability", default=None, metavar="SIZE",
                        help="the robot's repeatability (RMS of its return error, e.g. 0.1mm): a floor of the predicted "
                        "accuracy (default: the robot file's defaults: repeatability, else 0)")
+    if cell:
+        add_cell_arguments(p)
     if poses:
         g = p.add_mutually_exclusive_group()
         g.add_argument("--poses", type=int, help="number of random valid poses (default: the method's)")
-        g.add_argument("--poses-file", metavar="CSV", help="CSV with q1..qn (rad or m), plus group/rod where "
-                       "the method needs them")
+        g.add_argument("--poses-file", metavar="CSV", help="CSV with q1..qn (rad or m; q1_deg: degrees), plus "
+                       "group/rod where the method needs them")
     opts = p.add_argument_group("method options (each is used by the methods in brackets)")
     for name, (f, users) in OPTION_FIELDS.items():
         help_text = f"{f.metadata['help']} [{', '.join(users)}]"
@@ -104,6 +107,28 @@ def add_experiment_arguments(p: argparse.ArgumentParser, poses: bool = True, noi
         else:
             opts.add_argument(cli_name(name), dest=name, metavar=f.metadata["metavar"], default=argparse.SUPPRESS,
                               help=help_text)
+
+
+def add_cell_arguments(p: argparse.ArgumentParser) -> None:
+    """--limits and --workspace: the cell the poses are drawn in (kinident/methods/cell.py)."""
+    p.add_argument("--limits", action="append", default=None, metavar="JOINT=LO:HI,...",
+                   help="joint limits of the cell, within the robot's own (a URDF's <limit>, a robot file's limits:), "
+                   "e.g. q1=-170:170,elbow_joint=-90:45; JOINT is q1..qn or a joint name; values in the robot "
+                   "file's units (a built-in or YAML robot: its units, deg and m by default; a URDF: rad and m) "
+                   "unless a bound carries deg, rad, mm or m (q1=-3:3rad); poses are drawn within them; repeatable")
+    p.add_argument("--workspace", action="append", default=None, metavar="CONSTRAINT",
+                   help="where the measured tip may be, in the base (tracker) frame: box:xmin,xmax,ymin,ymax,zmin,zmax, "
+                   "ball:cx,cy,cz,r or an inequality in x, y, z such as z>=0.1, x+y<=1.2, -0.5<=x<=0.5, "
+                   "0.5x-y<=300mm; metres unless a unit is given (a unit on the last value applies to all); "
+                   "repeatable: every one must hold; poses are drawn by rejection")
+
+
+def add_angles_argument(p: argparse.ArgumentParser, what: str) -> None:
+    """--angles rad|deg: the unit of the revolute joint columns `what` (columns named q1_deg or
+    q1_rad say their own)."""
+    p.add_argument("--angles", choices=("rad", "deg"), default="rad",
+                   help=f"unit of the revolute joint columns {what} (default rad; columns named q1_deg or q1_rad "
+                   "say their own unit)")
 
 
 def add_plots_argument(p: argparse.ArgumentParser) -> None:
@@ -215,9 +240,11 @@ def experiment_kwargs(args) -> dict:
                convention=args.convention, gains=args.gains, compliance=args.compliance, tip=args.tip, root=args.root)
     if hasattr(args, "errors"):
         out.update(noise=args.noise, prior=args.errors, repeatability=args.repeatability)
+    if hasattr(args, "limits"):
+        out.update(limits=args.limits, workspace=args.workspace)
     return out
 
 
-__all__ = ["INPUT_FILES", "OPTION_FIELDS", "OUTPUT_OPTIONS", "PLOT_FILES", "SUFFIXES", "add_experiment_arguments",
-           "add_output_arguments", "add_plots_argument",           "add_robot_arguments", "checked_output", "experiment_kwargs", "inputs", "method_options", "plot_outputs",
+__all__ = ["INPUT_FILES", "OPTION_FIELDS", "OUTPUT_OPTIONS", "PLOT_FILES", "SUFFIXES", "add_angles_argument",
+           "add_cell_arguments", "add_experiment_arguments", "add_output_arguments", "add_plots_argument",           "add_robot_arguments", "checked_output", "experiment_kwargs", "inputs", "method_options", "plot_outputs",
            "plots_folder", "required"]

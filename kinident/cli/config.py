@@ -61,8 +61,11 @@ class ExperimentSetup:
     noise: str | None = None
     prior: str | None = None  # the file's `errors:`
     repeatability: str | None = None
+    limits: tuple[str, ...] | None = None
+    workspace: tuple[str, ...] | None = None
     poses: int | None = None
     poses_file: str | None = None
+    angles: str = "rad"  # of poses_file's joint columns (q1_deg and q1_rad say their own)
 
     def _kw(self, overrides: dict) -> dict:
         kw = {f.name: getattr(self, f.name) for f in fields(self)}
@@ -79,7 +82,7 @@ class ExperimentSetup:
         """kinident.plan with these arguments: the experiment before its poses (a calibration
         takes its poses from the data)."""
         kw = self._kw(overrides)
-        for k in ("poses", "poses_file"):
+        for k in ("poses", "poses_file", "angles"):
             kw.pop(k)
         return plan(kw.pop("robot"), **kw)
 
@@ -103,8 +106,9 @@ class ExperimentFile:
         values = {SETUP_NAMES.get(k, k): v for k, v in self.values.items()}
         kw = {k: v for k, v in values.items() if k in names}
         kw["options"] = {k: v for k, v in self.values.items() if k in OPTION_FIELDS}
-        if kw.get("fix") is not None:
-            kw["fix"] = tuple(kw["fix"])
+        for key in ("fix", "limits", "workspace"):
+            if kw.get(key) is not None:
+                kw[key] = tuple(kw[key])
         return ExperimentSetup(**kw)
 
     @property
@@ -247,7 +251,9 @@ def _typed(p: argparse.ArgumentParser, action: argparse.Action, value, where: st
             raise InputError(f"expected true or false, got {_short(value)}", where)
         return value if action.const is not False else not value
     if isinstance(action, argparse._AppendAction):
-        if isinstance(value, Mapping):  # fix: {D6: 0.1}
+        if isinstance(value, Mapping) and action.dest == "limits":  # limits: {q1: [-170, 170]}
+            items = [f"{k}={_pair(v, f'{where}.{k}')}" for k, v in value.items()]
+        elif isinstance(value, Mapping):  # fix: {D6: 0.1}
             items = [f"{k}={_text(v, where)}" for k, v in value.items()]
         else:
             items = [_text(v, where) for v in (value if isinstance(value, list) else [value])]
@@ -279,6 +285,15 @@ def _text(value, where: str) -> str:
         if not any(isinstance(v, (list, Mapping)) for v in value):
             return ",".join(_text(v, where) for v in value)
     raise InputError(f"expected a value, a list of values or a list of such lists, got {_short(value)}", where)
+
+
+def _pair(value, where: str) -> str:
+    """A joint's limits as --limits spells them: [lower, upper] -> "lower:upper" (or text as is)."""
+    if isinstance(value, list) and len(value) == 2 and not any(isinstance(v, (list, Mapping)) for v in value):
+        return ":".join(_text(v, where) for v in value)
+    if isinstance(value, str):
+        return value
+    raise InputError(f"expected [lower, upper] or \"lower:upper\", got {_short(value)}", where)
 
 
 def _method_option(name: str, value, where: str) -> None:

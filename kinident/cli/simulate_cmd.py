@@ -34,8 +34,10 @@ def add_simulate(sub) -> None:
                        "--truth truth.yaml\n"
                        "  identify simulate puma560 --method fixed-point --poses 32 --monte-carlo 200 --chosen")
     add_experiment_arguments(p, noise=NOISE, noise_help="added to the simulated measurements; the true robot's "
-                             "errors are drawn from N(0, e²) with e from --errors")
-    p.add_argument("--angles", choices=("rad", "deg"), default="rad", help="unit of the revolute joint columns written")
+                             "errors are drawn from N(0, e²) with e from --errors", cell=True)
+    p.add_argument("--angles", choices=("rad", "deg"), default="rad",
+                   help="unit of the revolute joint columns written (deg: named q1_deg, read back exactly); a "
+                   "--poses-file is read in radians unless its columns say q1_deg")
     p.add_argument("--truth", metavar="FILE", help="also write the true (perturbed) robot (YAML; a URDF for a URDF input)")
     p.add_argument("--monte-carlo", type=int, metavar="K", help="run K trials of simulate → calibrate")
     p.add_argument("--solver", action="append", choices=SOLVERS, default=None,
@@ -70,24 +72,13 @@ def run_simulate(args) -> int:
     rng = np.random.default_rng(np.random.SeedSequence([exp.seed, 6]))
     truth = perturb(exp, errors, rng)
     data_exp, obs = simulate(exp, truth, noise, rng, fixed_poses=args.poses_file is not None)
-    if args.angles == "deg":
-        data_exp = _degrees(data_exp)
-    outputs = [(data_text(data_exp, obs), target, False)]
+    outputs = [(data_text(data_exp, obs, args.angles), target, False)]
     if truth_target is not None:  # the robot that made the data, with its tracker frame and marker
         outputs.append((robot_text(exp, truth, args.robot, args.truth, tip=args.tip, root=args.root, frames=True,
                                    comment=f"true robot of identify simulate (errors {args.errors or DEFAULT_PRIOR}, "
                                    f"seed {exp.seed})", option="--truth"), truth_target, False))
     emit(outputs, args.ascii)
     return 0
-
-
-def _degrees(exp):
-    from dataclasses import replace
-
-    Q = exp.Q.copy()
-    rev = [i for i, j in enumerate(exp.model.joints) if j.type == "R"]
-    Q[:, rev] = np.degrees(Q[:, rev])
-    return replace(exp, Q=Q)
 
 
 def _monte_carlo(args, exp, target, folder) -> int:

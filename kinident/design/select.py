@@ -34,116 +34,39 @@ one-at-a-time moves cannot open a new point), and kicks of the best set.
 Continuous bound: Titterington's multiplicative algorithm for the D_s-optimal weights, which
 also tells the O1 exchange where to search first (`search_pool`); a last pass over all
 candidates decides the final local optimum.
+
+Candidates that leave the cell (--limits, --workspace; given ones: drawn ones never do) are
+dropped first, with a note. The chosen set is then put in measuring order, a short joint-space
+tour from home (`tour.py`; order="selection" keeps the candidates' order); every figure of the
+set (indices, bound, D-efficiency, predicted accuracy) is computed before, on the set.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import replace
 
 import numpy as np
 
 from ..blas import single_thread_blas
 from ..errors import InputError
-from ..version import __version__
 from ..methods import Experiment, as_experiment, attach_poses, check_seed, plan, split_setup
+from ..methods.cell import drop_outside
 from .continuous import DESIGN_TOL, Design, continuous_design
 from .exchange import (MAX_PASSES, Candidates, MinRank, d_gains, detmax, exact_sigma, exact_sigma_batch,
                        greedy_continue, greedy_rank, is_full_rank, lower_bound, min_full_rank, prepare_candidates,
                        value_tolerance)
-from ..io.text import plain
 from ..io.poses_file import check_candidates_differ
 from .accuracy import predicted_accuracy
 from .fedorov import fedorov, steepest_fedorov
 from .indices import NAMES, criterion_from_eigenvalues, observability, observability_batch
 from .memory import check_candidates_memory
+from .selection import Selection
+from .tour import measuring_order
 
 CRITERIA = NAMES
 RANDOM_SETS = 100
 RESTARTS = 2  # kicks of the best set (iterated local search, O1), besides the fixed starts
 RESTART_SEED = 0  # the selection is deterministic and does not depend on --seed
-
-
-@dataclass(frozen=True, kw_only=True)
-class Selection:
-    """The chosen poses and the summary figures (all indices from the exact SVD)."""
-
-    indices: np.ndarray  # chosen candidate indices, ascending
-    experiment: Experiment  # the experiment at the chosen poses
-    criterion: str
-    count: int
-    n_candidates: int
-    base_names: tuple[str, ...]
-    sigma: np.ndarray  # singular values on the base set (chosen poses)
-    rank: int
-    indices_chosen: dict  # O1..O5 of the chosen set
-    random_median: dict  # O1..O5: median over RANDOM_SETS random sets of the same size
-    random_best: dict  # O1..O5: best over those sets (each index on its own)
-    random_sets: int
-    bound_logdet: float  # log det M* (base-parameter information of the optimal normalised design)
-    bound_det: float
-    bound_O1: float  # O1 of the continuous optimum: no m-pose set exceeds it
-    bound_gap: float
-    d_efficiency: float  # (det M_chosen / (m^p det M*))^(1/p)
-    d_efficiency_certified: float  # a lower bound that also covers the continuous design's gap
-    min_poses: int
-    min_poses_lower: int
-    seed: int = 0
-    warnings: list = field(default_factory=list)
-    source: str = ""  # where the candidates came from
-    candidates: Experiment | None = field(default=None, repr=False)  # the candidates' experiment (for plots)
-    accuracy: dict | None = None  # predicted accuracy after calibration (the experiment's noise), flat
-    poses_file: str | None = None  # where the CLI wrote the chosen poses (the summary then points there)
-
-    def poses(self) -> list[dict]:
-        """The chosen poses as a poses file holds them (SI), with their candidate numbers."""
-        cols = self.experiment.file_columns()
-        joints = [c for c in cols if c.startswith("q")]
-        out = []
-        for k, i in enumerate(self.indices):
-            row = {"candidate": int(i), "q": [float(cols[c][k]) + 0.0 for c in joints]}
-            row.update({c: (int(v[k]) if c == "group" else float(v[k])) for c, v in cols.items() if c not in joints})
-            out.append(row)
-        return out
-
-    def to_dict(self) -> dict:
-        """The summary as plain data (the JSON report; Markdown and CSV are drawn from it)."""
-        e = self.experiment
-        joints = [j for j in e.model.joints if not j.passive]
-        return {
-            "tool": "identify",
-            "version": __version__,
-            "robot": e.robot.name,
-            "model": e.model.name,
-            "method": e.method.name,
-            "options": plain(e.options.given()),
-            "settings": plain(e.settings),
-            "known": dict(e.known),
-            "notes": list(e.notes),
-            "candidates": self.source,
-            "n_candidates": self.n_candidates,
-            "count": self.count,
-            "criterion": self.criterion,
-            "seed": self.seed,
-            "base_parameters": list(self.base_names),
-            "rank": self.rank,
-            "min_poses": self.min_poses,
-            "min_poses_lower_bound": self.min_poses_lower,
-            "chosen": [int(i) for i in self.indices],
-            "indices": {k: self.indices_chosen[k] for k in CRITERIA},
-            "random_sets": self.random_sets,
-            "random_median": {k: self.random_median.get(k) for k in CRITERIA},
-            "random_best": {k: self.random_best.get(k) for k in CRITERIA},
-            "continuous_logdet": self.bound_logdet,
-            "continuous_det": self.bound_det,
-            "continuous_O1": self.bound_O1,
-            "continuous_gap": self.bound_gap,
-            "d_efficiency": self.d_efficiency,
-            "d_efficiency_certified": self.d_efficiency_certified,
-            "warnings": list(self.warnings),
-            **({"predicted_accuracy": dict(self.accuracy)} if self.accuracy is not None else {}),
-            "joint_units": ["rad" if j.type == "R" else "m" for j in joints],
-            "poses": self.poses(),
-        }
-
+ORDERS = ("tour", "selection")  # the chosen poses' order: a short joint-space tour, or the candidates' own
 
 
 # --------------------------------------------------------------------------------------------
@@ -160,10 +83,12 @@ DEFAULT_CANDIDATES = 1000
 
 
 def select_poses(exp, method=None, options=None, *, count: int | None = None, minimum: bool = False,
-                 criterion: str = "O1", n_random: int = RANDOM_SETS, design: bool = True, progress=None,
-                 **setup) -> Selection:
+                 criterion: str = "O1", n_random: int = RANDOM_SETS, design: bool = True, order: str = "tour",
+                 progress=None, **setup) -> Selection:
     """Choose `count` poses (default: the method's; `minimum`: the fewest that give full rank)
-    among the experiment's poses, the candidates, maximising `criterion` (O1..O5).
+    among the experiment's poses, the candidates, maximising `criterion` (O1..O5), and put
+    them in `order` ("tour": a short joint-space path from home; "selection": the candidates'
+    order). Candidates outside the experiment's cell (--limits, --workspace) are dropped.
 
     `exp`: an `Experiment` whose poses are the candidates; or, for convenience, a robot built
     into one with `method`, `options` and `setup` (the keywords of `kinident.experiment`), the
@@ -176,6 +101,7 @@ def select_poses(exp, method=None, options=None, *, count: int | None = None, mi
         raise InputError(f"unknown criterion {criterion!r}; choose from {', '.join(CRITERIA)}", "--criterion")
     if count is not None and minimum:
         raise InputError("give either a count or minimum, not both", "--min")
+    _check_order(order)
     if isinstance(exp, Experiment):
         cands = as_experiment(exp, method, options, setup)
     else:
@@ -190,15 +116,23 @@ def select_poses(exp, method=None, options=None, *, count: int | None = None, mi
                 if progress:
                     progress(f"making {n:,} candidate poses")
             pose_kw["poses"] = n
-        cands = attach_poses(base, **pose_kw)
+        cands = attach_poses(base, **pose_kw, cell_check=False)
+    where = setup.get("poses_file") or "candidates"
+    cands, numbers, note = drop_outside(cands, where)
     _check_memory(cands, cands.n_poses, setup.get("poses_file") or "--candidates")
-    check_candidates_differ(cands.Q, setup.get("poses_file") or "candidates")
+    check_candidates_differ(cands.Q, where)
     with single_thread_blas():
         if minimum:
             count = min_full_rank(cands, progress=progress).count
         elif count is None:
             count = cands.method.default_poses
-        return choose(cands, count, criterion, cands.seed, n_random, progress, design)
+        sel = choose(cands, count, criterion, cands.seed, n_random, progress, design, order)
+    return replace(sel, numbers=numbers, cell_note=note) if note else sel
+
+
+def _check_order(order) -> None:
+    if order not in ORDERS:
+        raise InputError(f"expected one of {', '.join(ORDERS)}, got {order!r}", "--order")
 
 
 def _check_memory(exp: Experiment, n: int, where: str) -> None:
@@ -206,14 +140,16 @@ def _check_memory(exp: Experiment, n: int, where: str) -> None:
 
 
 def choose(setup: Experiment, count, criterion: str = "O1", seed: int = 0, n_random: int = RANDOM_SETS,
-           progress=None, design: bool = True) -> Selection:
+           progress=None, design: bool = True, order: str = "tour") -> Selection:
     """Choose `count` of the experiment's poses (the candidates) maximising `criterion`.
 
     Greedy forward selection, then exchange passes (DETMAX and Fedorov for O1, an exchange on
     the criterion otherwise); the summary figures (all five indices, `n_random` random sets of
     the same size, the continuous D-optimal bound) come with it. Deterministic: the selection
     does not use `seed`; the random sets draw from `np.random.SeedSequence([seed, 1])`.
+    The chosen poses come in `order` (ORDERS).
     """
+    _check_order(order)
     if criterion not in CRITERIA:
         raise InputError(f"unknown criterion {criterion!r}; choose from {', '.join(CRITERIA)}", "--criterion")
     seed = check_seed(seed)
@@ -228,7 +164,7 @@ def choose(setup: Experiment, count, criterion: str = "O1", seed: int = 0, n_ran
         raise InputError(f"too few poses: {count}; the {setup.method.name} method needs at least "
                          f"{setup.method.min_poses}", "--count")
     with single_thread_blas():
-        return _select(setup, count, criterion, seed, n_random, progress, design)
+        return _select(setup, count, criterion, seed, n_random, progress, design, order)
 
 
 def _improve(cand: Candidates, chosen: list[int], criterion: str, full_rank: bool, progress=None,
@@ -324,7 +260,7 @@ def search_pool(cand: Candidates, des: Design, count: int, prefix) -> np.ndarray
     return np.union1d(pool, np.asarray(prefix, dtype=int))
 
 
-def _select(setup, count, criterion, seed, n_random, progress, design) -> Selection:
+def _select(setup, count, criterion, seed, n_random, progress, design, order) -> Selection:
     N = setup.n_poses
     cand = prepare_candidates(setup)
     warnings = []
@@ -384,7 +320,9 @@ def _select(setup, count, criterion, seed, n_random, progress, design) -> Select
         if progress:
             progress("predicted accuracy")
         accuracy = predicted_accuracy(chosen_exp, cand.base_names, seed, setup.noise)
-    return Selection(indices=idx, experiment=chosen_exp, criterion=criterion, count=count, n_candidates=N,
+    perm, tour_info = measuring_order(chosen_exp, order)
+    idx, chosen_exp = idx[perm], chosen_exp.subset(perm)
+    return Selection(indices=idx, experiment=chosen_exp, order=order, tour=tour_info, criterion=criterion, count=count, n_candidates=N,
                      base_names=cand.base_names, sigma=sigma, rank=r, indices_chosen=ind, random_median=med,
                      random_best=best, random_sets=n_random, bound_logdet=b_ld, bound_det=float(np.exp(b_ld)),
                      bound_O1=float(np.exp(b_ld / (2 * cand.pb))), bound_gap=b_gap, d_efficiency=eff,
@@ -394,5 +332,6 @@ def _select(setup, count, criterion, seed, n_random, progress, design) -> Select
 
 __all__ = ["CRITERIA", "DEFAULT_CANDIDATES", "DESIGN_TOL", "Candidates", "Design", "MinRank", "Selection", "choose",
            "continuous_design", "d_gains", "detmax", "exact_sigma", "exact_sigma_batch", "fedorov", "lower_bound",
-           "min_full_rank", "prepare_candidates", "search_pool", "select_poses", "steepest_fedorov"]
+           "min_full_rank", "prepare_candidates", "search_pool", "select_poses",
+           "steepest_fedorov", "ORDERS"]
 

@@ -167,8 +167,9 @@ def data_columns(exp, obs) -> dict:
     return cols
 
 
-def data_text(exp, obs) -> str:
-    return data_csv(data_columns(exp, obs))
+def data_text(exp, obs, angles: str = "rad") -> str:
+    """The data file's text; `angles="deg"`: the revolute joint columns in degrees (q1_deg)."""
+    return data_csv(data_columns(exp, obs), exp.angle_columns() if angles == "deg" else ())
 
 
 __all__ = ["QUAT", "XYZ", "data_columns", "data_text", "matrix_to_quaternion", "measured_columns",

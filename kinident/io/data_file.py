@@ -1,6 +1,7 @@
 """Measured-data files: CSV with the joint readings q1..qn, the method's labels (group, rod)
 and the measured values (x, y, z in metres; a unit quaternion qx, qy, qz, qw), SI units except
-that joint angles may be in degrees (`angles="deg"`: real logs use degrees). A column not named
+that joint angles may be in degrees (`angles="deg"`: real logs use degrees; a column `q1_deg`
+says so itself). A column not named
 here is skipped, and its name returned for the report to state: real logs carry timestamps and
 the like, and a misspelt required column is still reported missing. Every problem is an
 InputError naming the file and the row (header = row 1), before anything is computed or
@@ -30,16 +31,14 @@ def read_data(path, n: int, labels: tuple[str, ...] = (), measured: tuple[str, .
         raise InputError(f"expected rad or deg, got {angles!r}", "--angles")
     skipped: list[str] = []
     Q, cols = read_poses(str(path), n, tuple(labels) + tuple(measured), optional, allowed=tuple(allowed),
-                         max_rows=max_rows, ignored=skipped)
-    if angles != "rad":
-        Q = Q.copy()
-        Q[:, list(revolute)] *= ANGLE_UNITS[angles]
+                         max_rows=max_rows, ignored=skipped, angles=angles, revolute=tuple(revolute))
     return Q, cols, skipped
 
 
-def data_csv(columns: dict) -> str:
-    """Data as CSV text (17 significant digits: reading it back gives the same floats)."""
-    return poses_csv(columns)
+def data_csv(columns: dict, degrees=()) -> str:
+    """Data as CSV text (17 significant digits: reading it back gives the same floats);
+    `degrees`: the joint columns written in degrees (`q1_deg`, read back exactly)."""
+    return poses_csv(columns, degrees)
 
 
 __all__ = ["ANGLE_UNITS", "data_csv", "read_data"]

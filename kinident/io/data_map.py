@@ -183,13 +183,11 @@ def read_mapped(spec: DataSpec, n: int, labels=(), measured=(), optional=(), rev
     extra = tuple(dict.fromkeys(c for t in reads for _, c in sources[t]))
     maybe = tuple(dict.fromkeys(c for t in allowed if t in sources for _, c in sources[t]))
     skipped: list[str] = []
-    Q, raw = read_poses(path, n, extra, optional, allowed=maybe, ignored=skipped, joints=names, max_rows=max_rows)
     unit = spec.units.get("joints", angles)
     if unit not in ANGLE_UNITS:
         raise InputError(f"expected rad or deg, got {unit!r}", "--angles")
-    if unit != "rad":
-        Q = Q.copy()
-        Q[:, list(revolute)] *= ANGLE_UNITS[unit]
+    Q, raw = read_poses(path, n, extra, optional, allowed=maybe, ignored=skipped, joints=names, max_rows=max_rows,
+                        angles=unit, revolute=tuple(revolute))
     cols = {}
     for target, terms in sources.items():
         values = raw[terms[0][1]] if terms[0][0] == 1 else -raw[terms[0][1]]

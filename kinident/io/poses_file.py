@@ -1,5 +1,10 @@
 """Poses files: CSV with columns q1..qn (radians or metres), plus `group` and/or `rod`.
 
+A joint column may say its unit: `q1_deg` (degrees) or `q1_rad`; a column `q1` is in the
+reader's `angles` (radians unless the caller says degrees: `--angles deg`) for a revolute joint,
+in metres for a prismatic one. Degrees are converted exactly (angles.py), so that a file written
+in degrees (`poses_csv(..., degrees=...)`) reads back to the same radians.
+
 What a spreadsheet writes is accepted: UTF-8 with or without a byte-order mark, CRLF or LF
 line ends, quoted fields, spaces around numbers, trailing blank lines, and trailing columns
 without a name whose cells are empty. Anything ambiguous is an error naming the file and the
@@ -26,17 +31,20 @@ from contextlib import contextmanager
 import numpy as np
 
 from ..errors import InputError
+from .angles import degrees_text, radians_from_text
 from .bounds import MAX_COLUMNS, MAX_LINE_CHARS, MAX_POSES
 
 PROGRESS_ROWS = 100_000  # report progress every so many rows
 _CHUNK = 65_536  # rows per block of the growing arrays
-_JOINT = re.compile(r"q[0-9]+")  # ASCII digits: q² or q٣ are not joint columns (int() reads '٣' as 3)
+_JOINT = re.compile(r"q([0-9]+)(?:_(deg|rad))?")  # ASCII digits: q² or q٣ are not joint columns (int() reads '٣' as 3)
+ANGLES = ("rad", "deg")  # the units a joint angle column may be in
 _UNDECODED = re.compile("[\udc80-\udcff]")  # a byte that is not UTF-8, kept by errors="surrogateescape"
 
 
 def read_poses(path: str, n: int, extra: tuple[str, ...] = (), optional: tuple[int, ...] = (),
                allowed: tuple[str, ...] = (), max_rows: int | None = MAX_POSES, progress=None,
-               ignored: list | None = None, joints: tuple[str, ...] | None = None):
+               ignored: list | None = None, joints: tuple[str, ...] | None = None, angles: str = "rad",
+               revolute: tuple[int, ...] = ()):
     """Read a poses file. Returns (Q (N, n), {column: values}) for the columns in `extra`
     (required) and `allowed` (read when present). `optional` lists joint indices (0-based)
     that may be absent, e.g. a passive hinge, and then read as 0. `max_rows`: more poses are
@@ -44,12 +52,15 @@ def read_poses(path: str, n: int, extra: tuple[str, ...] = (), optional: tuple[i
     refused, unless `ignored` is a list: then such columns are skipped (not parsed) and their
     names appended to it (measured-data logs carry timestamps and the like). `joints`: the
     names of the n joint columns when they are not q1..qn (a data file mapped by name).
+    `revolute` lists the joint indices (0-based) that are angles: their columns are in `angles`
+    (rad or deg) unless named `qK_deg` or `qK_rad`; Q comes back in SI (radians, metres).
 
     Every problem is an InputError naming the file and the row.
     """
     path = str(path)
     with _rows(path) as reader:
-        return _read(reader, path, n, extra, optional, allowed, max_rows, progress, ignored, joints)
+        return _read(reader, path, n, extra, optional, allowed, max_rows, progress, ignored, joints, angles,
+                     frozenset(revolute))
 
 
 def read_header(path) -> list[str]:
@@ -129,19 +140,16 @@ def _header(reader, path: str) -> list[str]:
     return header
 
 
-def _read(reader, path, n, extra, optional, allowed, max_rows, progress, ignored, joints):
+def _read(reader, path, n, extra, optional, allowed, max_rows, progress, ignored, joints, angles, revolute):
+    if angles not in ANGLES:
+        raise InputError(f"expected rad or deg, got {angles!r}", "--angles")
     header = _header(reader, path)
     at1 = f"{path}: row {reader.line_num}"
     want = [f"q{i + 1}" for i in range(n)] if joints is None else list(joints)
     expected = f"q1..q{n}" if joints is None else ", ".join(want)
+    degrees = set(revolute) if angles == "deg" else set()
     if joints is None:
-        odd = next((c for c in header if c[:1] == "q" and c[1:].isdigit() and not _JOINT.fullmatch(c)), None)
-        if odd is not None:  # q² or q٣: a joint column spelt with a digit that is not 0-9
-            raise InputError(f"column {odd!r} names a joint with a digit that is not 0-9; the joint columns are "
-                             f"q1..q{n}", at1)
-        qcols = [c for c in header if _JOINT.fullmatch(c)]
-        if len(qcols) > n or any(not 1 <= int(c[1:]) <= n for c in qcols):
-            raise InputError(f"wrong joint columns: {', '.join(qcols)} for a {n}-joint model (expected q1..q{n})", at1)
+        want, degrees = _joint_columns(header, n, revolute, degrees, at1)
     missing = [c for k, c in enumerate(want) if c not in header and k not in optional]
     if missing:
         raise InputError(f"missing column(s) {', '.join(missing)}; expected {expected}"
@@ -158,7 +166,8 @@ def _read(reader, path, n, extra, optional, allowed, max_rows, progress, ignored
         cols = expected + "".join(f", {c}" for c in (*extra, *allowed))
         raise InputError(f"column {unknown[0]!r} is not used here (the columns are {cols})", at1)
     pos = {c: k for k, c in enumerate(header) if c}  # the columns are distinct (checked above)
-    qpos = [(k, pos[c]) for k, c in enumerate(want) if c in pos]
+    qpos = [(k, pos[c]) for k, c in enumerate(want) if c in pos and k not in degrees]
+    dpos = [(k, pos[c]) for k, c in enumerate(want) if c in pos and k in degrees]
     cpos = [(c, pos[c]) for c in (*extra, *allowed) if c in pos]
     width = len(header)
     named_width = max(k for k, h in enumerate(header) if h) + 1
@@ -183,6 +192,9 @@ def _read(reader, path, n, extra, optional, allowed, max_rows, progress, ignored
             raise InputError(f"more than {max_rows:,} poses; this tool takes at most {max_rows:,}", f"{path}: row {r}")
         for k, j in qpos:
             Q[fill, k] = _number(row[j], path, r, want[k])
+        for k, j in dpos:  # degrees: checked as numbers, then converted exactly
+            _number(row[j], path, r, want[k])
+            Q[fill, k] = radians_from_text(row[j])
         for c, j in cpos:
             C[c][fill] = _number(row[j], path, r, c)
         fill += 1
@@ -199,6 +211,38 @@ def _read(reader, path, n, extra, optional, allowed, max_rows, progress, ignored
     Q = np.concatenate([*blocks, Q[:fill]])
     cols = {c: np.concatenate([*cblocks[c], C[c][:fill]]) for c in C}
     return Q, cols
+
+
+def _joint_columns(header, n: int, revolute, degrees: set, at1: str) -> tuple[list[str], set]:
+    """(the joint column of each joint, the joints read in degrees) of a file with q-named
+    joint columns: `qK`, or `qK_deg` / `qK_rad` saying their own unit (one of them per joint)."""
+    digits = [c.split("_", 1)[0][1:] for c in header]
+    odd = next((c for c, d in zip(header, digits) if c[:1] == "q" and d.isdigit() and not d.isascii()), None)
+    if odd is not None:  # q² or q٣: a joint column spelt with a digit that is not 0-9
+        raise InputError(f"column {odd!r} names a joint with a digit that is not 0-9; the joint columns are "
+                         f"q1..q{n}", at1)
+    found = [(c, _JOINT.fullmatch(c)) for c in header]
+    qcols = [(c, int(m.group(1)), m.group(2)) for c, m in found if m]
+    seen: dict[int, str] = {}
+    for c, k, _ in qcols:
+        if k in seen:
+            raise InputError(f"joint {k} is given twice ({seen[k]} and {c})", at1)
+        seen[k] = c
+    if len(qcols) > n or any(not 1 <= k <= n for _, k, _ in qcols):
+        names = ", ".join(c for c, _, _ in qcols)
+        raise InputError(f"wrong joint columns: {names} for a {n}-joint model (expected q1..q{n})", at1)
+    want = [f"q{i + 1}" for i in range(n)]
+    degrees = set(degrees)
+    for c, k, unit in qcols:
+        want[k - 1] = c
+        if unit is not None and k - 1 not in revolute:
+            raise InputError(f"column {c!r}: joint {k} is not revolute (a prismatic joint is in metres: name it "
+                             f"q{k})", at1)
+        if unit == "deg":
+            degrees.add(k - 1)
+        elif unit == "rad":
+            degrees.discard(k - 1)
+    return want, degrees
 
 
 def _short(text: str) -> str:
@@ -224,17 +268,21 @@ def check_candidates_differ(Q, where: str) -> None:
                          "give candidate poses that differ", where)
 
 
-def poses_csv(columns) -> str:
+def poses_csv(columns, degrees=()) -> str:
     """Poses as CSV text, from a mapping column -> values (q1..qn, group, rod) or an (N, n)
-    array of joint values. Floats are written with 17 significant digits, so that reading the
-    file back gives the same floats; `group` is written as whole numbers."""
+    array of joint values, SI. Floats are written with 17 significant digits, so that reading
+    the file back gives the same floats; `group` is written as whole numbers. `degrees`: the
+    columns (radians) to write in degrees, named `qK_deg` so that the file says its unit, with
+    the digits that read back to the same radians (angles.py)."""
     if not isinstance(columns, dict):
         Q = np.atleast_2d(np.asarray(columns, dtype=float))
         columns = {f"q{i + 1}": Q[:, i] for i in range(Q.shape[1])}
+    degrees = set(degrees)
     head = list(columns)
     n = len(next(iter(columns.values()))) if columns else 0
-    out = [",".join(head)]
+    out = [",".join(f"{c}_deg" if c in degrees else c for c in head)]
     for k in range(n):
-        out.append(",".join(str(int(columns[c][k])) if c == "group" else repr(float(columns[c][k]) + 0.0)
+        out.append(",".join(str(int(columns[c][k])) if c == "group" else
+                            degrees_text(columns[c][k]) if c in degrees else repr(float(columns[c][k]) + 0.0)
                             for c in head))
     return "\n".join(out) + "\n"

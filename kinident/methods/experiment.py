@@ -20,6 +20,7 @@ from ..model import Family, Parameter, Robot, Unit, convert, lookup
 from ..model.robot import CONVENTIONS
 from .attach import MAX_POSES, attach_poses, check_count, validated
 from .base import Method, MethodJacobian
+from .cell import Cell, cell_of, draw_inside, parse_limits, parse_workspace, with_limits
 from .options import MAX_LENGTH, Options
 from .registry import build_options, get_method
 
@@ -27,8 +28,9 @@ POSE_CHUNK = 8192  # poses made per IK batch: bounds its memory (~30 MB) and let
 
 # The keyword arguments of `experiment` that say how the model is built (`plan`) and which
 # attach its poses (`attach_poses`): the convenience forms of the algorithms split on them.
-PLAN_KEYS = ("fix", "seed", "convention", "gains", "compliance", "tip", "root", "noise", "prior", "repeatability")
-POSE_KEYS = ("poses", "poses_file", "group", "rod", "rows_of", "progress")
+PLAN_KEYS = ("fix", "seed", "convention", "gains", "compliance", "tip", "root", "noise", "prior", "repeatability",
+             "limits", "workspace")
+POSE_KEYS = ("poses", "poses_file", "group", "rod", "rows_of", "angles", "progress")
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -53,6 +55,7 @@ class Experiment:
     prior: Sizes = field(default_factory=lambda: sizes(DEFAULT_PRIOR, "--errors"))  # the robot's errors
     repeatability: float = 0.0  # m, the RMS of the robot's return error (a floor no model removes)
     source: str = ""  # where the poses came from
+    cell: Cell = field(default_factory=Cell)  # --limits (already in the model's joints) and --workspace
     notes: tuple[str, ...] = ()
     warnings: tuple[str, ...] = field(default=())
 
@@ -115,7 +118,16 @@ class Experiment:
 
     def make_poses(self, count: int, rng: np.random.Generator, progress=None) -> "Experiment":
         """The experiment at `count` valid random poses, made by the method in batches of
-        POSE_CHUNK (the same poses as one batch when count <= POSE_CHUNK)."""
+        POSE_CHUNK (the same poses as one batch when count <= POSE_CHUNK), within the model's
+        joint limits (--limits included) and, with a --workspace, with their tips inside it
+        (rejection sampling, cell.py)."""
+        if self.cell.workspace and count:
+            Q, g, r = draw_inside(self, count, lambda k: self._draw(k, rng, progress))
+        else:
+            Q, g, r = self._draw(count, rng, progress)
+        return replace(self, Q=Q, group=g, rod=r)
+
+    def _draw(self, count: int, rng: np.random.Generator, progress=None):
         parts = []
         for start in range(0, count, POSE_CHUNK):
             k = min(POSE_CHUNK, count - start)
@@ -123,22 +135,22 @@ class Experiment:
                 progress(f"making poses: {start:,} of {count:,}")
             parts.append(self.method.make_poses(self, k, rng))
         if not parts:
-            return replace(self, Q=np.zeros((0, self.model.n)), group=np.zeros(0, dtype=int), rod=np.zeros(0))
-        Q, g, r = (np.concatenate([p[i] for p in parts]) for i in range(3))
-        return replace(self, Q=Q, group=g, rod=r)
+            return np.zeros((0, self.model.n)), np.zeros(0, dtype=int), np.zeros(0)
+        return tuple(np.concatenate([p[i] for p in parts]) for i in range(3))
 
     def with_random_poses(self, count: int, progress=None, seed: int | None = None) -> "Experiment":
         """The experiment at `count` valid random poses drawn from `seed` (default its own)."""
         seed = self.seed if seed is None else check_seed(seed)
         rng = np.random.default_rng(seed)
-        return replace(self.make_poses(count, rng, progress), source=f"{count} random valid poses (seed {seed})")
+        within = f" within the cell ({self.cell.describe(self.robot)})" if self.cell else ""
+        return replace(self.make_poses(count, rng, progress), source=f"{count} random valid poses (seed {seed}){within}")
 
     @property
     def setup(self) -> dict:
         """The `plan` arguments that rebuild this experiment's model on `self.robot` (whose
         convention, gains and compliance are already applied)."""
         return dict(fix=self.fixed or None, seed=self.seed, noise=self.noise, prior=self.prior,
-                    repeatability=self.repeatability)
+                    repeatability=self.repeatability, **self.cell.given())
 
     def prior_sd(self, names) -> np.ndarray:
         """(p,) the tolerance prior's sd (SI) of model parameters `names`: the prior's size for
@@ -176,10 +188,14 @@ class Experiment:
         cols.update(self.method.file_labels(self))
         return cols
 
+    def angle_columns(self) -> list[str]:
+        """The joint columns of `file_columns` that are angles (revolute joints)."""
+        return [f"q{i + 1}" for i, j in enumerate(self.model.joints) if j.type == "R" and not j.passive]
+
 
 def plan(robot, method=None, options=None, *, fix=None, seed: int = 0, convention: str | None = None,
          gains: bool = False, compliance: bool = False, tip: str | None = None, root: str | None = None,
-         noise=None, prior=None, repeatability=None) -> Experiment:
+         noise=None, prior=None, repeatability=None, limits=None, workspace=None) -> Experiment:
     """The experiment before its poses (N = 0): robot, method, options, known parameters, the
     model, the unknowns and the settings, all validated. `experiment` adds the poses."""
     robot = prepare_robot(robot, convention, gains, compliance, tip, root)
@@ -189,7 +205,9 @@ def plan(robot, method=None, options=None, *, fix=None, seed: int = 0, conventio
                          "--method")
     opts = build_options(m, options)
     seed = check_seed(seed)
-    mm = m.model(robot, opts)
+    lim = parse_limits(limits, robot)
+    workspace = parse_workspace(workspace)
+    mm = m.model(with_limits(robot, lim), opts)  # derived settings (a point, a plane) within the limits
     fixed = parse_fix(fix, mm.robot, mm.computed)
     notes = list(mm.notes)
     for name, value in fixed.items():
@@ -203,13 +221,15 @@ def plan(robot, method=None, options=None, *, fix=None, seed: int = 0, conventio
                       Q=np.zeros((0, model.n)), group=np.zeros(0, dtype=int), rod=np.zeros(0), seed=seed,
                       noise=None if noise is None else noise_sizes(noise, model.reach),
                       prior=sizes(DEFAULT_PRIOR if prior is None else prior, "--errors"),
-                      repeatability=_repeatability(repeatability, robot), notes=tuple(notes))
+                      repeatability=_repeatability(repeatability, robot), notes=tuple(notes),
+                      cell=cell_of(robot, model, lim, workspace))
 
 
 def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=None, rod=None,
                poses_file=None, seed: int = 0, convention: str | None = None, gains: bool = False,
                compliance: bool = False, tip: str | None = None, root: str | None = None, noise=None,
-               prior=None, repeatability=None, rows_of: str | None = None, progress=None) -> Experiment:
+               prior=None, repeatability=None, limits=None, workspace=None, angles: str = "rad",
+               rows_of: str | None = None, progress=None) -> Experiment:
     """Build and validate an experiment.
 
     `robot`: a `Robot`, a built-in name, a YAML path, or a URDF path with the chain from `root` to
@@ -221,16 +241,24 @@ def experiment(robot, method=None, options=None, *, fix=None, poses=None, group=
     noise ("20um" or "20um,0.01deg"; None: estimated from the residual where needed). `prior`:
     how far the real robot may be from nominal ("1mm,0.1deg", the default). `repeatability`: the
     RMS of the robot's return error ("0.1mm"; default the robot file's `defaults: repeatability`,
-    else 0), a floor of the predicted accuracy. `poses`: a count of
-    random valid poses (default: the method's) or an (N, n) array with optional `group`/`rod`;
-    or `poses_file`. Poses given are checked against the method (`Method.check_poses`): a gross
+    else 0), a floor of the predicted accuracy. `limits`: joint limits of the cell, narrower than
+    the robot's own: {joint (q1..qn or its name): (lower, upper) in SI} or the command line's text
+    ("q1=-170:170,elbow_joint=-90:45", in the robot file's units unless a bound says deg, rad, mm
+    or m). `workspace`: constraints on the measured tip ("box:xmin,xmax,ymin,ymax,zmin,zmax",
+    "ball:cx,cy,cz,r", "z>=0.1", "x+y<=1.2"; metres unless a unit is given), one or a list.
+    Random poses are drawn inside both; given poses that leave them are used, with a warning.
+    `poses`: a count of random valid poses (default: the method's) or an (N, n) array with
+    optional `group`/`rod`; or `poses_file` (joint columns in `angles`, rad or deg, unless
+    named q1_deg or q1_rad). Poses given are checked against the method (`Method.check_poses`): a gross
     mismatch in a poses file is an error naming the file; anything less, or in an array, a
     warning. `progress`: a callable taking a short message, called while the poses are made or
     read. `rows_of`: the file an array of poses was read from, so that errors name its rows.
     """
     exp = plan(robot, method, options, fix=fix, seed=seed, convention=convention, gains=gains,
-               compliance=compliance, tip=tip, root=root, noise=noise, prior=prior, repeatability=repeatability)
-    return attach_poses(exp, poses, poses_file=poses_file, group=group, rod=rod, rows_of=rows_of, progress=progress)
+               compliance=compliance, tip=tip, root=root, noise=noise, prior=prior, repeatability=repeatability,
+               limits=limits, workspace=workspace)
+    return attach_poses(exp, poses, poses_file=poses_file, group=group, rod=rod, rows_of=rows_of, angles=angles,
+                        progress=progress)
 
 
 def split_setup(setup: dict) -> tuple[dict, dict]:

@@ -14,7 +14,7 @@ from ..analysis.rank import RTOL
 from ..analysis.wording import estimated_text
 from ..design import CRITERIA, SOURCES, Selection, criterion_curve
 from .analysis_report import note_text, status_text
-from .selection_report import pose_rows
+from .selection_report import context_lines, pose_rows
 from .plots import analysis_figures, png_bytes, selection_figures
 
 STYLE = """
@@ -182,7 +182,8 @@ def selection_html(sel: Selection) -> str:
     body += [f"<li>chosen: {d['count']} poses maximising {_e(d['criterion'])}</li>",
              f"<li>the identifiable set: {len(d['base_parameters'])} parameters ({_e(base)})</li>",
              f"<li>rank of the chosen poses on it: {d['rank']} of {len(d['base_parameters'])}</li>",
-             f"<li>smallest number of poses for full rank: {d['min_poses']}{_e(proved)}</li>", "</ul>",
+             f"<li>smallest number of poses for full rank: {d['min_poses']}{_e(proved)}</li>",
+             *(f"<li>{_e(line)}</li>" for line in context_lines(sel)), "</ul>",
              "<h2>Observability indices</h2>",
              table_html(["Index", "Chosen", f"Median of {d['random_sets']} random sets", "Best random", "What it measures"],
                     [[k, _fmt(d["indices"][k]), _fmt(d["random_median"][k]), _fmt(d["random_best"][k]), SOURCES[k]]

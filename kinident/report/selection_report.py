@@ -31,7 +31,11 @@ def to_csv(sel: Selection) -> str:
     and each chosen pose one row (pose_k: candidate, then the joint values, group/rod)."""
     rows = []
     for k, v in sel.to_dict().items():
-        if k == "poses":
+        if k == "cell":
+            rows += [[f"cell_limits_{q}", f"{lo!r} {hi!r}"] for q, (lo, hi) in v["limits"].items()]
+            rows += [[f"cell_workspace_{n}", c["text"]] for n, c in enumerate(v["workspace"], start=1)]
+            rows.append(["cell_note", _cell(v["note"])])
+        elif k == "poses":
             for n, pose in enumerate(v, start=1):
                 rest = [f"{c}={pose[c]}" for c in pose if c not in ("candidate", "q")]
                 rows.append([f"pose_{n}", " ".join([str(pose["candidate"]), *(repr(q) for q in pose["q"]), *rest])])
@@ -73,6 +77,28 @@ def pose_rows(sel: Selection) -> tuple[list, list]:
     return head, rows
 
 
+def context_lines(sel: Selection) -> list[str]:
+    """The cell the poses were drawn in (when one was given) and their measuring order."""
+    d, e = sel.to_dict(), sel.experiment
+    out = []
+    if e.cell and e.cell.describe(e.robot) not in d["candidates"]:  # random candidates say it already
+        out.append(f"the cell: {e.cell.describe(e.robot)}")
+    if d["cell"]["note"]:
+        out.append(d["cell"]["note"])
+    t = d["tour"]
+    if t is not None:
+        unit = f" {t['unit']}"
+        home = f"home ({t['home']})" if t["home"] == "zeros" else f"home {t['home']}"
+        if d["order"] == "tour":
+            out.append(f"measuring order: a joint-space tour from {home}, {_fmt(t['length'])}{unit} against "
+                       f"{_fmt(t['length_selection_order'])}{unit} in candidate order (nearest neighbour, then 2-opt; "
+                       f"{t['metric']})")
+        else:
+            out.append(f"measuring order: ascending candidate number, {_fmt(t['length'])}{unit} from {home} "
+                       f"({t['metric']}; --pose-order tour gives a shorter path)")
+    return out
+
+
 def to_markdown(sel: Selection) -> str:
     d = sel.to_dict()
     symbols = {p.name: p.symbol for p in sel.experiment.model.parameters}
@@ -89,7 +115,8 @@ def to_markdown(sel: Selection) -> str:
     proved = " (the minimum)" if d["min_poses"] == d["min_poses_lower_bound"] else \
         f" (greedy; no fewer than {d['min_poses_lower_bound']} can)"
     out.append(f"- smallest number of poses for full rank: {d['min_poses']}{proved}")
-    out.append(f"- chosen candidates (0-based): {' '.join(str(i) for i in d['chosen'])}")
+    out.append(f"- chosen candidates (0-based, in measuring order): {' '.join(str(i) for i in d['chosen'])}")
+    out += [f"- {line}" for line in context_lines(sel)]
     if sel.poses_file:
         out.append(f"- the chosen poses (a poses file for `identify analyze --poses-file`): {sel.poses_file}")
     out += ["", fitted_table(["index", "chosen", f"median of {d['random_sets']} random sets", "best random",
@@ -120,10 +147,11 @@ def to_markdown(sel: Selection) -> str:
         out += ["", f"Warning: {w}"]
     if not sel.poses_file:
         out += ["", "## The chosen poses", "", poses_table(sel), "",
-                "Write them as a poses file with `--poses-out FILE` (SI: radians or metres, 17 digits)."]
+                "Write them as a poses file with `--poses-out FILE` (SI: radians or metres, 17 digits; "
+                "`--angles deg`: degrees that read back exactly)."]
     return "\n".join(out) + "\n"
 
 
 FORMATS = {"md": to_markdown, "csv": to_csv, "json": to_json}
 
-__all__ = ["FORMATS", "pose_rows", "poses_table", "to_csv", "to_json", "to_markdown"]
+__all__ = ["FORMATS", "context_lines", "pose_rows", "poses_table", "to_csv", "to_json", "to_markdown"]
