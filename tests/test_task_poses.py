@@ -52,6 +52,16 @@ def test_a_file_and_an_array_agree_and_a_task_near_the_data_predicts_better(tmp_
     assert f["chosen_rms"] < _prediction(exp)["chosen_rms"]
 
 
+def test_task_poses_in_degree_columns_read_back_to_the_same_radians(tmp_path):
+    exp = kinident.experiment("ur5", "position", poses=30, **SETUP)
+    near = exp.Q[:10] + 0.01
+    path = tmp_path / "task_deg.csv"
+    path.write_text(poses_csv(near, degrees=[f"q{i + 1}" for i in range(6)]), encoding="utf-8")
+    assert "q1_deg" in path.read_text(encoding="utf-8").splitlines()[0]
+    task = kinident.experiment("ur5", "position", poses=exp.Q, task_poses=str(path), **SETUP)
+    assert np.array_equal(task.task_poses, near)  # degrees written so that they read back bit for bit
+
+
 def test_the_cli_reports_where_it_judged(tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
     exp = kinident.experiment("ur5", "position", poses=8, seed=1)
