@@ -188,3 +188,30 @@ def test_min_of_candidates_one_pose_can_serve(tmp_path, monkeypatch, capsys):
                           "--format", "json"], capsys)
     assert code == 0, err
     assert json.loads(out)["count"] == 1
+
+
+def test_a_regular_file_with_too_many_rows_is_refused_before_it_is_parsed(tmp_path, monkeypatch):
+    """The line-end scan (poses_file.check_row_count) refuses a regular file beyond the bound
+    without parsing a row (the parser is replaced by one that fails if reached); at the bound,
+    with trailing blank rows, or with a blank line inside (left to the parser, which names it),
+    the file is parsed as before."""
+    from kinident import InputError
+    from kinident.io import poses_file, read_poses
+
+    path = tmp_path / "rows.csv"
+    path.write_text(H6 + "\n" + (ROW + "\n") * 1001, encoding="utf-8")
+
+    def no_parse(*a, **k):
+        raise AssertionError("parsed")
+
+    with monkeypatch.context() as m:
+        m.setattr(poses_file, "_read", no_parse)
+        with pytest.raises(InputError, match=r"rows.csv: 1,001 rows of poses; this tool takes at most 1,000"):
+            read_poses(str(path), 6, max_rows=1000)
+    path.write_text(H6 + "\r\n" + (ROW + "\r\n") * 999 + ROW + "\r\n \r\n,,,,,\r\n\r\n", encoding="utf-8")
+    assert read_poses(str(path), 6, max_rows=1000)[0].shape == (1000, 6)  # exactly the bound, blank rows after
+    path.write_text(H6 + "\n" + ROW, encoding="utf-8")  # no line end after the last row
+    assert read_poses(str(path), 6, max_rows=1)[0].shape == (1, 6)
+    path.write_text(H6 + "\n" + (ROW + "\n") * 3 + "\n" + (ROW + "\n") * 3, encoding="utf-8")
+    with pytest.raises(InputError, match=r"rows.csv: row 5: blank line between poses"):
+        read_poses(str(path), 6, max_rows=5)

@@ -16,7 +16,9 @@ themselves (8 bytes per value), not the text.
 Reading is bounded at every step, so that no input can take the memory or the time before it
 is refused: a regular file or a pipe only (not /dev/zero nor another device), lines of at most
 MAX_LINE_CHARS, a header of at most MAX_COLUMNS columns (and the checks of its columns linear
-in their number), rows up to `max_rows` (refused at the first row beyond it).
+in their number), rows up to `max_rows`: a regular file is first scanned for its line ends
+(bytes.count, about 1 GB/s), so that one with too many rows is refused before it is parsed;
+a pipe is refused at the first row beyond the bound.
 """
 from __future__ import annotations
 
@@ -58,6 +60,8 @@ def read_poses(path: str, n: int, extra: tuple[str, ...] = (), optional: tuple[i
     Every problem is an InputError naming the file and the row.
     """
     path = str(path)
+    if max_rows is not None:
+        check_row_count(path, max_rows)
     with _rows(path) as reader:
         return _read(reader, path, n, extra, optional, allowed, max_rows, progress, ignored, joints, angles,
                      frozenset(revolute))
@@ -100,6 +104,55 @@ def check_readable(path: str) -> None:
         raise InputError("is a folder; give a CSV file", path)
     if not (stat.S_ISREG(mode) or stat.S_ISFIFO(mode)):
         raise InputError("not a regular file or a pipe (a device or a socket); give a CSV file", path)
+
+
+SCAN_BYTES = 1 << 23  # the line-end scan reads 8 MiB at a time
+_TRAILING = b" \t\r\n,"  # bytes of the trailing blank rows a spreadsheet leaves (allowed)
+
+
+def check_row_count(path: str, max_rows: int) -> None:
+    """Refuse a regular file with more than `max_rows` poses before parsing it (the parser
+    would spend ~5 µs a row to reach the bound). Rows are the line ends up to the file's last
+    byte of content (trailing blank rows are allowed), less the header. A file with an empty
+    line inside is left to the parser, which names that line; a pipe cannot be read twice and is
+    bounded while it is parsed."""
+    try:
+        if not stat.S_ISREG(os.stat(path).st_mode):
+            return
+        with open(path, "rb") as fh:
+            end = _content_end(fh)
+            lines, inner_blank, last = 0, False, b""
+            fh.seek(0)
+            left = end
+            while left > 0:
+                block = fh.read(min(SCAN_BYTES, left))
+                if not block:
+                    break
+                left -= len(block)
+                lines += block.count(b"\n")
+                joined = last + block
+                inner_blank = inner_blank or b"\n\n" in joined or b"\n\r\n" in joined
+                last = block[-2:]
+    except OSError:
+        return  # the reader reports it, naming the file
+    rows = lines + (end > 0) - 1  # the last row of content need not end its line
+    if rows > max_rows and not inner_blank:
+        raise InputError(f"{rows:,} rows of poses; this tool takes at most {max_rows:,} (refused before reading them)",
+                         path)
+
+
+def _content_end(fh) -> int:
+    """The offset after the file's last byte that is not a trailing blank (space, tab, line end
+    or the commas of empty cells)."""
+    end = fh.seek(0, os.SEEK_END)
+    while end > 0:
+        start = max(0, end - 4096)
+        fh.seek(start)
+        tail = fh.read(end - start).rstrip(_TRAILING)
+        if tail:
+            return start + len(tail)
+        end = start
+    return 0
 
 
 def _lines(fh, path: str):
