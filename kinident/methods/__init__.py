@@ -1,6 +1,7 @@
 """Layer 4, measurement methods: one module per method behind the interface in `base.py`
 (options, model, rows, residual, Jacobian, valid poses), the typed observations, and the front
-door that builds an `Experiment` (`experiment.py`). A new method goes in its own module and
+door that builds an `Experiment` (`experiment.py`), with its poses (`attach.py`), its cell
+(`cell.py`, `limits.py`) and its task poses (`task.py`). A new method goes in its own module and
 into `registry.METHODS`."""
 from .base import Method, MethodJacobian, MethodModel
 from .attach import MAX_POSES, attach_file_rows, attach_poses, attach_poses_file

@@ -18,11 +18,12 @@ from ..io import load_robot
 from ..io.quantities import DEFAULT_PRIOR, Noise, Sizes, noise_sizes, sizes
 from ..model import Family, Parameter, Robot, Unit, convert, lookup
 from ..model.robot import CONVENTIONS
-from .attach import LIMIT_SLACK, MAX_POSES, attach_poses, check_count, validated
+from .attach import MAX_POSES, attach_poses, check_count, validated
 from .base import Method, MethodJacobian
 from .cell import Cell, cell_of, draw_inside, parse_limits, parse_workspace, with_limits
 from .options import MAX_LENGTH, Options
 from .registry import build_options, get_method
+from .task import task_configurations
 
 POSE_CHUNK = 8192  # poses made per IK batch: bounds its memory (~30 MB) and lets Ctrl-C and progress in
 
@@ -289,38 +290,6 @@ def as_experiment(exp, method, options, setup: dict, **pose_defaults) -> Experim
         if pose_kw.get(k) is None and pose_kw.get("poses_file") is None:
             pose_kw[k] = v
     return attach_poses(plan(exp, method, options, **plan_kw), **pose_kw)
-
-
-def task_configurations(value, model: Robot) -> dict:
-    """The Experiment fields of `task_poses`: None (random configurations), an (V, n) array
-    (SI) or a poses file (q1..qn, rad or m, or q1_deg in degrees; any other column is skipped, so that a poses file
-    written for another experiment serves). Passive joints (a door's hinge) are taken at 0, as
-    the random configurations take them; every value must lie within the joint limits."""
-    if value is None:
-        return {}
-    passive = [i for i, j in enumerate(model.joints) if j.passive]
-    if isinstance(value, (str, bytes)) or hasattr(value, "__fspath__"):
-        from ..io.poses_file import read_poses
-
-        path = str(value)
-        revolute = tuple(i for i, j in enumerate(model.joints) if j.type == "R")  # q1_deg columns say degrees
-        Q, _ = read_poses(path, model.n, (), tuple(passive), max_rows=MAX_POSES, ignored=[], revolute=revolute)
-        where, source = (lambda k: f"{path}: row {k + 2}"), path
-    else:
-        Q = np.array(value, dtype=float)
-        where, source = (lambda k: f"task_poses[{k}]"), "task poses"
-        if Q.ndim != 2 or Q.shape[1] != model.n or not len(Q) or not np.all(np.isfinite(Q)):
-            raise InputError(f"expected a non-empty (V, {model.n}) array of finite joint values", "task_poses")
-    if not len(Q):
-        raise InputError("no task poses", source)
-    Q[:, passive] = 0.0
-    lim = model.limits
-    out = (Q < lim[:, 0] - LIMIT_SLACK) | (Q > lim[:, 1] + LIMIT_SLACK)
-    if out.any():
-        k, i = map(int, np.argwhere(out)[0])
-        raise InputError(f"q{i + 1} = {Q[k, i]:.6g} is outside its limits [{lim[i, 0]:.6g}, {lim[i, 1]:.6g}] "
-                         "(SI: rad or m)", where(k))
-    return {"task_poses": Q, "task_source": source}
 
 
 def _repeatability(value, robot: Robot) -> float:
