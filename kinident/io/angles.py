@@ -32,13 +32,13 @@ def degrees_text(q: float) -> str:
         return "0.0"
     exact = _CTX.multiply(Decimal(q), DEG_PER_RAD)  # Decimal(q) is q's exact binary value
     for digits in range(MIN_DIGITS, MAX_DIGITS + 1):
-        text = _plain(Context(prec=digits).plus(exact))
+        text = _decimal_text(Context(prec=digits).plus(exact))
         if radians_from_text(text) == q:
             return text
-    return _plain(Context(prec=MAX_DIGITS).plus(exact))  # not reached: 25 digits always suffice
+    return _decimal_text(Context(prec=MAX_DIGITS).plus(exact))  # not reached: 25 digits always suffice
 
 
-def _plain(d: Decimal) -> str:
+def _decimal_text(d: Decimal) -> str:
     """Decimal text as Python writes floats: no trailing zeros, an exponent only when large or small."""
     d = d.normalize(_CTX)
     if not -4 <= d.adjusted() < 16:  # as Python writes floats (repr)
