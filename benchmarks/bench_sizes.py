@@ -15,6 +15,12 @@
   plane      analyze(puma560, plane) at its default poses; target <= 0.5 s
   jacobian   jacobian(measure="pose") / fk at 10^4 poses for 12 and 30 joints, and for the PUMA at
              10^2 and 10^6 poses; target <= 2x
+  calibrate  kinident.calibrate(exp, data) for UR10 position at 100 simulated poses (the experiment
+             built once, outside the timing); target <= 0.05 s warm; and the whole process
+             `identify calibrate ur10 --method position --data DATA` against the floor; target <= 2x
+  montecarlo identify simulate puma560 --method position --monte-carlo 200 (100 poses, the four
+             solvers), whole process: wall and CPU (target: CPU about wall, one core per process),
+             then --jobs 2 (target: the same bytes as --jobs 1, and faster on 2 cores)
 
 Every figure is measured in a fresh subprocess (its peak RSS from getrusage is printed with it):
 the median of --repeat runs of the timed call after one warm-up run in the same process (the
@@ -78,27 +84,46 @@ def show(what: str, r: dict, target: float, unit: str = "s") -> None:
           f"target <= {target:g} {unit}: {verdict(r['wall'] <= target)} (CPU {verdict(r['cpu'] <= target)})")
 
 
+def run_child(cmd: list[str]) -> tuple[float, float, float, bytes, bytes, int]:
+    """(wall s, CPU s, peak RSS MiB, stdout, stderr, exit code) of one process and the processes
+    it waited for, from its own rusage (os.wait4; the output goes through temporary files so that
+    nothing reaps the child before)."""
+    import tempfile
+
+    with tempfile.TemporaryFile() as fo, tempfile.TemporaryFile() as fe:
+        t = time.perf_counter()
+        p = subprocess.Popen(cmd, cwd=ROOT, env=ENV, stdout=fo, stderr=fe)
+        _, status, ru = os.wait4(p.pid, 0)
+        wall = time.perf_counter() - t
+        p.returncode = os.waitstatus_to_exitcode(status)
+        fo.seek(0), fe.seek(0)
+        return wall, ru.ru_utime + ru.ru_stime, ru.ru_maxrss / 1024, fo.read(), fe.read(), p.returncode
+
+
+def whole_process(cmd: list[str], repeat: int) -> tuple[dict, dict]:
+    """(floor, command): median wall, CPU and the peak RSS of --repeat interleaved runs of the bare
+    `python -c "import numpy, scipy.linalg"` and of `cmd`, after one run that writes the bytecode."""
+    bare = [sys.executable, "-c", "import numpy, scipy.linalg"]
+    subprocess.run(cmd, cwd=ROOT, env=ENV, stdout=subprocess.DEVNULL, check=True)
+    runs = {0: [], 1: []}
+    for _ in range(repeat):
+        for key, c in ((0, bare), (1, cmd)):
+            runs[key].append(run_child(c)[:3])
+    return tuple({"wall": statistics.median(r[0] for r in runs[k]), "cpu": statistics.median(r[1] for r in runs[k]),
+                  "rss": max(r[2] for r in runs[k])} for k in (0, 1))
+
+
+def show_ratio(floor: dict, run: dict, target: float) -> None:
+    print(f"  floor {floor['wall']:.3f} s wall, {floor['cpu']:.3f} s CPU, peak {floor['rss']:.0f} MiB; command "
+          f"{run['wall']:.3f} s wall, {run['cpu']:.3f} s CPU, peak {run['rss']:.0f} MiB")
+    w, c = run["wall"] / floor["wall"], run["cpu"] / floor["cpu"]
+    print(f"  ratio {w:.2f} wall, {c:.2f} CPU; target <= {target:g}: {verdict(w <= target)} (CPU {verdict(c <= target)})")
+
+
 def row_main(repeat: int) -> None:
     print(f"main job: identify analyze puma560 --method fixed-point, whole process ({repeat} interleaved runs)")
     cmd = [sys.executable, "-m", "kinident", "analyze", "puma560", "--method", "fixed-point"]
-    bare = [sys.executable, "-c", "import numpy, scipy.linalg"]
-    subprocess.run(cmd, cwd=ROOT, env=ENV, stdout=subprocess.DEVNULL, check=True)  # writes the bytecode
-    times = {0: [], 1: []}
-    cpu = {0: [], 1: []}
-    for _ in range(repeat):
-        for key, c in ((0, bare), (1, cmd)):
-            r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-            t = time.perf_counter()
-            subprocess.run(c, cwd=ROOT, env=ENV, stdout=subprocess.DEVNULL, check=True)
-            times[key].append(time.perf_counter() - t)
-            r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-            cpu[key].append(r1.ru_utime + r1.ru_stime - r0.ru_utime - r0.ru_stime)
-    w0, w1 = statistics.median(times[0]), statistics.median(times[1])
-    c0, c1 = statistics.median(cpu[0]), statistics.median(cpu[1])
-    print(f"  floor {w0:.3f} s wall, {c0:.3f} s CPU; main job {w1:.3f} s wall, {c1:.3f} s CPU (peak RSS of all "
-          f"children {resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024:.0f} MiB)")
-    print(f"  ratio {w1 / w0:.2f} wall, {c1 / c0:.2f} CPU; target <= 1.5: {verdict(w1 / w0 <= 1.5)} "
-          f"(CPU {verdict(c1 / c0 <= 1.5)})")
+    show_ratio(*whole_process(cmd, repeat), 1.5)
 
 
 def row_joints(repeat: int) -> None:
@@ -171,8 +196,47 @@ def row_jacobian(repeat: int) -> None:
               f"{t_j['rss_peak_mb']:.0f} MiB; target <= 2: {verdict(ratio <= 2)} (CPU {verdict(cratio <= 2)})")
 
 
+def row_calibrate(repeat: int) -> None:
+    import tempfile
+
+    print("calibrate: UR10, position method, 100 poses simulated by identify simulate (seed 0, 20 µm noise)")
+    with tempfile.TemporaryDirectory() as tmp:
+        data = str(Path(tmp) / "data.csv")
+        subprocess.run([sys.executable, "-m", "kinident", "simulate", "ur10", "--method", "position", "--poses", "100",
+                        "--output", data], cwd=ROOT, env=ENV, check=True)
+        setup = f"import kinident\nexp = kinident.plan('ur10', 'position')\ndata = {data!r}"
+        r = child(setup, "kinident.calibrate(exp, data)", repeat, extra="len(out.estimated.names)")
+        show(f"one calibrate call, warm ({r['extra']} estimated)", r, 0.05)
+        print(f"  whole process: identify calibrate ur10 --method position --data DATA ({repeat} interleaved runs)")
+        cmd = [sys.executable, "-m", "kinident", "calibrate", "ur10", "--method", "position", "--data", data]
+        show_ratio(*whole_process(cmd, repeat), 2.0)
+
+
+def row_montecarlo(repeat: int) -> None:
+    import hashlib
+
+    print("Monte Carlo: identify simulate puma560 --method position --monte-carlo 200 --format json (one run each)")
+    digests = {}
+    for jobs in (1, 2):
+        cmd = [sys.executable, "-m", "kinident", "simulate", "puma560", "--method", "position", "--monte-carlo", "200",
+               "--format", "json"] + (["--jobs", str(jobs)] if jobs > 1 else [])
+        wall, cpu, rss, out, err, code = run_child(cmd)
+        if code:
+            print(f"  --jobs {jobs}: failed: {err.decode().strip().splitlines()[-1]}")
+            continue
+        digests[jobs] = hashlib.sha256(out).hexdigest()[:16]
+        if jobs == 1:
+            one = wall
+            print(f"  --jobs 1: {wall:.2f} s wall, {cpu:.2f} s CPU peak {rss:.0f} MiB (CPU/wall {cpu / wall:.2f}; target <= about 1: "
+                  f"{verdict(cpu / wall <= 1.1)}); report sha256 {digests[jobs]}")
+        else:
+            print(f"  --jobs {jobs}: {wall:.2f} s wall, {cpu:.2f} s CPU (all processes), peak {rss:.0f} MiB, {one / wall:.2f}x faster than --jobs 1; "
+                  f"report sha256 {digests[jobs]}: the same bytes: {verdict(digests[jobs] == digests[1])}")
+
+
 ROWS = {"main": row_main, "joints": row_joints, "million": row_million, "poses100k": row_poses100k,
-        "poses": row_poses, "plane": row_plane, "jacobian": row_jacobian}
+        "poses": row_poses, "plane": row_plane, "jacobian": row_jacobian, "calibrate": row_calibrate,
+        "montecarlo": row_montecarlo}
 
 
 def main(argv=None) -> None:
