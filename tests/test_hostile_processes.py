@@ -108,6 +108,30 @@ def test_an_interrupted_monte_carlo_leaves_no_plots_folder(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.parametrize("sig, code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_a_signal_to_a_monte_carlo_over_processes_ends_every_process(tmp_path, sig, code):
+    """Ctrl-C reaches the whole process group (the workers too), SIGTERM the main process alone:
+    either way one line, nothing written, and no worker left behind."""
+    proc = subprocess.Popen([sys.executable, "-W", "error", CLI, "simulate", "puma560", "--method", "position",
+                             "--monte-carlo", "5000", "--jobs", "2", "--output", "mc.md"], cwd=tmp_path,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
+    time.sleep(6)  # into the trials (or, on a slow machine, the start: the outcome is the same)
+    if sig == signal.SIGINT:
+        os.killpg(proc.pid, sig)
+    else:
+        proc.send_signal(sig)
+    ended(proc, code, KIND[sig], "nothing written")
+    assert list(tmp_path.iterdir()) == []
+    for _ in range(1200):  # the workers finish their trial and go; a guard of 60 s, not a timed assertion
+        try:
+            os.killpg(proc.pid, 0)
+        except ProcessLookupError:
+            return
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGKILL)
+    raise AssertionError("a worker process outlived the run")
+
+
 def run_shell(command: str, cwd) -> tuple[int, str]:
     p = subprocess.run(command, shell=True, cwd=cwd, capture_output=True, executable="/bin/bash")
     return p.returncode, p.stderr.decode()

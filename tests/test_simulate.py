@@ -126,3 +126,24 @@ def test_what_the_plane_cannot_see_is_the_floor_of_the_monte_carlo():
     assert r["floor_rms"] > 10 * r["predicted_noise_rms"]
     assert 0.7 < r["predicted_floor_rms"] / r["floor_rms"] < 1.4  # 12 trials: the RMS over trials is good to ~±20%
     assert 0.7 < r["predicted_over_observed"] < 1.4
+
+
+def test_monte_carlo_over_processes_gives_the_same_bytes(tmp_path, capsys):
+    # The trials' seeds are their indices' (SeedSequence([seed, 3, t])): the report cannot depend
+    # on how many processes ran them. --jobs 2 from an experiment file, against the command line's 1.
+    args = ["simulate", "puma560", "--method", "fixed-point", "--poses", "24", "--monte-carlo", "6", "--chosen",
+            "--candidates", "120", "--solver", "lm", "--solver", "gn", "--format", "json"]
+    assert main([*args, "--jobs", "1"]) == 0
+    one = capsys.readouterr().out
+    exp = tmp_path / "exp.yaml"
+    exp.write_text("jobs: 2\n", encoding="utf-8")
+    assert main([*args, "--config", str(exp)]) == 0
+    two = capsys.readouterr().out
+    assert one == two and len(json.loads(one)["trials_data"][0]["solvers"][0]["validation_rms"]) == 6
+
+
+def test_jobs_are_checked_and_only_for_monte_carlo(capsys):
+    assert main(["simulate", "puma560", "--method", "position", "--monte-carlo", "2", "--jobs", "0"]) == 2
+    assert capsys.readouterr().err.strip() == "identify simulate: error: --jobs: must be a whole number from 1 to 256, got 0"
+    assert main(["simulate", "puma560", "--method", "position", "--jobs", "2"]) == 2
+    assert "--jobs: only with --monte-carlo" in capsys.readouterr().err

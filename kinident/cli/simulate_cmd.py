@@ -10,6 +10,7 @@ from ..estimation import SOLVERS, MonteCarlo
 from ..estimation import montecarlo
 from ..estimation.data import data_text
 from ..estimation.simulate import perturb, simulate
+from ..estimation.trials import check_jobs
 from ..errors import InputError
 from ..io import emit
 from ..io.quantities import DEFAULT_PRIOR
@@ -32,7 +33,8 @@ def add_simulate(sub) -> None:
                        "convergence per solver and the predicted accuracy. See docs/calibration.md.",
                        epilog="examples:\n  identify simulate puma560 --method position --poses 100 --output data.csv "
                        "--truth truth.yaml\n"
-                       "  identify simulate puma560 --method fixed-point --poses 32 --monte-carlo 200 --chosen")
+                       "  identify simulate puma560 --method fixed-point --poses 32 --monte-carlo 200 --chosen\n"
+                       "  identify simulate puma560 --method position --monte-carlo 200 --jobs 2")
     add_experiment_arguments(p, noise=NOISE, noise_help="added to the simulated measurements; the true robot's "
                              "errors are drawn from N(0, e²) with e from --errors")
     p.add_argument("--angles", choices=("rad", "deg"), default="rad", help="unit of the revolute joint columns written")
@@ -43,6 +45,8 @@ def add_simulate(sub) -> None:
     p.add_argument("--chosen", action="store_true", help="also measure poses chosen by identify poses (same count) "
                    "on the same trials")
     p.add_argument("--candidates", type=int, metavar="N", help="candidates for --chosen (default 1000)")
+    p.add_argument("--jobs", type=int, metavar="N", help="with --monte-carlo: run the trials in N processes (default "
+                   "1); the report is the same for any N")
     p.add_argument("--timings", action="store_true", help="with --monte-carlo: print the wall times on stderr (the "
                    "report has none, so that the same seed gives the same bytes)")
     add_output_arguments(p, formats(MonteCarlo), output_help="write the data (or the Monte Carlo report) to this file")
@@ -64,7 +68,7 @@ def run_simulate(args) -> int:
         raise InputError("only with --monte-carlo", "--plots")
     shared = getattr(args, "config_keys", {})  # an experiment file's solver or candidates serve its other commands
     for flag, name in ((args.solver, "--solver"), (args.chosen, "--chosen"), (args.candidates, "--candidates"),
-                       (args.timings, "--timings")):
+                       (args.jobs, "--jobs"), (args.timings, "--timings")):
         if flag and name not in shared:
             raise InputError("only with --monte-carlo", name)
     rng = np.random.default_rng(np.random.SeedSequence([exp.seed, 6]))
@@ -97,6 +101,7 @@ def _monte_carlo(args, exp, target, folder) -> int:
     if args.truth:
         raise InputError("not with --monte-carlo (every trial has its own true robot)", "--truth")
     solvers = args.solver or list(SOLVERS)
+    jobs = check_jobs(1 if args.jobs is None else args.jobs)
     with Progress("identify simulate") as progress:
         chosen = None
         if args.chosen:
@@ -107,7 +112,7 @@ def _monte_carlo(args, exp, target, folder) -> int:
                                   progress=progress, **{**exp.setup, "noise": None}).experiment
         elif args.poses_file:
             chosen, exp = exp, exp.with_random_poses(exp.n_poses)
-        mc = montecarlo.run(exp, K, exp.prior, exp.noise, solvers, chosen, exp.seed, progress)
+        mc = montecarlo.run(exp, K, exp.prior, exp.noise, solvers, chosen, exp.seed, progress, jobs=jobs)
         plots = plot_outputs(folder, monte_carlo_figures(mc) if folder else {})
     emit([*plots, (render(mc, args.format), target, args.format == "json")], args.ascii)
     for w in mc.warnings[:5]:

@@ -22,6 +22,9 @@ left out leaves a systematic residual that no solver should be blamed for).
 Not worse: the trial's accuracy after calibration is at most its accuracy before (the starting
 model: nominal, with the closed-form frames) — what a user cares about, beside the solver's status.
 
+Trials run in worker processes with `jobs` > 1 (trials.py), each with its own seed, so the result
+does not depend on the number of processes.
+
 The estimated set is decided once (procedure.decide, at the nominal poses); each trial checks that
 the set still has full rank at its own poses (the scale setter aside: the prior decides it) and
 decides again when it does not.
@@ -33,6 +36,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ..blas import single_thread_blas
 from ..design.accuracy import predict_accuracy, validation_poses
 from ..io.quantities import Noise
 from ..kinematics import tool_pose
@@ -45,6 +49,7 @@ from .prior import carrier_sizes
 from .procedure import decide, fit_estimated, scale_setter
 from .simulate import perturb, simulate
 from .summary import monte_carlo_dict
+from .trials import run_trials
 
 VALIDATION_POSES = 500
 POOL = 5  # the random poses of a trial are N of POOL·N valid poses, made once
@@ -149,60 +154,27 @@ def _full_rank(exp, obs, names) -> bool:
 
 
 def run(exp, trials: int, errors, noise, solvers, chosen=None, seed: int = 0, progress=None,
-        validation_count: int = VALIDATION_POSES) -> MonteCarlo:
+        validation_count: int = VALIDATION_POSES, jobs: int = 1) -> MonteCarlo:
     """K trials on `exp`'s method and pose count (module docstring). `chosen`: an Experiment at
-    chosen poses (same method) measured on the same true robots, fitted with the first solver."""
+    chosen poses (same method) measured on the same true robots, fitted with the first solver.
+    `jobs`: worker processes for the trials (trials.py); the result does not depend on it."""
     t0 = time.perf_counter()
     exp = replace(exp, noise=Noise(*noise))  # the trials' noise, stated: every fit weighs with it
     chosen = None if chosen is None else replace(chosen, noise=exp.noise)
     N = exp.n_poses
-    QV = validation_poses(exp.model, validation_count, seed)
-    rigid = exp.method.observes is JointReadings
-    first = decide(exp, exp.simulate())
-    pool = exp.make_poses(POOL * N, np.random.default_rng(np.random.SeedSequence([seed, 8])))
+    with single_thread_blas():
+        QV = validation_poses(exp.model, validation_count, seed)
+        first = decide(exp, exp.simulate())
+        pool = exp.make_poses(POOL * N, np.random.default_rng(np.random.SeedSequence([seed, 8])))
     sets = [("random", None, list(solvers))] + ([("chosen", chosen, [solvers[0]])] if chosen is not None else [])
+    context = _Context(exp=exp, errors=errors, noise=noise, sets=sets, pool=pool, QV=QV, first=first, seed=seed,
+                       rigid=exp.method.observes is JointReadings)
     records = {name: [] for name, _, _ in sets}  # pose set -> one _SetTrial per trial
     warnings = []
-    for t in range(trials):
-        if progress:
-            progress(f"trial {t + 1}/{trials}")
-        rng = np.random.default_rng(np.random.SeedSequence([seed, 3, t]))
-        truth = perturb(exp, errors, rng)
-        for name, fixed, sv in sets:
-            base = pool.subset(np.sort(rng.choice(POOL * N, N, replace=False))) if fixed is None else fixed
-            data_exp, obs = simulate(base, truth, noise, rng, fixed_poses=fixed is not None)
-            decision = first
-            setter = scale_setter(decision.analysis)
-            if not _full_rank(data_exp, obs, [n for n in decision.parameters.names if n != setter]):
-                decision = decide(base, base.simulate())
-                warnings.append(f"trial {t + 1} ({name} poses): the estimated set lost rank and was decided again")
-            est = decision.parameters
-            prior = carrier_sizes(base, est)
-            pa = predict_accuracy(base, est.names, noise, QV, seed, samples=100, prior=prior,
-                                  repeatability=base.repeatability)  # the p95 of each trial: ±2%
-            idx = [data_exp.model.index(n) for n in est.names]
-            near = data_exp.model.values  # the held parameters where every fit holds them, the others true
-            near[idx] = truth[idx]
-            ref = fit(data_exp, obs, est.names, "lm", "linear", noise, at=(near, data_exp.unknown_values),
-                      prior=prior).solution.cost
-            clean_exp, clean = simulate(data_exp, truth, (0.0, 0.0), rng, fixed_poses=True)
-            fc = fit(clean_exp, clean, est.names, "lm", "linear", noise, at=(near, data_exp.unknown_values), prior=prior)
-            runs, before = {}, None
-            for solver in sv:
-                s0 = time.perf_counter()
-                f, _ = fit_estimated(data_exp, obs, decision, solver)
-                sec = time.perf_counter() - s0
-                if before is None:
-                    before = _rms(tool_error(f.exp, QV, f.problem.v0, truth, rigid))
-                lr = np.array([u is Unit.LENGTH for u in f.exp.row_units] * f.exp.n_poses)
-                ok = f.solution.converged and f.solution.cost <= ref * (1.0 + CONVERGED_COST) + 1e-300
-                runs[solver] = _SolverRun(converged=ok, iterations=f.solution.iterations,
-                                          fit_rms=_rms(f.residual[lr]) * f.exp.model.reach,
-                                          validation_rms=_rms(tool_error(f.exp, QV, f.values, truth, rigid)),
-                                          seconds=sec)
-            records[name].append(_SetTrial(before=before, predicted=pa.rms, predicted_p95=pa.p95,
-                                           predicted_noise=pa.noise_rms, predicted_floor=pa.floor_rms,
-                                           floor=_rms(tool_error(fc.exp, QV, fc.values, truth, rigid)), runs=runs))
+    for trial_sets, trial_warnings in run_trials(_trial, context, trials, jobs, progress):
+        for name, record in trial_sets.items():
+            records[name].append(record)
+        warnings += trial_warnings
     out_sets = []
     for name, fixed, sv in sets:
         rec = records[name]
@@ -218,9 +190,70 @@ def run(exp, trials: int, errors, noise, solvers, chosen=None, seed: int = 0, pr
                                       floor_rms=field_of("floor")))
     est = first.parameters
     return MonteCarlo(robot=exp.model.name, method=exp.method.name, trials=trials, poses=N, errors=errors,
-                      noise=tuple(noise), seed=seed, validation_poses=validation_count, rigid=rigid,
+                      noise=tuple(noise), seed=seed, validation_poses=validation_count, rigid=context.rigid,
                       estimated=est.names, regroupings=tuple(g.text for g in est.regroupings), sets=out_sets,
                       seconds=time.perf_counter() - t0, warnings=warnings, angle_rows=Unit.ANGLE in exp.row_units)
+
+
+@dataclass(frozen=True, kw_only=True)
+class _Context:
+    """What every trial shares: made once, sent once to each worker process."""
+
+    exp: object
+    errors: object
+    noise: tuple
+    sets: list  # (name, fixed experiment or None, solvers)
+    pool: object  # the valid poses the random pose sets are drawn from
+    QV: np.ndarray  # the validation configurations
+    first: object  # the decision at the nominal poses
+    seed: int
+    rigid: bool
+
+
+def _trial(c: _Context, t: int) -> tuple[dict, list[str]]:
+    """Trial t (its draws from SeedSequence([seed, 3, t]) alone): pose set name -> _SetTrial, and
+    its warnings."""
+    exp, noise, QV, rigid = c.exp, c.noise, c.QV, c.rigid
+    N = exp.n_poses
+    rng = np.random.default_rng(np.random.SeedSequence([c.seed, 3, t]))
+    truth = perturb(exp, c.errors, rng)
+    out, warnings = {}, []
+    for name, fixed, sv in c.sets:
+        base = c.pool.subset(np.sort(rng.choice(POOL * N, N, replace=False))) if fixed is None else fixed
+        data_exp, obs = simulate(base, truth, noise, rng, fixed_poses=fixed is not None)
+        decision = c.first
+        setter = scale_setter(decision.analysis)
+        if not _full_rank(data_exp, obs, [n for n in decision.parameters.names if n != setter]):
+            decision = decide(base, base.simulate())
+            warnings.append(f"trial {t + 1} ({name} poses): the estimated set lost rank and was decided again")
+        est = decision.parameters
+        prior = carrier_sizes(base, est)
+        pa = predict_accuracy(base, est.names, noise, QV, c.seed, samples=100, prior=prior,
+                              repeatability=base.repeatability)  # the p95 of each trial: ±2%
+        idx = [data_exp.model.index(n) for n in est.names]
+        near = data_exp.model.values  # the held parameters where every fit holds them, the others true
+        near[idx] = truth[idx]
+        ref = fit(data_exp, obs, est.names, "lm", "linear", noise, at=(near, data_exp.unknown_values),
+                  prior=prior).solution.cost
+        clean_exp, clean = simulate(data_exp, truth, (0.0, 0.0), rng, fixed_poses=True)
+        fc = fit(clean_exp, clean, est.names, "lm", "linear", noise, at=(near, data_exp.unknown_values), prior=prior)
+        runs, before = {}, None
+        for solver in sv:
+            s0 = time.perf_counter()
+            f, _ = fit_estimated(data_exp, obs, decision, solver)
+            sec = time.perf_counter() - s0
+            if before is None:
+                before = _rms(tool_error(f.exp, QV, f.problem.v0, truth, rigid))
+            lr = np.array([u is Unit.LENGTH for u in f.exp.row_units] * f.exp.n_poses)
+            ok = f.solution.converged and f.solution.cost <= ref * (1.0 + CONVERGED_COST) + 1e-300
+            runs[solver] = _SolverRun(converged=ok, iterations=f.solution.iterations,
+                                      fit_rms=_rms(f.residual[lr]) * f.exp.model.reach,
+                                      validation_rms=_rms(tool_error(f.exp, QV, f.values, truth, rigid)),
+                                      seconds=sec)
+        out[name] = _SetTrial(before=before, predicted=pa.rms, predicted_p95=pa.p95, predicted_noise=pa.noise_rms,
+                              predicted_floor=pa.floor_rms, floor=_rms(tool_error(fc.exp, QV, fc.values, truth, rigid)),
+                              runs=runs)
+    return out, warnings
 
 
 @dataclass(frozen=True, kw_only=True)
