@@ -16,7 +16,8 @@
   jacobian   jacobian(measure="pose") / fk at 10^4 poses for 12 and 30 joints, and for the PUMA at
              10^2 and 10^6 poses; target <= 2x
   calibrate  kinident.calibrate(exp, data) for UR10 position at 100 simulated poses (the experiment
-             built once, outside the timing); target <= 0.05 s warm; and the whole process
+             built once, outside the timing; the decision it keeps for the data reused, then
+             dropped before each call); target <= 0.05 s warm; and the whole process
              `identify calibrate ur10 --method position --data DATA` against the floor; target <= 2x
   montecarlo identify simulate puma560 --method position --monte-carlo 200 (100 poses, the four
              solvers), whole process: wall and CPU (target: CPU about wall, one core per process),
@@ -34,7 +35,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import resource
 import statistics
 import subprocess
 import sys
@@ -207,6 +207,10 @@ def row_calibrate(repeat: int) -> None:
         setup = f"import kinident\nexp = kinident.plan('ur10', 'position')\ndata = {data!r}"
         r = child(setup, "kinident.calibrate(exp, data)", repeat, extra="len(out.estimated.names)")
         show(f"one calibrate call, warm ({r['extra']} estimated)", r, 0.05)
+        # the same, with the decision the experiment keeps for these data dropped first (Experiment.memo):
+        # what a first calibration of new data costs in a warm process
+        r = child(setup, "(exp.memo.clear(), kinident.calibrate(exp, data))[1]", repeat)
+        show("  the same, its analysis paid again", r, 0.05)
         print(f"  whole process: identify calibrate ur10 --method position --data DATA ({repeat} interleaved runs)")
         cmd = [sys.executable, "-m", "kinident", "calibrate", "ur10", "--method", "position", "--data", data]
         show_ratio(*whole_process(cmd, repeat), 2.0)

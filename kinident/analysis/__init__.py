@@ -5,10 +5,10 @@ set by batched finite-move refits (estimated.py, finite.py, lsq.py); completenes
 complete error model (complete.py); rounding of nominal values (structure.py); causes
 (causes.py); the table's rows, each built once (table.py); the report's wording (wording.py); statuses and causes as types (status.py); and
 the one call (api.py); rank against the number of poses (sweep.py)."""
-from .api import Analysis, analyze, parse_order
+from .api import Analysis, analyze, first_order, parse_order
 from .status import Cause, FiniteMoves, RelationKind, Status
 from .sweep import RankSweep, rank_sweep
 from .table import ParameterStatus
 
 __all__ = ["Analysis", "Cause", "FiniteMoves", "ParameterStatus", "RankSweep", "RelationKind", "Status", "analyze",
-           "parse_order", "rank_sweep"]
+           "first_order", "parse_order", "rank_sweep"]

@@ -160,6 +160,15 @@ def analyze(exp, method=None, options=None, *, order=None, profiles: bool = True
                     completeness=comp, sweep=swept)
 
 
+def first_order(exp: Experiment):
+    """The incremental table at first order only (classify.Classification: the rank and the ○
+    parameters are analyze's; ◎ and ● are not told apart, no finite-move checks, no causes), on
+    the experiment as analyze takes it (rounding snapped). For checks that ask only which
+    parameters are identifiable (the analysis at a calibrated robot)."""
+    with single_thread_blas():
+        return classify(snapped_experiment(exp)[0], higher=False)
+
+
 def _all_rows(exp: Experiment, result, why: dict, est, rounding: dict, reference, F=None, n_twists=0, known=(),
               progress=None) -> list[ParameterStatus]:
     """The table: the classified free parameters, the known ones (with the status each would
@@ -255,4 +264,4 @@ def parse_order(order, exp: Experiment) -> list[str]:
     return out
 
 
-__all__ = ["Analysis", "analyze", "parse_order"]
+__all__ = ["Analysis", "analyze", "first_order", "parse_order"]

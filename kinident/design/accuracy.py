@@ -123,6 +123,37 @@ def validation_jacobian(exp, names, QV, values=None) -> tuple[np.ndarray, np.nda
     return p, Jp.reshape(-1, len(names))
 
 
+@dataclass(frozen=True)
+class Basis:
+    """The weighted experiment Jacobian and the validation Jacobian of some parameters (and the
+    method's unknowns), computed once for several predictions: each takes its columns."""
+
+    names: tuple[str, ...]
+    A: np.ndarray  # noise-weighted, column-scaled: [names, unknowns]
+    col: np.ndarray  # the column scales, [names, unknowns]
+    points: np.ndarray  # (V, 3) tool points at the validation poses
+    Jv: np.ndarray  # (3V, len(names)) unscaled
+    QV: np.ndarray
+    m: int  # the method's unknowns
+
+    def columns(self, names) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(A, col, points, Jv) of `names` (and the unknowns), as predict_accuracy computes them."""
+        pos = {nm: k for k, nm in enumerate(self.names)}
+        idx = np.array([pos[nm] for nm in names], dtype=int)
+        both = np.r_[idx, len(self.names) + np.arange(self.m)]
+        return self.A[:, both], self.col[both], self.points, self.Jv[:, idx]
+
+
+def basis(exp, noise, QV, names=None) -> Basis:
+    """The Jacobians every prediction on `exp` with this noise at the validation poses QV takes
+    its columns from (default: all free parameters; the columns are computed one by one, so a
+    subset is what the prediction would compute itself)."""
+    names = tuple(p.name for p in exp.free) if names is None else tuple(names)
+    A, col, _, _ = _weighted(exp, names, noise)
+    pts, Jv = validation_jacobian(exp, names, QV)
+    return Basis(names, A, col, pts, Jv, QV, len(exp.unknowns))
+
+
 def held_parameters(exp, names) -> tuple[str, ...]:
     """The robot parameters a calibration of `names` holds at nominal that the prior gives a
     size: the experiment's free parameters less `names` and the measurement setup's."""
@@ -132,23 +163,30 @@ def held_parameters(exp, names) -> tuple[str, ...]:
 
 
 def predict_accuracy(exp, names, noise, QV=None, seed: int = 0, count: int = VALIDATION_POSES,
-                     samples: int = SAMPLES, prior=None, held=None, repeatability: float = 0.0) -> PredictedAccuracy:
+                     samples: int = SAMPLES, prior=None, held=None, repeatability: float = 0.0,
+                     basis: "Basis | None" = None) -> PredictedAccuracy:
     """The tool-position error over the workspace after calibrating `names` on `exp`'s poses
     with measurement noise (σ_length, σ_angle) (module docstring). `prior`: the sd (SI) of
     `names` (inf where flat); `held`: the parameters of the floor (default `held_parameters`),
-    each with the experiment's prior."""
+    each with the experiment's prior. `basis`: the Jacobians of `basis(exp, ...)`, shared by
+    several predictions on the same experiment, noise and validation poses (its QV replaces QV)."""
     names = tuple(names)
     held = held_parameters(exp, names) if held is None else tuple(held)
+    if basis is not None:
+        QV = basis.QV
     QV = validation_poses(exp.model, count, seed) if QV is None else QV
     V = len(QV)
-    A, col, _, _ = _weighted(exp, names + held, noise)
+    if basis is None:
+        A, col, _, _ = _weighted(exp, names + held, noise)
+        pts, Jv = validation_jacobian(exp, names + held, QV)
+    else:
+        A, col, pts, Jv = basis.columns(names + held)
     k = len(names)
     m = len(exp.unknowns)
     cols_e = np.r_[np.arange(k), len(names + held) + np.arange(m)]
     Ae, Ah = A[:, cols_e], A[:, k:k + len(held)]
     cov = _posterior(Ae, _precision(prior, col[cols_e], k))
     rigid = exp.method.observes is JointReadings
-    pts, Jv = validation_jacobian(exp, names + held, QV)
     Jv = Jv * col[None, : k + len(held)]  # scaled columns, as cov and Ah
     if rigid:
         G = rigid_basis(pts)
@@ -173,16 +211,55 @@ def predict_accuracy(exp, names, noise, QV=None, seed: int = 0, count: int = VAL
     rng = np.random.default_rng(np.random.SeedSequence([seed, 5]))
     evals, evecs = np.linalg.eigh(C)
     F = evecs * np.sqrt(np.clip(evals, 0.0, None))
-    E = (Je @ (F @ rng.standard_normal((k, samples)))).reshape(V, 3, samples)
-    if held:
-        E = E + (Mh @ rng.standard_normal((len(held), samples))).reshape(V, 3, samples)
-    if repeatability:
-        E = E + rng.standard_normal((V, 3, samples)) * (repeatability / np.sqrt(3.0))
-    norms = np.linalg.norm(E, axis=1)
-    return PredictedAccuracy(rms=float(np.sqrt(np.mean(per ** 2))), p95=float(np.percentile(norms, 95)), per_pose=per,
+    W = F @ rng.standard_normal((k, samples))
+    Wh = rng.standard_normal((len(held), samples)) if held else None
+    R = rng.standard_normal((V, 3, samples)) * (repeatability / np.sqrt(3.0)) if repeatability else None
+    norms = _sample_norms(Je, W, Mh, Wh, R, V)
+    return PredictedAccuracy(rms=float(np.sqrt(np.mean(per ** 2))), p95=percentile(norms, 95), per_pose=per,
                              noise_rms=float(np.sqrt(msq_noise.mean())), floor_rms=float(np.sqrt(msq_floor.mean())),
                              repeatability=float(repeatability), noise=noise_t, poses=exp.n_poses,
                              validation_poses=V, rigid=rigid, held=held, floor_parts=parts)
+
+
+SAMPLE_CHUNK = 128  # validation poses per block of the draws: (3·128 × samples) stays in cache
+
+
+def _sample_norms(Je, W, Mh, Wh, R, V: int) -> np.ndarray:
+    """(V·samples,) ‖e‖ of the draws e = Je·W (+ Mh·Wh, + R) at each validation pose, block by
+    block of poses, so that no (3V × samples) array is made: the same products, row by row."""
+    S = W.shape[1]
+    out = np.empty((V, S))
+    for a in range(0, V, SAMPLE_CHUNK):
+        b = min(V, a + SAMPLE_CHUNK)
+        E = Je[3 * a:3 * b] @ W
+        if Wh is not None:
+            E += Mh[3 * a:3 * b] @ Wh
+        E = E.reshape(b - a, 3, S)
+        if R is not None:
+            E += R[a:b]
+        np.square(E, out=E)
+        o = out[a:b]
+        np.add(E[:, 0], E[:, 1], out=o)
+        np.add(o, E[:, 2], out=o)
+        np.sqrt(o, out=o)
+    return out.reshape(-1)
+
+
+def percentile(x: np.ndarray, q: float) -> float:
+    """np.percentile(x, q) (linear) of a 1-D array it may reorder, from one partition at the lower
+    of the two order statistics it interpolates (the upper is the least of the rest) and numpy's
+    own interpolation: numpy's value to the bit, at a third of its cost on 400,000 draws."""
+    n = x.size
+    if n < 2:
+        return float(np.percentile(x, q))
+    h = np.float64(q) / 100.0 * (n - 1)  # numpy's virtual index, computed as numpy does
+    lo = int(np.floor(h))
+    if lo >= n - 1:
+        return float(x.max())
+    x.partition(lo)
+    a, b, t = x[lo], x[lo + 1:].min(), h - lo
+    d = b - a
+    return float(b - d * (1.0 - t) if t >= 0.5 else a + d * t)  # numpy's _lerp, both branches
 
 
 RANDOM_ACCURACY_SETS = 10  # random pose sets whose median predicted accuracy `identify poses` compares
@@ -208,5 +285,5 @@ def predicted_accuracy(exp, names, seed: int, noise) -> dict:
             "random_p95": float(np.median([r.p95 for r in rand]))}
 
 
-__all__ = ["PredictedAccuracy", "RANDOM_ACCURACY_SETS", "held_parameters", "parameter_covariance", "predict_accuracy",
-           "predicted_accuracy", "rigid_basis", "validation_jacobian", "validation_poses"]
+__all__ = ["Basis", "PredictedAccuracy", "RANDOM_ACCURACY_SETS", "basis", "held_parameters", "parameter_covariance",
+           "percentile", "predict_accuracy", "predicted_accuracy", "rigid_basis", "validation_jacobian", "validation_poses"]

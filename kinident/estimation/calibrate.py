@@ -4,7 +4,8 @@ step of modelling, measurement, identification, correction), for every measureme
 1. The experiment is built once (kinident.experiment, or the convenience form's robot and
    setup); the data's poses are attached to it through the front door (data.py), so the API
    and `identify calibrate` accept and reject the same things.
-2. The analysis at the data's own poses decides what is estimated (parameter_set.py).
+2. The analysis at the data's own poses decides what is estimated (parameter_set.py); the
+   decision is kept with the experiment for the same poses and readings (kept_decision).
 3. The fit (fit.py): closed-form starts, a solver on the scaled problem, the covariance and
    the outlier test; with `drop_outliers` the flagged poses leave and the fit is rerun
    (after a fresh analysis of the poses that remain).
@@ -13,16 +14,18 @@ step of modelling, measurement, identification, correction), for every measureme
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+import hashlib
+from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
 from ..analysis import Analysis, Status
+from ..blas import one_blas_thread
 from ..errors import InputError
 from ..io import same_file
 from ..methods import Experiment, JointReadings, plan, split_setup
 from ..model import Family, Parameter, Robot, Unit
-from ..design.accuracy import PredictedAccuracy, predict_accuracy
+from ..design.accuracy import VALIDATION_POSES, PredictedAccuracy, basis, predict_accuracy, validation_poses
 from ..io.quantities import Noise
 from .checks import (calibrated_analysis, goodness, held_out_check, prediction_checks, prior_check, scale_check,
                      score_tests, weakly_determined)
@@ -98,6 +101,7 @@ class Calibration:
         raise KeyError(name)
 
 
+@one_blas_thread  # its products are small: a threaded BLAS on a busy machine made them 5x slower
 def calibrate(exp, data, *, validate=None, holdout: float | None = None, solver: str = "lm",
               loss: str = "linear", include_weak: bool = False, k_sigma: float = K_SIGMA, drop_outliers: bool = False,
               angles: str = "rad", log=None, progress=None, method=None, options=None, **setup) -> Calibration:
@@ -142,7 +146,7 @@ def calibrate(exp, data, *, validate=None, holdout: float | None = None, solver:
             held = replace(held, source="separate validation poses")
     if progress:
         progress(f"analysing the {meas.n_poses} data poses")
-    decision = decide(meas.experiment, meas.observation, include_weak)
+    decision = kept_decision(exp, meas, include_weak)
     if progress:
         progress(f"fitting {len(decision.parameters.names)} parameters ({solver})")
     f, fit_notes = fit_estimated(meas.experiment, meas.observation, decision, solver, loss, log)
@@ -154,12 +158,50 @@ def calibrate(exp, data, *, validate=None, holdout: float | None = None, solver:
         if keep.size < max(exp.method.min_poses, 1):
             raise InputError(f"dropping {flagged.size} outliers leaves too few poses", "--drop-outliers")
         meas = meas.subset(keep)
-        decision = decide(meas.experiment, meas.observation, include_weak)
+        decision = kept_decision(exp, meas, include_weak)
         f, fit_notes = fit_estimated(meas.experiment, meas.observation, decision, solver, loss, log)
         dropped = True
     settings = dict(solver=solver, loss=loss, include_weak=include_weak, holdout=holdout, k_sigma=k_sigma,
                     seed=exp.seed, data=meas.source)
     return _result(f, decision, [*decision.notes, *fit_notes], meas, flagged_rows, dropped, held, settings)
+
+
+DECISIONS_KEPT = 4  # decisions an experiment keeps (the last data sets calibrated with it)
+
+
+def kept_decision(exp: Experiment, meas: Measurements, include_weak: bool) -> Decision:
+    """procedure.decide for the data, kept with the user's experiment `exp` (Experiment.memo):
+    the decision depends on the data's poses and readings alone (the analysis at
+    nominal-consistent poses, never the noise), so calibrating the same poses again (a
+    recalibration, another solver or loss) pays for the fit only. Kept only when the data's
+    experiment is `exp`'s own setup at the data's poses (what `measurements` makes)."""
+    at = meas.experiment
+    own = all(getattr(at, f.name) is getattr(exp, f.name) for f in fields(Experiment) if f.name not in _DIGESTED)
+    if not own:  # another setup, prior or noise than exp's (Measurements made by hand): not kept
+        return decide(at, meas.observation, include_weak)
+    digest = hashlib.sha256(repr((include_weak, type(meas.observation).__name__, at.source, at.notes, at.warnings,
+                                  at.seed)).encode())
+    for a in (at.Q, at.group, at.rod, at.unknown_values, *_arrays(meas.observation)):
+        a = np.ascontiguousarray(a)
+        digest.update(repr((a.dtype.str, a.shape)).encode())
+        digest.update(a.tobytes())
+    key = ("decision", digest.hexdigest())
+    kept = exp.memo
+    if key not in kept:
+        decisions = [k for k in kept if k[0] == "decision"]
+        for old in decisions[: max(0, len(decisions) - DECISIONS_KEPT + 1)]:
+            del kept[old]
+        kept[key] = decide(at, meas.observation, include_weak)
+    return kept[key]
+
+
+# the fields of the data's experiment that the digest holds (the others must be exp's own objects)
+_DIGESTED = ("Q", "group", "rod", "unknown_values", "source", "notes", "warnings", "seed")
+
+
+def _arrays(obs) -> list[np.ndarray]:
+    """The readings of an observation (a dataclass of arrays: Points, Poses, JointReadings)."""
+    return [np.asarray(getattr(obs, f.name)) for f in fields(obs)]
 
 
 def split(exp, fraction, seed: int) -> tuple[np.ndarray, np.ndarray]:
@@ -209,9 +251,10 @@ def _result(f: Fit, decision: Decision, fit_notes, meas: Measurements, flagged_r
     stated = exp.noise
     sigma = stated if stated is not None else Noise(noise["length"], noise["angle"] or noise["length"] / L)
     at = decision.analysis.experiment
+    shared = basis(at, sigma, validation_poses(at.model, VALIDATION_POSES, exp.seed))  # both predictions' Jacobians
     predicted = predict_accuracy(at, est.names, sigma, seed=exp.seed, prior=carrier_sizes(exp, est),
-                                 repeatability=exp.repeatability)
-    baseline = predict_accuracy(at, (), sigma, seed=exp.seed, repeatability=exp.repeatability, samples=2)
+                                 repeatability=exp.repeatability, basis=shared)
+    baseline = predict_accuracy(at, (), sigma, seed=exp.seed, repeatability=exp.repeatability, samples=2, basis=shared)
     lengths = np.array([u is Unit.LENGTH for u in exp.row_units])
     length_rms = float(np.sqrt(np.mean(np.square(f.residual.reshape(exp.n_poses, -1)[:, lengths])))) * L
     warnings = []

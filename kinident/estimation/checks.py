@@ -25,7 +25,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..analysis import Status, analyze
+from ..analysis import Status, first_order
 from ..errors import InputError
 from ..methods import JointReadings
 from ..model.conventions import parallel_rows
@@ -166,7 +166,7 @@ def calibrated_analysis(exp, obs, values, unknowns, decision) -> tuple[list[str]
         at, _ = nominal_consistent(cal, obs)
     except InputError:  # the poses cannot be carried onto the calibrated constraint: nothing to compare
         return [], []
-    res = analyze(at, profiles=False)
+    res = first_order(at)  # only which parameters are ○ is compared, and the rank
     after = {p.name: p.status for p in res.parameters}
     before = {p.name: p.status for p in decision.analysis.parameters}
     gained = [nm for nm, st in after.items() if st is Status.IDENTIFIABLE and before.get(nm) not in

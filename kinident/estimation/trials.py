@@ -13,10 +13,8 @@ run, the trials not started are cancelled and the running ones (one per worker) 
 """
 from __future__ import annotations
 
-import multiprocessing
 import signal
 from collections.abc import Callable, Iterator
-from concurrent.futures import ProcessPoolExecutor
 
 from ..blas import single_thread_blas
 from ..errors import InputError
@@ -42,6 +40,9 @@ def run_trials(trial: Callable, context, trials: int, jobs: int = 1, progress=No
             with single_thread_blas():
                 yield trial(context, t)
         return
+    import multiprocessing  # only for processes: a calibration need not load them
+    from concurrent.futures import ProcessPoolExecutor
+
     with ProcessPoolExecutor(max_workers=jobs, mp_context=multiprocessing.get_context("spawn"), initializer=_start,
                              initargs=(trial, context)) as pool:
         # one trial a task: a signal then waits for one trial per worker, not a batch of them

@@ -63,6 +63,16 @@ class Experiment:
         active parameters that are neither known nor computed, in table order."""
         return tuple(p for p in self.model.active_parameters if p.name not in self.known and p.name not in self.computed)
 
+    @cached_property
+    def memo(self) -> dict:
+        """Results the later layers keep with this experiment, by their own keys (calibrate's
+        decisions, by the data's poses). Not copied by `replace`: an experiment at other poses
+        or settings starts empty."""
+        return {}
+
+    def __getstate__(self) -> dict:  # a pickled experiment (a Monte Carlo worker's) starts with an empty memo
+        return {k: v for k, v in self.__dict__.items() if k != "memo"}
+
     @property
     def names(self) -> tuple[str, ...]:
         return tuple(p.name for p in self.free)
