@@ -146,3 +146,48 @@ def test_measurements_of_another_prior_are_decided_afresh():
     looser = replace(data_exp, prior=Sizes(1e-2, np.radians(1.0)))  # the same poses, another prior
     b = kinident.calibrate(data_exp, kinident.Measurements.of(looser, obs))
     assert b.analysis is not a.analysis
+
+
+@pytest.mark.parametrize("sa, sb, axis", [((5, 3), (5, 3), -1), ((1, 3), (7, 3), -1), ((3,), (4, 3), -1), ((3,), (3,), -1),
+                                          ((6, 3, 4), (6, 3, 1), 1)])
+def test_cross_is_numpys_to_the_bit(sa, sb, axis):
+    from kinident.model.rotations import cross
+    rng = np.random.default_rng(len(sa) + sb[0])
+    a, b = rng.standard_normal(sa), rng.standard_normal(sb)
+    assert np.array_equal(cross(a, b, axis=axis), np.cross(a, b, axis=axis))  # the same products, same order
+
+
+@pytest.mark.parametrize("robot, n", [("puma560", 700), ("scara", 300)])
+def test_the_jacobian_block_by_block_is_the_one_block_jacobian(monkeypatch, robot, n):
+    import sys
+
+    r = kinident.load_robot(robot)
+    Q = np.random.default_rng(0).uniform(r.limits[:, 0], r.limits[:, 1], (n, r.n))
+    whole = kinident.jacobian(r, Q, "pose")
+    monkeypatch.setattr(sys.modules["kinident.kinematics.jacobian"], "BLOCK_BYTES", 1)  # 256-pose blocks
+    assert np.array_equal(kinident.jacobian(r, Q, "pose"), whole)
+
+
+@pytest.mark.parametrize("robot, method, n", [("puma560", "position", 200), ("puma560", "fixed-point", 100),
+                                              ("scara", "pose", 100), ("puma560", "plane", 64)])
+def test_refit_poses_of_repeated_names_are_those_of_the_repeated_columns(robot, method, n):
+    from kinident.analysis import rank
+    from kinident.analysis.doptimal import greedy, pose_blocks
+    from kinident.analysis.refit_poses import MARGIN, refit_poses, spread_poses
+
+    exp = kinident.experiment(robot, method, poses=n, seed=3)
+    names = [nm for k, nm in enumerate(exp.names) if k % 5]
+    given = names * 3 + names[: len(names) // 2]  # as finite.run gives them: once per test, unevenly here
+    got = refit_poses(exp, given)
+    # the long way: every repeat its own column of the greedy's blocks
+    rows = spread_poses(exp)
+    cand = exp.subset(rows) if rows.size < exp.n_poses else exp
+    pos = {nm: k for k, nm in enumerate(exp.names)}
+    base = np.array(sorted(pos[nm] for nm in given), dtype=int)
+    A, rn, _ = pose_blocks(rank.scale_and_reduce(cand).J_full, base, len(exp.names), cand.n_poses)
+    chosen, full = greedy(A, base.size, rn, MARGIN)
+    assert got.full_rank == full
+    if len(chosen) < cand.n_poses:
+        assert np.array_equal(got.exp.Q, exp.Q[rows[np.sort(chosen)]])
+    else:
+        assert got.exp.n_poses == cand.n_poses

@@ -32,6 +32,7 @@ from ..errors import InputError
 from ..kinematics import walk
 from ..methods import experiment
 from ..model import convert
+from ..model.rotations import cross
 from . import factor as fac
 from .rank import RTOL, singular_values
 
@@ -98,7 +99,7 @@ def complement_directions(robot, Q0: np.ndarray) -> list[tuple[int, int | None, 
             s = robot.steps[k]
             w = np.asarray(wk.step_axis[k]).reshape(3)
             if s.kind == "R":
-                om, v = w, np.cross(w, o - np.asarray(wk.step_origin[k]).reshape(3))
+                om, v = w, cross(w, o - np.asarray(wk.step_origin[k]).reshape(3))
             else:
                 om, v = np.zeros(3), w
             cov.append(np.r_[A.T @ om, A.T @ v / L])
@@ -149,9 +150,9 @@ def twist_columns(exp, directions):
             v = A @ (vec[3:] * L)
             om = np.broadcast_to(om, (N, 3))
             Jr[:, :, c] = om
-            Jp[:, :, c] = np.cross(om, p - o) + v
+            Jp[:, :, c] = cross(om, p - o) + v
         if np.any(sub.rod):
-            Jp = Jp + sub.rod[:, None, None] * np.cross(Jr, wk.axes[2][:, :, None], axis=1)
+            Jp = Jp + sub.rod[:, None, None] * cross(Jr, wk.axes[2][:, :, None], axis=1)
         rows = method.tool_rows(sub, obs, robot.values, sub.unknown_values, Jp, Jr, wk)
         return rows * row[:, None]
 

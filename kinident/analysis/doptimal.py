@@ -102,13 +102,14 @@ def gains(A: np.ndarray, pb: int, rn: int, M: np.ndarray, sign: float = 1.0) -> 
     return g
 
 
-def greedy(A: np.ndarray, pb: int, rn: int, margin: float = 2.0) -> tuple[list[int], int]:
+def greedy(A: np.ndarray, pb: int, rn: int, margin: float = 2.0, delta: float | None = None) -> tuple[list[int], int]:
     """Greedy forward selection on log det S (ridged) until the stacked blocks have the rank of
     all of them, then on to `margin` times that many poses (at most all): (chosen, in the order
-    chosen; the number that reached the rank). Ties go to the first candidate: deterministic."""
+    chosen; the number that reached the rank). Ties go to the first candidate: deterministic.
+    `delta`: the ridge, if not ridge(A)."""
     N, k, d = A.shape
     target = rank.numerical_rank(np.linalg.svd(A.reshape(-1, d), compute_uv=False))
-    M = ridge(A) * np.eye(d)
+    M = (ridge(A) if delta is None else delta) * np.eye(d)
     chosen: list[int] = []
     full = None
     while len(chosen) < N and (full is None or len(chosen) < min(N, int(np.ceil(margin * full)))):

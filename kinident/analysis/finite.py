@@ -225,7 +225,8 @@ class _Evaluator:
             # Method.jacobian's own steps, with the unknowns' columns taken per problem (each
             # problem's block of the stacked unknown columns is all that is non-zero).
             method = e.method
-            p, Jp, Jr_, w = tool_points(st.model, method.readings(st), Vp, st.rod, rotation=True, names=P.cols)
+            p, Jp, Jr_, w = tool_points(st.model, method.readings(st), Vp, st.rod, rotation=method.rotation_rows,
+                                         names=P.cols)
             J = method.tool_rows(st, obs, Vp, Ustack, Jp, Jr_, w).reshape(k, self.M, -1)
             if P.m:
                 if self.fixed_unknown_columns is not None:

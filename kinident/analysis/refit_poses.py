@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import rank
-from .doptimal import greedy, pose_blocks
+from .doptimal import RIDGE, greedy, pose_blocks
 
 SPREAD_POSES = 512  # candidates for the subset, spread over each group beyond that
 MARGIN = 2.0  # the subset has twice the poses that give the estimated set full first-order rank
@@ -58,12 +58,23 @@ def refit_poses(exp, names) -> RefitPoses:
     rows = spread_poses(exp)
     cand = exp.subset(rows) if rows.size < exp.n_poses else exp
     pos = {nm: k for k, nm in enumerate(exp.names)}
-    base = np.array(sorted(pos[nm] for nm in names if nm in pos), dtype=int)
+    times: dict[int, int] = {}  # column -> how often `names` gives it (finite.run: once per test)
+    for nm in names:
+        if nm in pos:
+            times[pos[nm]] = times.get(pos[nm], 0) + 1
+    base = np.array(sorted(times), dtype=int)
     if cand.n_poses == 0 or base.size + len(exp.unknowns) == 0:
         return RefitPoses(cand, rows.size < exp.n_poses, cand.n_poses)
     S = rank.scale_and_reduce(cand)
     A, rn, _ = pose_blocks(S.J_full, base, len(exp.names), cand.n_poses)
-    chosen, full = greedy(A, base.size, rn, MARGIN)
+    c = np.array([times[b] for b in base], dtype=float)
+    # A column given c times is taken c times, as it always was: the same per-pose Gram matrices
+    # come from the column once, scaled by √c, with the ridge of the repeated columns (their
+    # mean square), so the criterion is the same at a c-th of the width (10 ties × 104 columns
+    # were 9 s of the 30-joint analysis)
+    A[:, :, : base.size] *= np.sqrt(c)
+    delta = RIDGE * max(float(np.einsum("nkd,nkd->", A, A)) / (A.shape[0] * (c.sum() + rn)), 1e-300)
+    chosen, full = greedy(A, base.size, rn, MARGIN, delta=delta)
     if len(chosen) >= cand.n_poses:
         return RefitPoses(cand, rows.size < exp.n_poses, full)
     keep = rows[np.sort(np.asarray(chosen, dtype=int))]

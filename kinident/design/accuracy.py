@@ -31,6 +31,7 @@ import numpy as np
 from ..kinematics import random_configurations, tool_points
 from ..methods import JointReadings
 from ..model.parameters import unit_scales
+from ..model.rotations import cross
 
 SAMPLES = 400  # draws for the 95th percentile (±1% on its value for V = 1000 poses)
 VALIDATION_POSES = 1000
@@ -110,7 +111,7 @@ def rigid_basis(points: np.ndarray) -> np.ndarray:
     G = np.zeros((V, 3, 6))
     G[:, :, :3] = np.eye(3)[None]
     for k in range(3):
-        G[:, :, 3 + k] = np.cross(np.eye(3)[k][None, :], points)
+        G[:, :, 3 + k] = cross(np.eye(3)[k][None, :], points)
     Q, _ = np.linalg.qr(G.reshape(3 * V, 6))
     return Q
 

@@ -23,6 +23,7 @@ from ..kinematics.fk import gravity
 from ..methods import JointReadings
 from ..methods.contact import PointContact
 from ..model import frame_matrix
+from ..model.rotations import cross
 from .fit import per_pose
 from .initial import start
 from .problem import Problem
@@ -119,7 +120,7 @@ def structure(exp, obs, values, unknowns) -> list[Structure]:
     local = (w.origin - B[:3, 3]) @ B[:3, :3]
     reach = np.hypot(local[:, 0], local[:, 1])
     g = gravity(exp.model, values)
-    tau = [np.sum(g * np.cross(w.step_axis[k], w.origin - w.step_origin[k]), axis=1)
+    tau = [np.sum(g * cross(w.step_axis[k], w.origin - w.step_origin[k]), axis=1)
            for k, s in enumerate(exp.model.steps) if s.joint >= 0 and s.kind == "R"]
     load = np.max(np.abs(np.stack(tau, axis=1)), axis=1) if tau else None
     out = [_bins("reach", "m", reach, r)]

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model import Robot
+from ..model.rotations import cross
 
 _PAIRS = {0: (1, 2), 1: (2, 0), 2: (0, 1)}  # rotation about k turns column u towards column v
 
@@ -66,7 +67,9 @@ def _inputs(robot: Robot, Q, values):
     if vals.ndim == 2:
         if vals.shape[0] != Q.shape[0]:
             raise ValueError(f"values of shape {vals.shape} for {Q.shape[0]} poses")
-        vals = vals.T  # rows of vals[param] are then per-pose amounts
+        # rows of vals[param] are then per-pose amounts, each contiguous (read down a column of
+        # the (N, P) array, every value was a cache line of its own: ~15% of a stacked walk)
+        vals = np.ascontiguousarray(vals.T)
     return Q, vals
 
 
@@ -83,7 +86,7 @@ def levers(robot: Robot, w0: Walk, vals: np.ndarray) -> dict[int, np.ndarray]:
     """Step index -> τ (N,): the gravity lever ĝ·(z × (p − o)) of each revolute joint's step,
     from a recorded undeflected walk `w0`."""
     g = gravity(robot, vals)
-    return {k: np.sum(g * np.cross(w0.step_axis[k], w0.origin - w0.step_origin[k]), axis=1)
+    return {k: np.sum(g * cross(w0.step_axis[k], w0.origin - w0.step_origin[k]), axis=1)
             for k, s in enumerate(robot.steps) if s.stiff >= 0}
 
 

@@ -10,6 +10,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..model import Robot
+from ..model.rotations import cross
 from .tool import tool_points, tool_pose
 
 # Converged when the position error is below 1e-12 m and the rotation error below 1e-12 rad:
@@ -44,7 +45,7 @@ def _solve(robot, target_p, target_R, Q, rod, active, iters=60):
         e = target_p[todo] - p
         if full:
             ax = w.axes
-            e_rot = 0.5 * sum(np.cross(ax[k], target_R[todo][:, :, k]) for k in range(3))
+            e_rot = 0.5 * sum(cross(ax[k], target_R[todo][:, :, k]) for k in range(3))
             e = np.concatenate([e, e_rot], axis=1)
             J = np.concatenate([J, Jr], axis=1)
         err[todo] = np.abs(e).max(axis=1)

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..model import Family, Robot
-from ..model.rotations import rotation_log
+from ..model.rotations import cross, rotation_log
 from .fk import _inputs, _walk, fk, gravity, levers
 
 MEASURES = ("position", "pose")
@@ -49,9 +49,9 @@ def _stacked(robot: Robot, Q, values, names, rotation: bool):
     for k, t in tau.items():
         st = robot.steps[k]
         z, o = w0.step_axis[k], w0.step_origin[k]
-        lever = np.cross(z, p0 - o)  # joint k's undeflected point column: τ = ĝ·lever
+        lever = cross(z, p0 - o)  # joint k's undeflected point column: τ = ĝ·lever
         zk = np.broadcast_to(w.step_axis[k], p0.shape)
-        jp_k, jr_k = np.cross(zk, w.origin - w.step_origin[k]), zk  # deflected column of the joint
+        jp_k, jr_k = cross(zk, w.origin - w.step_origin[k]), zk  # deflected column of the joint
         c = vals[st.stiff]
         for col, nm in enumerate(names):
             at = index[nm]
@@ -76,10 +76,10 @@ def _dlever(robot: Robot, w0, g, lever, z, dp0, owner, k: int):
     st, scale = owner
     s = robot.steps[st]
     if st >= k:  # dp0 is the column itself (a gain's already carries its q)
-        return np.sum(g * np.cross(z, dp0), axis=1)
+        return np.sum(g * cross(z, dp0), axis=1)
     if s.kind == "P" or robot.parameters[s.param].family is Family.BASE:
         return 0.0
-    d = np.sum(g * np.cross(w0.step_axis[st], lever), axis=1)
+    d = np.sum(g * cross(w0.step_axis[st], lever), axis=1)
     return d if scale is None else d * w0.joint_values[:, s.joint]
 
 
@@ -90,40 +90,62 @@ def _owners(robot: Robot) -> dict:
     return out
 
 
+BLOCK_BYTES = 1 << 22  # the Jacobian is filled a block of poses at a time, the block in cache: a column
+# written down all N poses at once touches a cache line per value (PUMA, 10^5 poses: 1.5x slower)
+
+
 def _columns(robot: Robot, w, names, index, rotation: bool):
     """The columns of `names` from the recorded walk `w`, holding any deflection fixed:
-    (N, 6, p), position rows then rotation rows, or (N, 3, p) without rotation."""
+    (N, 6, p), position rows then rotation rows, or (N, 3, p) without rotation. Filled block
+    by block of poses (BLOCK_BYTES), each value computed as for all poses at once."""
     owner = {s.param: k for k, s in enumerate(robot.steps) if s.param >= 0}  # constant steps have no column
     gain_of = {s.gain: k for k, s in enumerate(robot.steps) if s.gain >= 0}
     N = w.origin.shape[0]
-    p = w.origin
     J = np.empty((N, 6 if rotation else 3, len(names)))
-    Jp = J[:, :3]
-    Jr = J[:, 3:] if rotation else None
-    for c, nm in enumerate(names):
+    plan = []  # per column: (its step, the joint whose q scales it, or -1), or None for a compliance
+    for nm in names:
         k = index[nm]
         if k in owner:
-            st, scale = owner[k], None
+            plan.append((owner[k], -1))
         elif k in gain_of:  # a gain: the column of the step it multiplies, times q
-            st = gain_of[k]
-            scale = w.joint_values[:, robot.steps[st].joint][:, None]
+            plan.append((gain_of[k], robot.steps[gain_of[k]].joint))
         else:  # a compliance: no step of its own (its column comes from the deflection)
+            plan.append(None)
+    rows = max(256, BLOCK_BYTES // max(1, J.shape[1] * J.shape[2] * 8))
+    for a in range(0, N, rows):
+        _fill(robot, w, J[a:a + rows], plan, a, min(N, a + rows), rotation)
+    return J
+
+
+def _rows(x: np.ndarray, a: int, b: int) -> np.ndarray:
+    """Poses a..b of a walk's array: (N, 3), or (1, 3) when the same for every pose."""
+    return x if x.shape[0] == 1 else x[a:b]
+
+
+def _fill(robot: Robot, w, J: np.ndarray, plan, a: int, b: int, rotation: bool) -> None:
+    """Poses a..b of _columns' J (the block J)."""
+    Jp = J[:, :3]
+    Jr = J[:, 3:] if rotation else None
+    p = w.origin[a:b]
+    of_step: dict = {}  # step -> (position column, rotation column): a gain's step is its joint angle's
+    for c, spec in enumerate(plan):
+        if spec is None:
             Jp[:, :, c] = 0.0
             if rotation:
                 Jr[:, :, c] = 0.0
             continue
-        s = robot.steps[st]
-        axis = w.step_axis[st]
-        if s.kind == "P":
-            col_p, col_r = axis, 0.0
-        else:
-            col_p, col_r = np.cross(axis, p - w.step_origin[st]), axis
-        if scale is not None:
-            col_p, col_r = col_p * scale, col_r * scale
+        st, joint = spec
+        if st not in of_step:
+            axis = _rows(w.step_axis[st], a, b)
+            of_step[st] = (axis, 0.0) if robot.steps[st].kind == "P" else \
+                (cross(axis, p - _rows(w.step_origin[st], a, b)), axis)
+        col_p, col_r = of_step[st]
+        if joint >= 0:
+            q = w.joint_values[a:b, joint][:, None]
+            col_p, col_r = col_p * q, col_r * q
         Jp[:, :, c] = col_p
         if rotation:
             Jr[:, :, c] = col_r
-    return J
 
 
 def jacobian(robot: Robot, Q, measure: str = "position", values: np.ndarray | None = None,

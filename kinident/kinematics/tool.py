@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..model import Robot
+from ..model.rotations import cross
 from .fk import walk
 from .jacobian import jacobian_blocks
 
@@ -29,7 +30,7 @@ def tool_points(robot: Robot, Q: np.ndarray, values: np.ndarray, rod: np.ndarray
     if rodded:
         z = w.axes[2]
         p = p + rod[:, None] * z
-        Jp = Jp + rod[:, None, None] * np.cross(Jr, z[:, :, None], axis=1)
+        Jp = Jp + rod[:, None, None] * cross(Jr, z[:, :, None], axis=1)
     return p, Jp, (Jr if rotation else None), w
 
 

@@ -73,6 +73,7 @@ class Method:
     min_poses: int = 1  # below this the equations cannot even be formed meaningfully
     default_poses: int = 32  # the reference tables' 32 angle sets (docs/reference-tables.md)
     pose_columns: tuple[str, ...] = ()  # extra poses-file columns ("group", "rod")
+    rotation_rows: bool = True  # tool_rows reads the rotation columns Jr (False: the point's Jp only)
 
     def model(self, robot: Robot, options: Options) -> MethodModel:
         """The method's model of the robot, its unknowns, known and computed parameters."""
@@ -122,7 +123,8 @@ class Method:
                  names) -> MethodJacobian:
         """The exact derivative of `residual` with respect to the robot parameters `names`
         and to the method's unknowns."""
-        p, Jp, Jr, w = tool_points(exp.model, self.readings(exp), values, exp.rod, rotation=True, names=names)
+        p, Jp, Jr, w = tool_points(exp.model, self.readings(exp), values, exp.rod, rotation=self.rotation_rows,
+                                   names=names)
         rows = self.tool_rows(exp, obs, values, unknowns, Jp, Jr, w)
         return MethodJacobian(rows, self.unknown_columns(exp, obs, values, unknowns, p), self.row_units(exp))
 

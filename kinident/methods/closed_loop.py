@@ -23,7 +23,7 @@ from ..errors import InputError
 from ..kinematics import random_configurations, solve_ik, tool_pose, walk
 from ..kinematics.ik import ik_attempts
 from ..model import Family, Joint, Unit, convert
-from ..model.rotations import left_jacobian_inverse, rotation_log
+from ..model.rotations import cross, left_jacobian_inverse, rotation_log
 from .base import Method, MethodModel
 from .checks import mismatch
 from .contact import last_d, rod_of, tip_text, with_rod
@@ -219,7 +219,7 @@ class ClosedLoop(Method):
             Jl = left_jacobian_inverse(rotation_log(np.stack(walk.axes, axis=2)))
             J = np.concatenate([Jp, Jl @ Jr], axis=1)
         else:  # d(R[0:2, 2]) = (ω × z)[0:2]
-            J = np.concatenate([Jp, np.cross(Jr, walk.axes[2][:, :, None], axis=1)[:, :2, :]], axis=1)
+            J = np.concatenate([Jp, cross(Jr, walk.axes[2][:, :, None], axis=1)[:, :2, :]], axis=1)
         return J.reshape(J.shape[0] * J.shape[1], -1)
 
     def user_robot(self, exp, values):

@@ -88,6 +88,7 @@ class PointContact(Method):
     """Base of the point-contact methods. Subclasses say which points and rods (`contacts`)."""
 
     measures = "joint readings while the tip touches unknown fixed points"
+    rotation_rows = False
     default_poses = 32  # in all; the reference tables' 32 angle sets
 
     point_option = "--point"  # the option that names the touched point(s)

@@ -13,6 +13,7 @@ import numpy as np
 from ..errors import InputError
 from ..kinematics import random_configurations, solve_ik, tool_pose
 from ..model import Unit
+from ..model.rotations import cross
 from ..model.parameters import method_parameter
 from .base import Method, MethodModel
 from .checks import mismatch, plane_fit
@@ -48,14 +49,15 @@ def targets(model, n: np.ndarray, h: float, k: int, rng: np.random.Generator) ->
 
 def tangents(n0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     a = np.eye(3)[int(np.argmin(np.abs(n0)))]
-    t1 = np.cross(n0, a)
+    t1 = cross(n0, a)
     t1 /= np.linalg.norm(t1)
-    return t1, np.cross(n0, t1)
+    return t1, cross(n0, t1)
 
 
 class Plane(Method):
     name = "plane"
     measures = "joint readings while the tip touches a plane"
+    rotation_rows = False
     Options = PlaneOptions
     min_poses = 1
     default_poses = 32

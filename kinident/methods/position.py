@@ -46,6 +46,7 @@ class Position(Method):
     measures = "the tool point's position in the base (or tracker) frame"
     observes = Points
     Options = PositionOptions
+    rotation_rows = False
     min_poses = 1
     default_poses = 32
 
