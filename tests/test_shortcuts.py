@@ -191,3 +191,16 @@ def test_refit_poses_of_repeated_names_are_those_of_the_repeated_columns(robot, 
         assert np.array_equal(got.exp.Q, exp.Q[rows[np.sort(chosen)]])
     else:
         assert got.exp.n_poses == cand.n_poses
+
+
+def test_the_packed_information_block_by_block_is_the_whole_products(monkeypatch):
+    import sys
+
+    from kinident.design.exchange import packed_information, prepare_candidates
+
+    exp = kinident.experiment("puma560", "pose", poses=700, seed=1)
+    monkeypatch.setattr(sys.modules["kinident.design.exchange"], "PACK_CHUNK", 128)  # 6 blocks, the last short
+    cand = prepare_candidates(exp)
+    F, iu = packed_information(cand)
+    whole = np.einsum("nka,nkb->nab", cand.A, cand.A)[:, iu[0], iu[1]]
+    assert np.array_equal(F, whole)

@@ -309,6 +309,12 @@ def packed_information(cand: Candidates):
     Computed once per candidate set (the continuous design and the exchange share it)."""
     if cand.packed is None:
         iu = np.triu_indices(cand.d)
-        info = np.einsum("nka,nkb->nab", cand.A, cand.A)
-        cand.packed = (np.ascontiguousarray(info[:, iu[0], iu[1]]), iu)
+        F = np.empty((cand.N, iu[0].size))
+        for a in range(0, cand.N, PACK_CHUNK):  # the full (N, d, d) products were twice F's memory
+            A = cand.A[a:a + PACK_CHUNK]
+            F[a:a + PACK_CHUNK] = np.einsum("nka,nkb->nab", A, A)[:, iu[0], iu[1]]
+        cand.packed = (F, iu)
     return cand.packed
+
+
+PACK_CHUNK = 4096  # candidates per block of packed_information: (4096, d, d) products, ~24 MB at d = 27
