@@ -90,5 +90,6 @@ class Position(Method):
         return (p - obs.xyz)[:, self._rows(exp)].reshape(-1)
 
     def tool_rows(self, exp, obs, values, unknowns, Jp, Jr, walk):
-        J = Jp[:, self._rows(exp), :]
+        rows = self._rows(exp)
+        J = Jp if rows == [0, 1, 2] else Jp[:, rows, :]  # x, y, z: Jp itself, not a copy
         return J.reshape(J.shape[0] * J.shape[1], -1)
