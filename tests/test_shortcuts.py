@@ -204,3 +204,10 @@ def test_the_packed_information_block_by_block_is_the_whole_products(monkeypatch
     F, iu = packed_information(cand)
     whole = np.einsum("nka,nkb->nab", cand.A, cand.A)[:, iu[0], iu[1]]
     assert np.array_equal(F, whole)
+
+
+def test_the_basis_is_at_the_poses_predict_accuracy_draws():
+    from kinident.design.accuracy import VALIDATION_POSES
+
+    exp = kinident.experiment("puma560", "position", poses=20, seed=2)
+    assert np.array_equal(basis(exp, (2e-5, 2e-5), seed=9).QV, validation_poses(exp.model, VALIDATION_POSES, 9))

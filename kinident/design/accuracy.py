@@ -145,11 +145,13 @@ class Basis:
         return self.A[:, both], self.col[both], self.points, self.Jv[:, idx]
 
 
-def basis(exp, noise, QV, names=None) -> Basis:
-    """The Jacobians every prediction on `exp` with this noise at the validation poses QV takes
-    its columns from (default: all free parameters; the columns are computed one by one, so a
-    subset is what the prediction would compute itself)."""
+def basis(exp, noise, QV=None, names=None, seed: int = 0, count: int = VALIDATION_POSES) -> Basis:
+    """The Jacobians every prediction on `exp` with this noise at the validation poses QV
+    (default: those predict_accuracy draws from `seed`) takes its columns from (default: all
+    free parameters; the columns are computed one by one, so a subset is what the prediction
+    would compute itself)."""
     names = tuple(p.name for p in exp.free) if names is None else tuple(names)
+    QV = validation_poses(exp.model, count, seed) if QV is None else QV
     A, col, _, _ = _weighted(exp, names, noise)
     pts, Jv = validation_jacobian(exp, names, QV)
     return Basis(names, A, col, pts, Jv, QV, len(exp.unknowns))
