@@ -33,8 +33,7 @@ def add_simulate(sub) -> None:
                        "convergence per solver and the predicted accuracy. See docs/calibration.md.",
                        epilog="examples:\n  identify simulate puma560 --method position --poses 100 --output data.csv "
                        "--truth truth.yaml\n"
-                       "  identify simulate puma560 --method fixed-point --poses 32 --monte-carlo 200 --chosen\n"
-                       "  identify simulate puma560 --method position --monte-carlo 200 --jobs 2")
+                       "  identify simulate puma560 --method fixed-point --poses 32 --monte-carlo 200 --chosen --jobs 2")
     add_experiment_arguments(p, noise=NOISE, noise_help="added to the simulated measurements; the true robot's "
                              "errors are drawn from N(0, e²) with e from --errors")
     p.add_argument("--angles", choices=("rad", "deg"), default="rad", help="unit of the revolute joint columns written")
