@@ -14,7 +14,6 @@ import math
 import numpy as np
 
 from ..analysis import Status
-from ..design import SOURCES
 from .plot_base import AFTER, GREY, STATUS_COLOURS, figure
 
 ROUNDING = 1e-13  # of σ_max: below this a singular value is rounding (√M·eps ~ 1e-14 for 10⁴ rows)
@@ -207,6 +206,8 @@ def selection_figures(sel, curve=None) -> dict:
     figs = {"coverage": coverage_figure(chosen.Q[:, sensed], cands.Q[:, sensed], names, kinds, limits,
                                         f"Joint coverage: {sel.count} chosen poses ({robot})")}
     if curve is not None:
+        from ..design import SOURCES  # here: analyze and calibrate need not load the pose selection
+
         label = f"{curve.criterion} (scaled, dimensionless)\n{SOURCES[curve.criterion].split(':')[0]}"
         figs["criterion"] = criterion_figure(curve, label, f"{curve.criterion} against the number of poses: {robot}")
     tip = lambda e: tool_pose(e.model, e.Q, e.model.values, e.rod)[0]  # noqa: E731  (the measured point)
