@@ -211,3 +211,16 @@ def test_the_basis_is_at_the_poses_predict_accuracy_draws():
 
     exp = kinident.experiment("puma560", "position", poses=20, seed=2)
     assert np.array_equal(basis(exp, (2e-5, 2e-5), seed=9).QV, validation_poses(exp.model, VALIDATION_POSES, 9))
+
+
+@pytest.mark.parametrize("n, k", [(1, 1), (300, 3), (200, 6), (50, 8)])
+def test_the_stacked_cholesky_log_determinant_is_numpys(n, k):
+    from kinident.analysis.doptimal import logdet_pd
+    rng = np.random.default_rng(n + k)
+    Y = rng.standard_normal((n, k, k + 2))
+    G = np.eye(k) + Y @ np.swapaxes(Y, 1, 2)
+    G[::5] *= -1.0  # not positive definite: -inf (whatever the sign of its determinant)
+    expect = np.linalg.slogdet(G)[1]
+    expect[::5] = -np.inf
+    # rel 1e-12: a column-by-column Cholesky against LAPACK's LU, ~k² roundings of O(1) entries
+    np.testing.assert_allclose(logdet_pd(G), expect, rtol=1e-12)

@@ -69,7 +69,9 @@ def logdet_pd(G: np.ndarray) -> np.ndarray:
 
 def _logdet_columns(G: np.ndarray) -> np.ndarray:
     shape, k = G.shape[:-2], G.shape[-1]
-    Gt = np.moveaxis(G.reshape(-1, k, k), 0, -1)  # (k, k, n): each entry a vector over the stack
+    # (k, k, n): each entry a contiguous vector over the stack (a strided view, and the L made
+    # like it, read every value from its own cache line: 2-3x slower)
+    Gt = np.ascontiguousarray(np.moveaxis(G.reshape(-1, k, k), 0, -1))
     L = np.zeros_like(Gt)
     out = np.zeros(Gt.shape[2])
     ok = np.ones(Gt.shape[2], dtype=bool)
