@@ -126,3 +126,46 @@ def test_what_the_plane_cannot_see_is_the_floor_of_the_monte_carlo():
     assert r["floor_rms"] > 10 * r["predicted_noise_rms"]
     assert 0.7 < r["predicted_floor_rms"] / r["floor_rms"] < 1.4  # 12 trials: the RMS over trials is good to ~±20%
     assert 0.7 < r["predicted_over_observed"] < 1.4
+
+
+def test_monte_carlo_over_processes_gives_the_same_bytes(tmp_path, capsys):
+    # The trials' seeds are their indices' (SeedSequence([seed, 3, t])): the report cannot depend
+    # on how many processes ran them. --jobs 2 from an experiment file, against the command line's 1.
+    args = ["simulate", "puma560", "--method", "fixed-point", "--poses", "24", "--monte-carlo", "6", "--chosen",
+            "--candidates", "120", "--solver", "lm", "--solver", "gn", "--format", "json"]
+    assert main([*args, "--jobs", "1"]) == 0
+    one = capsys.readouterr().out
+    exp = tmp_path / "exp.yaml"
+    exp.write_text("jobs: 2\n", encoding="utf-8")
+    assert main([*args, "--config", str(exp)]) == 0
+    two = capsys.readouterr().out
+    assert one == two and len(json.loads(one)["trials_data"][0]["solvers"][0]["validation_rms"]) == 6
+
+
+def test_jobs_are_checked_and_only_for_monte_carlo(capsys):
+    assert main(["simulate", "puma560", "--method", "position", "--monte-carlo", "2", "--jobs", "0"]) == 2
+    assert capsys.readouterr().err.strip() == "identify simulate: error: --jobs: must be a whole number from 1 to 256, got 0"
+    assert main(["simulate", "puma560", "--method", "position", "--jobs", "2"]) == 2
+    assert "--jobs: only with --monte-carlo" in capsys.readouterr().err
+
+
+def test_the_monte_carlo_leaves_out_the_repeatability_it_does_not_simulate(capsys, tmp_path):
+    """The simulated robots return exactly, so a stated repeatability must not enter the
+    prediction the trials are compared with (it made predicted/observed 6.4 with 0.1 mm on a UR5):
+    the figures equal those without it, and the report and JSON say what was left out."""
+    exp = kinident.experiment("ur5", "position", poses=32, seed=2)
+    rep = kinident.experiment("ur5", "position", poses=32, seed=2, repeatability="0.1mm")
+    a = montecarlo.run(exp, 3, ERR, (2e-5, 2e-5), ["lm"], seed=0)
+    b = montecarlo.run(rep, 3, ERR, (2e-5, 2e-5), ["lm"], seed=0)
+    same = lambda mc: [{k: v for k, v in r.items() if k != "seconds_median"} for r in mc.summary()]  # noqa: E731
+    assert same(a) == same(b)  # all but the wall times
+    assert a.to_dict()["repeatability_not_simulated"] is None
+    assert b.to_dict()["repeatability_not_simulated"] == pytest.approx(1e-4)
+    code = main(["simulate", "ur5", "--method", "position", "--monte-carlo", "2", "--solver", "lm",
+                 "--repeatability", "0.1mm"])
+    out = " ".join(capsys.readouterr().out.split())
+    assert code == 0 and "Repeatability 100 µm is not simulated" in out
+    code = main(["simulate", "ur5", "--method", "position", "--repeatability", "0.1mm", "--output",
+                 str(tmp_path / "d.csv")])
+    err = capsys.readouterr().err
+    assert code == 0 and "the repeatability (100 µm) is not simulated" in err and len(err.splitlines()) == 1

@@ -87,7 +87,10 @@ def monte_carlo_dict(mc) -> dict:
         "errors": {"length": _f(mc.errors.length), "angle": _f(mc.errors.angle), "gain": _f(mc.errors.gain),
                    "compliance": _f(mc.errors.compliance)},
         "noise": {"length": _f(mc.noise[0]), "angle": _f(mc.noise[1]) if mc.angle_rows else None},
-        "validation_poses": mc.validation_poses, "up_to_rigid_motion": bool(mc.rigid),
+        "validation_poses": mc.validation_poses, "task_poses": mc.task_source or None,
+        "up_to_rigid_motion": bool(mc.rigid),
+        # not simulated (the true robots return exactly): left out of predicted and observed alike
+        "repeatability_not_simulated": _f(mc.repeatability) if mc.repeatability else None,
         "estimated": list(mc.estimated), "regroupings": list(mc.regroupings),
         # no wall times: the same seed gives the same bytes (`simulate --timings` prints them on stderr)
         "summary": [{k: (_f(v) if isinstance(v, float) else v) for k, v in row.items() if k != "seconds_median"}

@@ -46,6 +46,7 @@ class Position(Method):
     measures = "the tool point's position in the base (or tracker) frame"
     observes = Points
     Options = PositionOptions
+    rotation_rows = False
     min_poses = 1
     default_poses = 32
 
@@ -89,5 +90,6 @@ class Position(Method):
         return (p - obs.xyz)[:, self._rows(exp)].reshape(-1)
 
     def tool_rows(self, exp, obs, values, unknowns, Jp, Jr, walk):
-        J = Jp[:, self._rows(exp), :]
+        rows = self._rows(exp)
+        J = Jp if rows == [0, 1, 2] else Jp[:, rows, :]  # x, y, z: Jp itself, not a copy
         return J.reshape(J.shape[0] * J.shape[1], -1)

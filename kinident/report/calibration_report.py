@@ -281,11 +281,19 @@ def monte_carlo_markdown(mc: MonteCarlo) -> str:
            f"- True robots: every free parameter off by N(0, e²), e = {err} (SI)",
            f"- Noise: {_len(d['noise']['length'])} per length row"
            + (f", {d['noise']['angle'] * 1e6:.3g} µrad per angle row" if d["noise"]["angle"] else ""),
-           f"- Accuracy: tool-position error against the true robot at {d['validation_poses']} random "
-           "configurations" + (", up to a rigid motion (joint readings cannot see where the arm stands)"
-                               if d["up_to_rigid_motion"] else ""),
+           f"- Accuracy: tool-position error against the true robot at "
+           + (f"the {d['validation_poses']} task poses of {d['task_poses']}" if d["task_poses"]
+              else f"{d['validation_poses']} random configurations")
+           + (", up to a rigid motion (joint readings cannot see where the arm stands)" if d["up_to_rigid_motion"]
+              else ""),
            f"- Estimated: {len(d['estimated'])} parameters" + (f"; {'; '.join(d['regroupings'])}" if d["regroupings"]
-                                                               else ""), ""]
+                                                               else "")]
+    rep = d["repeatability_not_simulated"]
+    if rep:
+        out.append(f"- Repeatability {_len(rep)} is not simulated: the true robots return exactly, so the "
+                   "predicted and observed figures below leave it out; a real robot adds it in quadrature "
+                   "(the calibrate and poses reports include it)")
+    out.append("")
     acc, pred = [], []
     for r in d["summary"]:
         acc.append([r["poses"], r["count"], r["solver"], f"{100 * r['not_worse']:.1f}%",
