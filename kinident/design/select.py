@@ -65,6 +65,11 @@ from .tour import measuring_order
 CRITERIA = NAMES
 RANDOM_SETS = 100
 RESTARTS = 2  # kicks of the best set (iterated local search, O1), besides the fixed starts
+# The other starts are skipped when the first one's certified D-efficiency (against the
+# continuous bound plus its gap, which no exact design of the same size exceeds) is at least
+# this: they could then gain at most 0.5 % in D-efficiency, and at 10^4-10^5 candidates they
+# cost 2-3x the first (issue 16). The report's search line says which happened.
+GOOD_ENOUGH = 0.995
 RESTART_SEED = 0  # the selection is deterministic and does not depend on --seed
 ORDERS = ("tour", "selection")  # the chosen poses' order: a short joint-space tour, or the candidates' own
 
@@ -183,9 +188,12 @@ def _improve(cand: Candidates, chosen: list[int], criterion: str, full_rank: boo
     return fedorov(cand, chosen, criterion, progress=progress)
 
 
-def _best_of_starts(cand: Candidates, prefix: list[int], count: int, criterion: str, des, pool, progress) -> list[int]:
-    """The best local optimum over several starts (restarts, issue 8), each polished by the
-    exchange passes; kept by the exact criterion of the chosen poses:
+def _best_of_starts(cand: Candidates, prefix: list[int], count: int, criterion: str, des, pool,
+                    progress) -> tuple[list[int], str]:
+    """(the best local optimum over several starts (restarts, issue 8), each polished by the
+    exchange passes, kept by the exact criterion of the chosen poses; what the search did).
+    After start 1, for O1 the others are skipped when start 1 is certified within GOOD_ENOUGH
+    of the continuous bound:
 
     1. greedy on the search pool, then DETMAX and Fedorov passes (pool, then all candidates);
     2. (O1) the plain algorithm: greedy on all candidates, then Fedorov's exchange in its
@@ -201,6 +209,11 @@ def _best_of_starts(cand: Candidates, prefix: list[int], count: int, criterion: 
     """
     found = [_improve(cand, greedy_continue(cand, prefix, count, criterion, progress, pool=pool), criterion, True,
                       progress, pool=pool)]
+    first = _certified_efficiency(cand, found[0], des, count) if criterion == "O1" else None
+    if first is not None and first >= GOOD_ENOUGH:
+        return found[0], (f"the first start (greedy and exchange on the search pool, then on all candidates) is "
+                          f"certified within {100 * (1 - first):.2g}% of the continuous bound (D-efficiency ≥ "
+                          f"{first:.4f} ≥ {GOOD_ENOUGH}): the other starts and kicks were skipped")
     if criterion == "O1":
         if progress:
             progress("exchange from the plain start")
@@ -234,7 +247,23 @@ def _best_of_starts(cand: Candidates, prefix: list[int], count: int, criterion: 
             v = _exact_value(cand, trial, criterion)
             if v > value + value_tolerance(value):
                 chosen, value = trial, v
-    return chosen
+    n_kicks = RESTARTS if des is not None and criterion == "O1" and cand.N > count else 0
+    return chosen, (f"the best of {len(found)} start{'s' if len(found) > 1 else ''}"
+                    + (f" and {n_kicks} kicks" if n_kicks else "")
+                    + (f" (the first start was certified at D-efficiency ≥ {first:.4f}, below {GOOD_ENOUGH})"
+                       if first is not None else ""))
+
+
+def _certified_efficiency(cand: Candidates, idx, des, count: int) -> float | None:
+    """exp((log det M_idx − (log det M* + gap)) / p): a lower bound on the D-efficiency of the
+    poses `idx` (normalised information, as _select computes it), or None without a design."""
+    if des is None:
+        return None
+    sigma, r = exact_sigma(cand, idx)
+    if r < cand.pb:
+        return 0.0
+    ld = 2.0 * float(np.sum(np.log(sigma))) - cand.pb * np.log(count)
+    return float(np.exp((ld - (des.logdet + des.gap)) / cand.pb))
 
 
 def _spread(w: np.ndarray) -> np.ndarray:
@@ -278,8 +307,9 @@ def _select(setup, count, criterion, seed, n_random, progress, design, order) ->
                         f"{lower_bound(cand)} can)")
         chosen = prefix[:count]
     pool = search_pool(cand, des, count, prefix) if des is not None and criterion == "O1" else None
+    search = "greedy, then the exchange passes (fewer poses than full rank needs)"
     if full:
-        chosen = _best_of_starts(cand, prefix, count, criterion, des, pool, progress)
+        chosen, search = _best_of_starts(cand, prefix, count, criterion, des, pool, progress)
     else:
         chosen = _improve(cand, chosen, criterion, full, progress, pool=pool)
     idx = np.array(sorted(chosen), dtype=int)
@@ -327,7 +357,7 @@ def _select(setup, count, criterion, seed, n_random, progress, design, order) ->
                      random_best=best, random_sets=n_random, bound_logdet=b_ld, bound_det=float(np.exp(b_ld)),
                      bound_O1=float(np.exp(b_ld / (2 * cand.pb))), bound_gap=b_gap, d_efficiency=eff,
                      d_efficiency_certified=eff_cert, min_poses=n_min, min_poses_lower=lower_bound(cand), seed=seed,
-                     warnings=warnings, source=setup.source, candidates=setup, accuracy=accuracy)
+                     warnings=warnings, source=setup.source, candidates=setup, accuracy=accuracy, search=search)
 
 
 __all__ = ["CRITERIA", "DEFAULT_CANDIDATES", "DESIGN_TOL", "Candidates", "Design", "MinRank", "Selection", "choose",

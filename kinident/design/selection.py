@@ -48,6 +48,7 @@ class Selection:
     numbers: np.ndarray | None = None  # each candidate's number among those given (None: the same), when
     # candidates outside the cell were dropped
     cell_note: str | None = None  # what was dropped
+    search: str = ""  # the starts the selection ran (select._best_of_starts)
 
     def candidate_numbers(self) -> np.ndarray:
         """The chosen poses' numbers (0-based) among the candidates as given."""
@@ -101,6 +102,7 @@ class Selection:
             "continuous_gap": self.bound_gap,
             "d_efficiency": self.d_efficiency,
             "d_efficiency_certified": self.d_efficiency_certified,
+            "search": self.search,
             "warnings": list(self.warnings),
             **({"predicted_accuracy": dict(self.accuracy)} if self.accuracy is not None else {}),
             "joint_units": ["rad" if j.type == "R" else "m" for j in joints],

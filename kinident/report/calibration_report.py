@@ -281,7 +281,7 @@ def monte_carlo_markdown(mc: MonteCarlo) -> str:
            f"- True robots: every free parameter off by N(0, e²), e = {err} (SI)",
            f"- Noise: {_len(d['noise']['length'])} per length row"
            + (f", {d['noise']['angle'] * 1e6:.3g} µrad per angle row" if d["noise"]["angle"] else ""),
-           f"- Accuracy: tool-position error against the true robot at "
+           "- Accuracy: tool-position error against the true robot at "
            + (f"the {d['validation_poses']} task poses of {d['task_poses']}" if d["task_poses"]
               else f"{d['validation_poses']} random configurations")
            + (", up to a rigid motion (joint readings cannot see where the arm stands)" if d["up_to_rigid_motion"]

@@ -133,8 +133,8 @@ def to_markdown(sel: Selection) -> str:
     if d["settings"]:
         out.append("- settings: " + "; ".join(f"{k} {_value(v)}" for k, v in d["settings"].items())
                    + " (SI: m, rad)")
-    how = "greedy, DETMAX and Fedorov exchange from several starts" if d["criterion"] == "O1" else "greedy and exchange"
-    out.append(f"- chosen: {d['count']} poses maximising {d['criterion']} ({how})")
+    how = "greedy, DETMAX and Fedorov exchange" if d["criterion"] == "O1" else "greedy and exchange"
+    out.append(f"- chosen: {d['count']} poses maximising {d['criterion']} ({how}; {d['search'] or 'one start'})")
     base = ", ".join(symbols.get(n, n) for n in d["base_parameters"])
     out.append(f"- the identifiable set: {len(d['base_parameters'])} parameters ({base})")
     out.append(f"- rank of the chosen poses on it: {d['rank']} of {len(d['base_parameters'])}")
