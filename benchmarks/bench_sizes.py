@@ -49,17 +49,23 @@ ENV["PYTHONPATH"] = os.pathsep.join([str(ROOT), str(ROOT / "benchmarks"), ENV.ge
 CHILD = r"""
 import json, resource, statistics, sys, time
 from kinident.blas import single_thread_blas
+marks = []  # (time, message) of the last run's progress calls: where the time goes
+def rec(message):
+    marks.append((time.perf_counter(), str(message)))
 {setup}
 rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 walls, cpus, out = [], [], None
 for k in range({repeat} + {warm}):
     t, c = time.perf_counter(), time.process_time()
+    marks[:] = [(t, "start")]
     with single_thread_blas():
         out = {call}
+    marks.append((time.perf_counter(), "end"))
     if k >= {warm}:
         walls.append(time.perf_counter() - t); cpus.append(time.process_time() - c)
 print(json.dumps({{"wall": statistics.median(walls), "cpu": statistics.median(cpus), "rss_before_mb": rss0 / 1024,
-                  "rss_peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, "extra": {extra}}}))
+                  "rss_peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, "extra": {extra},
+                  "stages": [[m, t1 - t0] for (t0, m), (t1, _) in zip(marks, marks[1:])]}}))
 """
 
 
@@ -82,6 +88,23 @@ def verdict(ok: bool) -> str:
 def show(what: str, r: dict, target: float, unit: str = "s") -> None:
     print(f"  {what:44s} {r['wall']:8.3f} {unit} wall  {r['cpu']:8.3f} {unit} CPU  peak {r['rss_peak_mb']:6.0f} MiB  "
           f"target <= {target:g} {unit}: {verdict(r['wall'] <= target)} (CPU {verdict(r['cpu'] <= target)})")
+
+
+STAGE_WORDS = 4  # stages are grouped by the first words of their progress message ("trial 3/200" -> "trial")
+
+
+def show_stages(r: dict, top: int = 5) -> None:
+    """Where a row's time went: its progress messages' stages (the time until the next message),
+    grouped by their first words, the largest first (why a target is missed, and by what)."""
+    import re
+
+    total: dict[str, float] = {}
+    for message, sec in r.get("stages", []):
+        key = " ".join(re.sub(r"[0-9][0-9,./]*", "#", message).split()[:STAGE_WORDS])
+        total[key] = total.get(key, 0.0) + sec
+    if len(total) > 1:
+        parts = sorted(total.items(), key=lambda kv: -kv[1])[:top]
+        print("    where the time went: " + "; ".join(f"{k} {v:.2f} s" for k, v in parts))
 
 
 def run_child(cmd: list[str]) -> tuple[float, float, float, bytes, bytes, int]:
@@ -132,9 +155,10 @@ def row_joints(repeat: int) -> None:
         robot = "'puma560'" if n == 6 else f"chain({n})"
         setup = (f"import kinident\nfrom chains import chain\n"
                  f"exp = kinident.experiment({robot}, 'position', poses=1000, seed=0)")
-        r = child(setup, "kinident.analyze(exp)", repeat if n < 30 else max(1, repeat // 3),
+        r = child(setup, "kinident.analyze(exp, progress=rec)", repeat if n < 30 else max(1, repeat // 3),
                   extra="{'rank': out.rank, 'refit_poses': out.estimated.refit.count}")
         show(f"{n} joints (rank {r['extra']['rank']}, refits on {r['extra']['refit_poses']} poses)", r, target)
+        show_stages(r)
 
 
 def row_million(repeat: int) -> None:
@@ -142,11 +166,12 @@ def row_million(repeat: int) -> None:
     growth = {}
     for n in (100_000, 1_000_000):
         setup = f"import kinident\nexp = kinident.experiment('puma560', 'pose', poses={n}, seed=0)"
-        r = child(setup, "kinident.analyze(exp)", 1, warm=0)
+        r = child(setup, "kinident.analyze(exp, progress=rec)", 1, warm=0)
         growth[n] = r["rss_peak_mb"] - r["rss_before_mb"]
         what = f"{n:,} poses (RSS {r['rss_before_mb']:.0f} MiB before, +{growth[n]:.0f})"
         if n == 1_000_000:
             show(what, r, 10.0)
+            show_stages(r)
         else:  # no target of its own: the linearity reference
             print(f"  {what:44s} {r['wall']:8.3f} s wall  {r['cpu']:8.3f} s CPU  peak {r['rss_peak_mb']:6.0f} MiB")
     print(f"  memory: the analysis adds {growth[1_000_000]:.0f} MiB at 10^6 poses, {growth[100_000]:.0f} MiB at 10^5 "
@@ -157,9 +182,10 @@ def row_poses100k(repeat: int) -> None:
     print("identify poses ur10 --method position --count 30 --candidates 100000 (in one process: candidates, "
           "selection, summary)")
     setup = "from kinident.design import select_poses"
-    r = child(setup, "select_poses('ur10', 'position', count=30, poses=100_000)", 1, warm=0,
+    r = child(setup, "select_poses('ur10', 'position', count=30, poses=100_000, progress=rec)", 1, warm=0,
               extra="out.d_efficiency")
     show("time", r, 5.0)
+    show_stages(r)
     print(f"  D-efficiency {r['extra']:.4f} (target >= 0.995: {verdict(r['extra'] >= 0.995)}); peak "
           f"{r['rss_peak_mb']:.0f} MiB (target <= 400: {verdict(r['rss_peak_mb'] <= 400)})")
 
@@ -168,8 +194,9 @@ def row_poses(repeat: int) -> None:
     print("select_poses(puma560, 'pose', 30 poses) from N random candidates (made outside the timing)")
     for n, target in ((1000, 0.4), (10_000, 0.8)):
         setup = f"import kinident\nfrom kinident.design import select_poses\nexp = kinident.experiment('puma560', 'pose', poses={n})"
-        r = child(setup, "select_poses(exp, count=30)", repeat, extra="out.d_efficiency")
+        r = child(setup, "select_poses(exp, count=30, progress=rec)", repeat, extra="out.d_efficiency")
         show(f"{n:,} candidates (D-eff {r['extra']:.4f})", r, target)
+        show_stages(r)
 
 
 def row_plane(repeat: int) -> None:
