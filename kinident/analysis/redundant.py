@@ -53,7 +53,7 @@ def described_twice(exp, est, weak) -> dict[str, str]:
         return {}
     model = exp.model
     Q = random_configurations(model, CHECK_POSES, np.random.default_rng(SEED))
-    Q[:, [i for i, j in enumerate(model.joints) if j.passive]] = 0.0
+    Q[:, list(model.passive_joints)] = 0.0
     rods = np.unique(np.asarray(exp.rod, dtype=float)) if len(exp.rod) else np.zeros(1)
     Q = np.tile(Q, (len(rods), 1))
     rod = np.repeat(rods, CHECK_POSES)

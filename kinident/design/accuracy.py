@@ -69,7 +69,7 @@ def validation_poses(model, count: int, seed: int) -> np.ndarray:
     """Random configurations within the limits, drawn with np.random.SeedSequence([seed, 4]);
     passive joints (a door's hinge) at 0 (Method.validation_model)."""
     Q = random_configurations(model, count, np.random.default_rng(np.random.SeedSequence([seed, 4])))
-    Q[:, [i for i, j in enumerate(model.joints) if j.passive]] = 0.0
+    Q[:, list(model.passive_joints)] = 0.0
     return Q
 
 

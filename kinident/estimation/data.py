@@ -78,11 +78,9 @@ def observation_from_columns(exp, cols: dict, where: str):
 def read_columns(method, model, settings: dict, path, angles: str = "rad"):
     """(Q, columns, a note naming the skipped columns or None) of a data file for a method whose
     model of the robot is `model`."""
-    optional = tuple(i for i, j in enumerate(model.joints) if j.passive)
-    revolute = tuple(i for i, j in enumerate(model.joints) if j.type == "R")
     plane = isinstance(method, Plane)
     Q, cols, skipped = read_data(path, model.n, tuple(method.pose_columns), measured_columns(method, settings),
-                                 optional, revolute, angles, allowed=("plane",) if plane else ())
+                                 model.passive_joints, model.revolute_joints, angles, allowed=("plane",) if plane else ())
     if plane and "plane" in cols:
         values = np.unique(cols.pop("plane"))
         if values.size > 1:

@@ -42,10 +42,8 @@ def attach_poses_file(exp: "Experiment", path, progress=None, angles: str = "rad
                       cell_check: bool = True) -> "Experiment":
     """The experiment at the poses of a poses file (q1..qn, plus the method's group/rod)."""
     path = str(path)
-    optional = tuple(i for i, j in enumerate(exp.model.joints) if j.passive)
-    revolute = tuple(i for i, j in enumerate(exp.model.joints) if j.type == "R")
-    Q, cols = read_poses(path, exp.model.n, exp.method.pose_columns, optional, max_rows=MAX_POSES, progress=progress,
-                         angles=angles, revolute=revolute)
+    Q, cols = read_poses(path, exp.model.n, exp.method.pose_columns, exp.model.passive_joints, max_rows=MAX_POSES,
+                         progress=progress, angles=angles, revolute=exp.model.revolute_joints)
     return attach_file_rows(exp, Q, cols.get("group"), cols.get("rod"), path, cell_check)
 
 

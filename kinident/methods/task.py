@@ -16,13 +16,12 @@ def task_configurations(value, model: Robot) -> dict:
     the random configurations take them; every value must lie within the joint limits."""
     if value is None:
         return {}
-    passive = [i for i, j in enumerate(model.joints) if j.passive]
     if isinstance(value, (str, bytes)) or hasattr(value, "__fspath__"):
         from ..io.poses_file import read_poses
 
         path = str(value)
-        revolute = tuple(i for i, j in enumerate(model.joints) if j.type == "R")  # q1_deg columns say degrees
-        Q, _ = read_poses(path, model.n, (), tuple(passive), max_rows=MAX_POSES, ignored=[], revolute=revolute)
+        Q, _ = read_poses(path, model.n, (), model.passive_joints, max_rows=MAX_POSES, ignored=[],
+                          revolute=model.revolute_joints)
         where, source = (lambda k: f"{path}: row {k + 2}"), path
     else:
         Q = np.array(value, dtype=float)
@@ -31,7 +30,7 @@ def task_configurations(value, model: Robot) -> dict:
             raise InputError(f"expected a non-empty (V, {model.n}) array of finite joint values", "task_poses")
     if not len(Q):
         raise InputError("no task poses", source)
-    Q[:, passive] = 0.0
+    Q[:, list(model.passive_joints)] = 0.0
     lim = model.limits
     out = (Q < lim[:, 0] - LIMIT_SLACK) | (Q > lim[:, 1] + LIMIT_SLACK)
     if out.any():

@@ -130,6 +130,16 @@ class Robot:
         return len(self.joints)
 
     @cached_property
+    def passive_joints(self) -> tuple[int, ...]:
+        """Indices of the joints no encoder reads (a door's hinge): absent from poses files."""
+        return tuple(i for i, j in enumerate(self.joints) if j.passive)
+
+    @cached_property
+    def revolute_joints(self) -> tuple[int, ...]:
+        """Indices of the revolute joints: the angle columns of poses files (q1_deg: degrees)."""
+        return tuple(i for i, j in enumerate(self.joints) if j.type == "R")
+
+    @cached_property
     def _layout(self) -> Layout:
         return compile_robot(self)
 
