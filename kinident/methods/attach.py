@@ -10,7 +10,8 @@ import numpy as np
 from ..errors import InputError
 from ..io import read_poses
 from ..io.bounds import MAX_POSES  # beyond it a count is a typo: the analysis streams, but the poses are held
-from .cell import LIMIT_SLACK, cell_warning
+from .cell import cell_warning
+from .limits import beyond_limits
 
 if TYPE_CHECKING:
     from .base import Method
@@ -73,7 +74,7 @@ def validated(exp: "Experiment", Q, group, rod, source: str, at, strict: bool, c
     check_count(exp.method, Q.shape[0], source)
     lim = own_limits(exp)
     sensed = np.array([not j.passive for j in exp.model.joints])
-    out = ((Q < lim[:, 0] - LIMIT_SLACK) | (Q > lim[:, 1] + LIMIT_SLACK)) & sensed
+    out = beyond_limits(Q, lim) & sensed
     if out.any():
         r, c = (int(v) for v in np.argwhere(out)[0])
         raise InputError(f"q{c + 1} = {Q[r, c]:g} is outside the joint limits [{lim[c, 0]:g}, {lim[c, 1]:g}] "
@@ -105,7 +106,7 @@ def _degrees_hint(model, limits: np.ndarray, Q: np.ndarray, c: int) -> str:
     if c not in rev:
         return ""
     lim, q = limits[rev], np.radians(Q[:, rev])
-    if not ((q >= lim[:, 0] - LIMIT_SLACK) & (q <= lim[:, 1] + LIMIT_SLACK)).all():
+    if beyond_limits(q, lim).any():
         return ""
     return (f"; the values look like degrees (|q| up to {np.abs(Q[:, rev]).max():.4g}, every one within the limits "
             "as degrees): give --angles deg or name the columns q1_deg.., or units: {joints: deg} under data: in an "

@@ -24,7 +24,7 @@ from ..io import MAX_LENGTH
 from ..io.quantities import LENGTHS
 from ..kinematics import tool_pose
 from ..model import Robot
-from .limits import LIMIT_SLACK, parse_limits, quantity, with_limits
+from .limits import LIMIT_SLACK, beyond_limits, parse_limits, quantity, with_limits
 
 # A tip this close outside a boundary counts as inside: far above the FK's rounding (1e-15
 # relative on metre-sized arms) and the IK's 1e-12 m tolerance, far below any real excursion.
@@ -219,7 +219,7 @@ def outside(exp, Q: np.ndarray, rod: np.ndarray) -> np.ndarray:
     sensed = np.array([not j.passive for j in exp.model.joints])
     out = np.zeros((Q.shape[0], 1 + len(cell.workspace)), dtype=bool)
     if cell.limits:
-        out[:, 0] = (((Q < lim[:, 0] - LIMIT_SLACK) | (Q > lim[:, 1] + LIMIT_SLACK)) & sensed).any(axis=1)
+        out[:, 0] = (beyond_limits(Q, lim) & sensed).any(axis=1)
     if cell.workspace and Q.shape[0]:
         P = tips(exp, Q, rod)
         for k, c in enumerate(cell.workspace):

@@ -91,6 +91,12 @@ def _bounds(robot: Robot, i: int, value, where: str) -> tuple[float, float]:
     return (max(lo, own[0]), min(hi, own[1])) if own is not None else (lo, hi)
 
 
+def beyond_limits(Q: np.ndarray, lim: np.ndarray) -> np.ndarray:
+    """(N, n) True where a joint value of Q (N, n) lies outside its limits lim (n, 2) by more than
+    LIMIT_SLACK (every limit test of poses: given, drawn, task)."""
+    return (Q < lim[:, 0] - LIMIT_SLACK) | (Q > lim[:, 1] + LIMIT_SLACK)
+
+
 def _is_number(v) -> bool:
     return isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, bool)
 
@@ -120,4 +126,4 @@ def with_limits(robot: Robot, limits: dict[int, tuple[float, float]]) -> Robot:
     return replace(robot, joints=tuple(joints))
 
 
-__all__ = ["LIMIT_SLACK", "joint_index", "parse_limits", "quantity", "with_limits"]
+__all__ = ["LIMIT_SLACK", "beyond_limits", "joint_index", "parse_limits", "quantity", "with_limits"]

@@ -6,7 +6,8 @@ import numpy as np
 
 from ..errors import InputError
 from ..model import Robot
-from .attach import LIMIT_SLACK, MAX_POSES
+from .attach import MAX_POSES
+from .limits import beyond_limits
 
 
 def task_configurations(value, model: Robot) -> dict:
@@ -32,7 +33,7 @@ def task_configurations(value, model: Robot) -> dict:
         raise InputError("no task poses", source)
     Q[:, list(model.passive_joints)] = 0.0
     lim = model.limits
-    out = (Q < lim[:, 0] - LIMIT_SLACK) | (Q > lim[:, 1] + LIMIT_SLACK)
+    out = beyond_limits(Q, lim)
     if out.any():
         k, i = map(int, np.argwhere(out)[0])
         raise InputError(f"q{i + 1} = {Q[k, i]:.6g} is outside its limits [{lim[i, 0]:.6g}, {lim[i, 1]:.6g}] "
