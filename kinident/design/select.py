@@ -255,15 +255,26 @@ def _best_of_starts(cand: Candidates, prefix: list[int], count: int, criterion: 
 
 
 def _certified_efficiency(cand: Candidates, idx, des, count: int) -> float | None:
-    """exp((log det M_idx − (log det M* + gap)) / p): a lower bound on the D-efficiency of the
-    poses `idx` (normalised information, as _select computes it), or None without a design."""
+    """A lower bound on the D-efficiency of the poses `idx` (d_efficiency), or None without a
+    design."""
     if des is None:
         return None
     sigma, r = exact_sigma(cand, idx)
+    return d_efficiency(cand, sigma, r, count, des)[1]
+
+
+def d_efficiency(cand: Candidates, sigma: np.ndarray, r: int, count: int, des: Design) -> tuple[float, float, float]:
+    """(the D-efficiency of `count` poses with singular values `sigma` (rank r) on the base set,
+    its certified lower bound, log det M* used): (det M / det M*)^(1/p) of the normalised
+    information, M* the best normalised design known (the algorithm's, or these poses with
+    equal weights should they be better: the algorithm stops within its tolerance); the
+    certified bound divides by the equivalence-theorem bound log det M* + gap instead."""
     if r < cand.pb:
-        return 0.0
-    ld = 2.0 * float(np.sum(np.log(sigma))) - cand.pb * np.log(count)
-    return float(np.exp((ld - (des.logdet + des.gap)) / cand.pb))
+        return 0.0, 0.0, des.logdet
+    ld = 2.0 * float(np.sum(np.log(sigma))) - cand.pb * np.log(count)  # normalised
+    best = max(des.logdet, ld)
+    upper = des.logdet + des.gap  # ≥ log det M* of the true optimum (equivalence theorem)
+    return float(np.exp((ld - best) / cand.pb)), float(np.exp((ld - max(upper, best)) / cand.pb)), best
 
 
 def _spread(w: np.ndarray) -> np.ndarray:
@@ -327,17 +338,8 @@ def _select(setup, count, criterion, seed, n_random, progress, design, order) ->
     nan = float("nan")
     b_ld, b_gap, eff, eff_cert = nan, nan, nan, nan
     if des is not None and design:
-        b_ld, b_gap = des.logdet, des.gap
-        if r >= cand.pb:
-            ld_chosen = 2.0 * float(np.sum(np.log(sigma))) - cand.pb * np.log(count)  # normalised
-            # M* is the best normalised design known: the algorithm's, or the chosen poses with
-            # equal weights should they be better (the algorithm stops within its tolerance).
-            b_ld = max(b_ld, ld_chosen)
-            upper = des.logdet + b_gap  # ≥ log det M* of the true optimum (equivalence theorem)
-            eff = float(np.exp((ld_chosen - b_ld) / cand.pb))
-            eff_cert = float(np.exp((ld_chosen - max(upper, b_ld)) / cand.pb))
-        else:
-            eff = eff_cert = 0.0
+        b_gap = des.gap
+        eff, eff_cert, b_ld = d_efficiency(cand, sigma, r, count, des)
     chosen_exp, dropped = setup.subset(idx).without_untouched_points()
     if dropped:
         pts = setup.settings["points"]
