@@ -32,7 +32,8 @@ class JointMetric:
     how: str  # one line: what the cost of a move is
 
     def cost(self, a: np.ndarray, B: np.ndarray) -> np.ndarray:
-        """(m,) the cost of the moves from pose a (n,) to each pose of B (m, n)."""
+        """(m,) the cost of the moves from pose a (n,), or from each pose of a (m, n), to each
+        pose of B (m, n)."""
         return np.max(np.abs(B - a) * self.weights, axis=1)
 
 
@@ -65,7 +66,7 @@ def home_of(robot, n: int) -> tuple[np.ndarray, str]:
 def path_length(Q: np.ndarray, order, home: np.ndarray, metric: JointMetric) -> float:
     """The cost of visiting Q[order] from home."""
     P = np.vstack([home[None, :], Q[np.asarray(order, dtype=int)]])
-    return float(np.sum(np.max(np.abs(np.diff(P, axis=0)) * metric.weights, axis=1)))
+    return float(np.sum(metric.cost(P[:-1], P[1:])))
 
 
 def tour(Q: np.ndarray, home: np.ndarray, metric: JointMetric) -> np.ndarray:
@@ -83,11 +84,10 @@ def tour(Q: np.ndarray, home: np.ndarray, metric: JointMetric) -> np.ndarray:
 def nearest_neighbour(Q: np.ndarray, home: np.ndarray, metric: JointMetric) -> np.ndarray:
     """The path that always moves to the nearest pose not yet visited, from home."""
     m = Q.shape[0]
-    # nearest neighbour from home
     order = np.empty(m, dtype=int)
     left = np.ones(m, dtype=bool)
     at = home
-    for k in range(m):
+    for k in range(m):  # m is the chosen poses (tens), not the candidates
         cand = np.flatnonzero(left)
         nxt = int(cand[np.argmin(metric.cost(at, Q[cand]))])
         order[k], left[nxt], at = nxt, False, Q[nxt]
@@ -108,7 +108,7 @@ def _two_opt(Q, home, order, metric) -> np.ndarray:
             old_in = metric.cost(prev, P[i:i + 1])[0]
             nxt = np.vstack([P[i + 2:], np.zeros((1, Q.shape[1]))])  # the pose after j (none after the last)
             last = j == m - 1
-            old_out = np.where(last, 0.0, np.max(np.abs(nxt - P[j]) * metric.weights, axis=1))
+            old_out = np.where(last, 0.0, metric.cost(P[j], nxt))
             new_in = metric.cost(prev, P[j])
             new_out = np.where(last, 0.0, metric.cost(P[i], nxt))
             gain = (old_in + old_out) - (new_in + new_out)
