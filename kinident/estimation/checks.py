@@ -27,6 +27,7 @@ import numpy as np
 
 from ..analysis import Status, first_order
 from ..errors import InputError
+from ..io.text import and_more
 from ..methods import JointReadings
 from ..model.conventions import parallel_rows
 from .consistent import nominal_consistent
@@ -53,9 +54,7 @@ def _chi2_1(p: float) -> float:
 
 
 def _sym(exp, names) -> str:
-    shown = [exp.model.parameter(nm).symbol for nm in names[:MAX_NAMED]]
-    more = len(names) - MAX_NAMED
-    return ", ".join(shown) + (f" and {more} more" if more > 0 else "")
+    return and_more([exp.model.parameter(nm).symbol for nm in names[:MAX_NAMED]], len(names))
 
 
 def goodness(f, length_rms: float) -> list[str]:

@@ -127,4 +127,12 @@ def ascii_json(text: str) -> str:
     return json.dumps(json.loads(text), indent=2, ensure_ascii=True) + "\n"
 
 
-__all__ = ["ASCII", "MARKS", "ascii_json", "encodable", "plain", "printable", "to_ascii"]
+def and_more(shown, total: int) -> str:
+    """"a, b, c and 12 more": the names `shown` (the first of `total`) and how many are left out
+    (every message that lists only the first few of many)."""
+    shown = list(shown)
+    left = total - len(shown)
+    return ", ".join(shown) + (f" and {left:,} more" if left > 0 else "")
+
+
+__all__ = ["ASCII", "MARKS", "and_more", "ascii_json", "encodable", "plain", "printable", "to_ascii"]

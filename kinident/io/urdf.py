@@ -27,6 +27,7 @@ from ..errors import InputError
 from ..model import Joint, Robot
 from ..model.rotations import rpy_from_rotation
 from .bounds import MAX_ANGLE, MAX_JOINTS, MAX_LENGTH, MAX_ROBOT_FILE_BYTES
+from .text import and_more
 
 URDF_SUFFIXES = (".urdf",)
 MOVING = {"revolute": "R", "continuous": "R", "prismatic": "P"}
@@ -203,8 +204,7 @@ def _listing(names) -> str:
     names = list(names)
     if not names:
         return "none"
-    shown = ", ".join(names[:MAX_LISTED])
-    return shown + (f" and {len(names) - MAX_LISTED} more" if len(names) > MAX_LISTED else "")
+    return and_more(names[:MAX_LISTED], len(names))
 
 
 def _origin(j, where: str) -> np.ndarray:

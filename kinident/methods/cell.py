@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
+from ..io.text import and_more
 from ..io import MAX_LENGTH
 from ..io.quantities import LENGTHS
 from ..kinematics import tool_pose
@@ -289,8 +290,7 @@ def cell_warning(exp, source: str, at) -> str | None:
 
 def listing(ks, at, shown: int = 8) -> str:
     """"row 3, row 4 and 12 more": the first `shown` of `ks`, named by `at`."""
-    names = ", ".join(at(int(k)) for k in ks[:shown])
-    return names + (f" and {len(ks) - shown:,} more" if len(ks) > shown else "")
+    return and_more([at(int(k)) for k in ks[:shown]], len(ks))
 
 
 def drop_outside(cands, where: str) -> tuple:
