@@ -106,10 +106,7 @@ def _lengths(text: str, count: int, where: str) -> list[float]:
         raise InputError(f"expected {count} comma-separated lengths, got {len(parts)}", where)
     got = [quantity(p, LENGTHS, where) for p in parts]
     last = next((u for _, u in reversed(got) if u is not None), "m")
-    out = [v * LENGTHS[u or last] for v, u in got]
-    if any(not math.isfinite(v) or abs(v) > MAX_LENGTH for v in out):
-        raise InputError(f"lengths must be finite and within ±{MAX_LENGTH:g} m", where)
-    return out
+    return [_bounded(v * LENGTHS[u or last], where) for v, u in got]
 
 
 def _inequality(text: str, where: str) -> Constraint:
@@ -158,7 +155,11 @@ def _bad_expression(text: str, where: str):
 
 def _length(text: str, where: str) -> float:
     v, u = quantity(text, LENGTHS, where)
-    v *= LENGTHS[u or "m"]
+    return _bounded(v * LENGTHS[u or "m"], where)
+
+
+def _bounded(v: float, where: str) -> float:
+    """A length in m, refused when not finite or beyond MAX_LENGTH (a unit mistake)."""
     if not math.isfinite(v) or abs(v) > MAX_LENGTH:
         raise InputError(f"lengths must be finite and within ±{MAX_LENGTH:g} m", where)
     return v
