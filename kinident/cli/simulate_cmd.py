@@ -13,7 +13,7 @@ from ..estimation.simulate import perturb, simulate
 from ..estimation.trials import check_jobs
 from ..errors import InputError
 from ..io import emit
-from ..io.quantities import DEFAULT_PRIOR
+from ..io.quantities import DEFAULT_PRIOR, format_length
 from ..methods import experiment
 from ..report import formats, render
 from ..report.plots import monte_carlo_figures
@@ -82,7 +82,7 @@ def run_simulate(args) -> int:
                                    f"seed {exp.seed})", option="--truth"), truth_target, False))
     emit(outputs, args.ascii)
     if exp.repeatability:
-        warn("simulate", f"the repeatability ({exp.repeatability * 1e6:.3g} µm) is not simulated: the true robot "
+        warn("simulate", f"the repeatability ({format_length(exp.repeatability)}) is not simulated: the true robot "
              "returns exactly to every pose; it enters the predicted accuracy only")
     return 0
 
