@@ -15,7 +15,7 @@ import pytest
 
 import kinident
 from kinident.analysis import Status, analyze, first_order
-from kinident.design.accuracy import basis, predict_accuracy, validation_poses
+from kinident.design.accuracy import jacobian_basis, predict_accuracy, validation_poses
 from kinident.estimation import fit_parameters
 from kinident.estimation.simulate import perturb, simulate
 from kinident.io.quantities import Sizes
@@ -76,7 +76,7 @@ def test_a_shared_basis_predicts_what_each_prediction_computes_alone(method):
     exp = kinident.experiment("puma560", method, poses=40, seed=1)
     names = fit_parameters(analyze(exp, profiles=False)).names
     QV = validation_poses(exp.model, 300, 0)
-    shared = basis(exp, (2e-5, 2e-5), QV)
+    shared = jacobian_basis(exp, (2e-5, 2e-5), QV)
     for est, kw in ((names, {"prior": exp.prior_sd(names)}), ((), {"samples": 2})):
         alone = predict_accuracy(exp, est, (2e-5, 2e-5), QV, 0, **kw)
         with_basis = predict_accuracy(exp, est, (2e-5, 2e-5), None, 0, basis=shared, **kw)
@@ -210,7 +210,7 @@ def test_the_basis_is_at_the_poses_predict_accuracy_draws():
     from kinident.design.accuracy import VALIDATION_POSES
 
     exp = kinident.experiment("puma560", "position", poses=20, seed=2)
-    assert np.array_equal(basis(exp, (2e-5, 2e-5), seed=9).QV, validation_poses(exp.model, VALIDATION_POSES, 9))
+    assert np.array_equal(jacobian_basis(exp, (2e-5, 2e-5), seed=9).QV, validation_poses(exp.model, VALIDATION_POSES, 9))
 
 
 @pytest.mark.parametrize("n, k", [(1, 1), (300, 3), (200, 6), (50, 8)])

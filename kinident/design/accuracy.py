@@ -151,7 +151,7 @@ class Basis:
         return self.A[:, both], self.col[both], self.points, self.Jv[:, idx]
 
 
-def basis(exp, noise, QV=None, names=None, seed: int = 0, count: int = VALIDATION_POSES) -> Basis:
+def jacobian_basis(exp, noise, QV=None, names=None, seed: int = 0, count: int = VALIDATION_POSES) -> Basis:
     """The Jacobians every prediction on `exp` with this noise at the validation poses QV
     (default: those predict_accuracy judges at, workspace_poses) takes its columns from (default: all
     free parameters; the columns are computed one by one, so a subset is what the prediction
@@ -177,19 +177,16 @@ def predict_accuracy(exp, names, noise, QV=None, seed: int = 0, count: int = VAL
     """The tool-position error over the workspace after calibrating `names` on `exp`'s poses
     with measurement noise (σ_length, σ_angle) (module docstring). `prior`: the sd (SI) of
     `names` (inf where flat); `held`: the parameters of the floor (default `held_parameters`),
-    each with the experiment's prior. `basis`: the Jacobians of `basis(exp, ...)`, shared by
-    several predictions on the same experiment, noise and validation poses (its QV replaces QV)."""
+    each with the experiment's prior. `basis`: the Jacobians of `jacobian_basis(exp, ...)`, shared
+    by several predictions on the same experiment, noise and validation poses (its QV replaces QV);
+    without one, the prediction makes its own of exactly its columns."""
     names = tuple(names)
     held = held_parameters(exp, names) if held is None else tuple(held)
-    if basis is not None:
-        QV = basis.QV
-    QV = workspace_poses(exp, count, seed) if QV is None else QV
-    V = len(QV)
     if basis is None:
-        A, col, _, _ = _weighted(exp, names + held, noise)
-        pts, Jv = validation_jacobian(exp, names + held, QV)
-    else:
-        A, col, pts, Jv = basis.columns(names + held)
+        basis = jacobian_basis(exp, noise, QV, names + held, seed, count)
+    QV = basis.QV
+    V = len(QV)
+    A, col, pts, Jv = basis.columns(names + held)
     k = len(names)
     m = len(exp.unknowns)
     cols_e = np.r_[np.arange(k), len(names + held) + np.arange(m)]
@@ -295,6 +292,6 @@ def predicted_accuracy(exp, names, seed: int, noise) -> dict:
             "random_p95": float(np.median([r.p95 for r in rand]))}
 
 
-__all__ = ["Basis", "PredictedAccuracy", "RANDOM_ACCURACY_SETS", "basis", "held_parameters", "parameter_covariance",
+__all__ = ["Basis", "PredictedAccuracy", "RANDOM_ACCURACY_SETS", "held_parameters", "jacobian_basis", "parameter_covariance",
            "percentile", "predict_accuracy", "predicted_accuracy", "rigid_basis", "validation_jacobian", "validation_poses",
            "workspace_poses"]

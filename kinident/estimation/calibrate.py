@@ -25,7 +25,7 @@ from ..errors import InputError
 from ..io import same_file
 from ..methods import Experiment, JointReadings, plan, split_setup
 from ..model import Family, Parameter, Robot, Unit
-from ..design.accuracy import PredictedAccuracy, basis, predict_accuracy
+from ..design.accuracy import PredictedAccuracy, jacobian_basis, predict_accuracy
 from ..io.quantities import Noise
 from .checks import (calibrated_analysis, goodness, held_out_check, prediction_checks, prior_check, scale_check,
                      score_tests, weakly_determined)
@@ -251,7 +251,7 @@ def _result(f: Fit, decision: Decision, fit_notes, meas: Measurements, flagged_r
     stated = exp.noise
     sigma = stated if stated is not None else Noise(noise["length"], noise["angle"] or noise["length"] / L)
     at = decision.analysis.experiment
-    shared = basis(at, sigma, seed=exp.seed)  # both predictions' Jacobians, at predict_accuracy's poses
+    shared = jacobian_basis(at, sigma, seed=exp.seed)  # both predictions' Jacobians, at predict_accuracy's poses
     predicted = predict_accuracy(at, est.names, sigma, seed=exp.seed, prior=carrier_sizes(exp, est),
                                  repeatability=exp.repeatability, basis=shared)
     baseline = predict_accuracy(at, (), sigma, seed=exp.seed, repeatability=exp.repeatability, samples=2, basis=shared)
