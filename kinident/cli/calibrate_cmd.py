@@ -8,8 +8,8 @@ from ..estimation.calibrate import K_SIGMA
 from ..io import emit
 from ..report import formats, render
 from ..report.plots import calibration_figures
-from .arguments import (add_experiment_arguments, add_output_arguments, add_plots_argument, checked_output,
-                        experiment_kwargs, plot_outputs, plots_folder, required)
+from .arguments import (add_angles_argument, add_experiment_arguments, add_output_arguments, add_plots_argument,
+                        checked_output, experiment_kwargs, plot_outputs, plots_folder, required)
 from .progress import Progress, warn_unless_shown
 from .robot_output import check_robot_target, robot_text
 
@@ -29,7 +29,7 @@ def add_calibrate(sub) -> None:
     p.add_argument("--data", metavar="CSV", help="the measured data (required; with --config it keeps the file's "
                    "column mapping)")
     required(p, "data")
-    p.add_argument("--angles", choices=("rad", "deg"), default="rad", help="unit of the revolute joint columns")
+    add_angles_argument(p, "of --data and --validate")
     p.add_argument("--solver", choices=SOLVERS, default="lm", help="lm (default), gn, sr-nakamura, sr-kelmar")
     p.add_argument("--loss", choices=LOSSES, default="linear", help="robust loss (default linear)")
     p.add_argument("--include-weak", action="store_true", help="also estimate the ● weak parameters")
