@@ -30,6 +30,7 @@ from ..errors import InputError
 from ..io.text import and_more
 from ..methods import JointReadings
 from ..model.conventions import parallel_rows
+from ..model.parameters import unit_scales
 from .consistent import nominal_consistent
 from .prior import BEYOND, beyond_prior, carrier_sizes, likely_cause
 from .validation import at_values
@@ -79,7 +80,8 @@ def score_tests(f, est, statuses: dict) -> list[str]:
     k = len(est.names)
     row = P.row[:, None]
     Je = np.hstack([MJ.robot[:, :k], MJ.unknowns]) * row * P.col[None, :]
-    Ch = MJ.robot[:, k:] * row * np.array([exp.model.parameter(nm).unit.scale(P.L) for nm in held])[None, :]
+    scale = unit_scales([exp.model.parameter(nm) for nm in held], P.L)
+    Ch = MJ.robot[:, k:] * row * scale[None, :]
     r = exp.residual(P.obs, f.values, f.unknowns) * P.row  # the data's misfit (the likelihood's score)
     Qe, _ = np.linalg.qr(Je)
     Cp = Ch - Qe @ (Qe.T @ Ch)
@@ -88,11 +90,11 @@ def score_tests(f, est, statuses: dict) -> list[str]:
     testable = (norm_p > ABSORBED * np.maximum(norm_c, 1e-300)) & (norm_c > 0)
     if not testable.any() or s2 <= 0:
         return []
-    T = np.where(testable, (Cp.T @ r) ** 2 / (s2 * np.where(testable, norm_p, 1.0) ** 2), 0.0)
+    score, denom = Cp.T @ r, np.where(testable, norm_p, 1.0) ** 2
+    T = np.where(testable, score ** 2 / (s2 * denom), 0.0)
     bound = _chi2_1(SCORE_P / int(testable.sum()))
     sd = exp.prior_sd(held)
-    scale = np.array([exp.model.parameter(nm).unit.scale(P.L) for nm in held])
-    moves = np.where(testable, (Cp.T @ r) / np.where(testable, norm_p, 1.0) ** 2, 0.0) * scale  # SI
+    moves = np.where(testable, score / denom, 0.0) * scale  # SI
     plausible = ~np.isfinite(sd) | (np.abs(moves) <= BEYOND * np.where(np.isfinite(sd), sd, 1.0))
     flagged = [(held[j], T[j], -moves[j]) for j in np.flatnonzero((T > bound) & plausible)]
     out = []
