@@ -255,8 +255,7 @@ def _result(f: Fit, decision: Decision, fit_notes, meas: Measurements, flagged_r
     predicted = predict_accuracy(at, est.names, sigma, seed=exp.seed, prior=carrier_sizes(exp, est),
                                  repeatability=exp.repeatability, basis=shared)
     baseline = predict_accuracy(at, (), sigma, seed=exp.seed, repeatability=exp.repeatability, samples=2, basis=shared)
-    lengths = np.array([u is Unit.LENGTH for u in exp.row_units])
-    length_rms = float(np.sqrt(np.mean(np.square(f.residual.reshape(exp.n_poses, -1)[:, lengths])))) * L
+    length_rms = f.length_rms
     warnings = []
     if not sol.converged:
         warnings.append(f"the {sol.solver} solver did not converge: {sol.message}")

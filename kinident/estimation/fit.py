@@ -56,6 +56,14 @@ class Fit:
         """The data rows of the solution's residual (scaled; the prior rows left out)."""
         return self.solution.fun[: self.problem.M]
 
+    @property
+    def length_rms(self) -> float:
+        """m: the RMS of the residual's length rows per coordinate (what the data say the noise
+        is; 0 for a method without length rows)."""
+        exp = self.exp
+        r = self.residual[np.tile([u is Unit.LENGTH for u in exp.row_units], exp.n_poses)]
+        return float(np.sqrt(np.mean(r ** 2))) * exp.model.reach if r.size else 0.0
+
 
 def robust_scale(r: np.ndarray) -> float:
     return MAD * float(np.median(np.abs(r))) if r.size else 0.0

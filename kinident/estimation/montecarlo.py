@@ -249,10 +249,9 @@ def _trial(c: _Context, t: int) -> tuple[dict, list[str]]:
             sec = time.perf_counter() - s0
             if before is None:
                 before = _rms(tool_error(f.exp, QV, f.problem.v0, truth, rigid))
-            lr = np.array([u is Unit.LENGTH for u in f.exp.row_units] * f.exp.n_poses)
             ok = f.solution.converged and f.solution.cost <= ref * (1.0 + CONVERGED_COST) + 1e-300
             runs[solver] = _SolverRun(converged=ok, iterations=f.solution.iterations,
-                                      fit_rms=_rms(f.residual[lr]) * f.exp.model.reach,
+                                      fit_rms=f.length_rms,
                                       validation_rms=_rms(tool_error(f.exp, QV, f.values, truth, rigid)),
                                       seconds=sec)
         out[name] = _SetTrial(before=before, predicted=pa.rms, predicted_p95=pa.p95, predicted_noise=pa.noise_rms,

@@ -97,9 +97,7 @@ def _reached(f: Fit) -> bool:
     noise = f.exp.noise
     if noise is None:
         return True  # nothing to compare with (the goodness-of-fit check says so)
-    lr = np.tile([u.value == "length" for u in f.exp.row_units], f.exp.n_poses)
-    rms = float(np.sqrt(np.mean(f.residual[lr] ** 2))) * f.exp.model.reach if lr.any() else 0.0
-    return rms <= REACHED * noise.length
+    return f.length_rms <= REACHED * noise.length
 
 
 def _best_of_starts(first: Fit, exp, obs, est, prior, solver, loss) -> tuple[Fit, int]:
