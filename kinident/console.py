@@ -11,6 +11,8 @@ import os
 import signal
 import sys
 
+# io.interrupt.KIND's words, written again: importing kinident.io would load numpy, the very
+# window these handlers cover (tests/test_hostile_processes.py checks the two agree)
 _NAMES = {"SIGINT": "interrupted", "SIGTERM": "terminated", "SIGHUP": "hung up"}
 
 

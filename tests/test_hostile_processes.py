@@ -181,3 +181,12 @@ def test_a_signal_while_the_console_script_starts_is_one_line(name, code, kind):
             f"os.kill(os.getpid(), signal.{name})\ntime.sleep(10)\n")
     proc = subprocess.run([sys.executable, "-c", prog], capture_output=True, text=True, timeout=60)
     assert proc.returncode == code and proc.stderr == f"identify: {kind}: nothing written\n"
+
+
+def test_the_start_up_handlers_use_the_runs_words():
+    """console.py repeats io.interrupt.KIND (importing kinident.io at start-up would load numpy):
+    the two must say the same for every signal."""
+    from kinident import console
+    from kinident.io import interrupt
+
+    assert console._NAMES == interrupt.KIND
