@@ -14,7 +14,7 @@ from ..analysis.rank import RTOL
 from ..analysis.wording import estimated_text
 from ..design import CRITERIA, SOURCES, Selection, criterion_curve
 from .analysis_report import note_text, status_text
-from .selection_report import accuracy_parts, accuracy_rows, accuracy_where, context_lines, pose_rows
+from .selection_report import accuracy_parts, accuracy_rows, accuracy_where, chosen_line, context_lines, pose_rows
 from .plots import analysis_figures, png_bytes, selection_figures
 
 STYLE = """
@@ -181,7 +181,7 @@ def selection_html(sel: Selection) -> str:
     if d["settings"]:
         body.append("<li>method settings: " + _e("; ".join(f"{k} {_setting(v)}" for k, v in d["settings"].items()))
                     + " (SI: m, rad)</li>")
-    body += [f"<li>chosen: {d['count']} poses maximising {_e(d['criterion'])}</li>",
+    body += [f"<li>{_e(chosen_line(d))}</li>",
              f"<li>the identifiable set: {len(d['base_parameters'])} parameters ({_e(base)})</li>",
              f"<li>rank of the chosen poses on it: {d['rank']} of {len(d['base_parameters'])}</li>",
              f"<li>smallest number of poses for full rank: {d['min_poses']}{_e(proved)}</li>",

@@ -125,6 +125,12 @@ def context_lines(sel: Selection) -> list[str]:
     return out
 
 
+def chosen_line(d: dict) -> str:
+    """How the poses were chosen (the criterion, the algorithm, the starts it ran), from to_dict."""
+    how = "greedy, DETMAX and Fedorov exchange" if d["criterion"] == "O1" else "greedy and exchange"
+    return f"chosen: {d['count']} poses maximising {d['criterion']} ({how}; {d['search'] or 'one start'})"
+
+
 def to_markdown(sel: Selection) -> str:
     d = sel.to_dict()
     symbols = {p.name: p.symbol for p in sel.experiment.model.parameters}
@@ -133,8 +139,7 @@ def to_markdown(sel: Selection) -> str:
     if d["settings"]:
         out.append("- settings: " + "; ".join(f"{k} {_value(v)}" for k, v in d["settings"].items())
                    + " (SI: m, rad)")
-    how = "greedy, DETMAX and Fedorov exchange" if d["criterion"] == "O1" else "greedy and exchange"
-    out.append(f"- chosen: {d['count']} poses maximising {d['criterion']} ({how}; {d['search'] or 'one start'})")
+    out.append(f"- {chosen_line(d)}")
     base = ", ".join(symbols.get(n, n) for n in d["base_parameters"])
     out.append(f"- the identifiable set: {len(d['base_parameters'])} parameters ({base})")
     out.append(f"- rank of the chosen poses on it: {d['rank']} of {len(d['base_parameters'])}")
@@ -174,5 +179,5 @@ def to_markdown(sel: Selection) -> str:
 
 FORMATS = {"md": to_markdown, "csv": to_csv, "json": to_json}
 
-__all__ = ["FORMATS", "accuracy_parts", "accuracy_rows", "accuracy_where", "context_lines", "pose_rows", "poses_table",
+__all__ = ["FORMATS", "accuracy_parts", "chosen_line", "accuracy_rows", "accuracy_where", "context_lines", "pose_rows", "poses_table",
            "to_csv", "to_json", "to_markdown"]
